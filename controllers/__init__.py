@@ -1,0 +1,21 @@
+"""Control laws of the conveyor: pure numpy, no MuJoCo.
+
+Every controller reads only time and measured package positions, and returns voltages.
+"""
+
+from controllers.allocation import allocate_wheel_voltages
+from controllers.conveyor import ConveyorController, ControllerConfig, ControlOutput
+from controllers.fica import FicaParams, fica_adjust
+from controllers.fstc import FstcParams
+from controllers.pid import PidParams
+
+__all__ = [
+    "ConveyorController",
+    "ControllerConfig",
+    "ControlOutput",
+    "FicaParams",
+    "FstcParams",
+    "PidParams",
+    "allocate_wheel_voltages",
+    "fica_adjust",
+]

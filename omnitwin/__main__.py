@@ -1,0 +1,5 @@
+import sys
+
+from omnitwin.cli import main
+
+sys.exit(main())

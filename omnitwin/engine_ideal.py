@@ -1,0 +1,166 @@
+"""The paper's ideal model: eq. 1-4 with wheels rolling on the package without slip.
+
+Closure: a wheel whose contact point lies under a package's true footprint rolls on it, so its
+rim speed equals the drive-direction component of the package velocity (omega_k = d_k . v / r_W);
+eliminating the contact forces F_W of eq. 3 gives one linear system per package:
+
+    M v' = (Kt / r_W) sum_j d_j S_j - (zeta / r_W^2) sum_j n_j d_j d_j^T v - mu v - c_r sum_j n_j a_j a_j^T v
+    L S_j' = U_j - R S_j - n_j Kb d_j . v / r_W                 (j = the three wheel types)
+
+with M = m I + (I_W / r_W^2) sum_j n_j d_j d_j^T, n_j the number of type-j wheels under the
+package, S_j the sum of their currents, U_j the sum of their voltages, a_j the axle direction and
+c_r the drag of one passive roller (physical set). Each wheel's own current is S_j / n_j plus a
+deviation that decays with L / R independently of the motion. Wheels under no package spin
+freely under eq. 3-4. Voltages are held over a step, so every subsystem is linear over the step
+and is advanced with its exact zero-order-hold discretisation (matrix exponential), cached per
+(n_0, n_1, n_2). Yaw is constant: eq. 1 has no rotational dynamics. Boxes do not collide here;
+overlaps are only counted by the metrics.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm
+
+from omnitwin.floor import Floor
+from omnitwin.params import ConveyorParams
+from omnitwin.plant import BoxBody
+
+
+def zero_order_hold(a: np.ndarray, b: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation of x' = A x + B u with u held for h seconds: (Phi, Gamma)."""
+    n, m = b.shape
+    block = np.zeros((n + m, n + m))
+    block[:n, :n] = a
+    block[:n, n:] = b
+    e = expm(block * h)
+    return e[:n, :n], e[:n, n:]
+
+
+class IdealPlant:
+    """Plant protocol implementation of the paper's ideal model (see module docstring)."""
+
+    def __init__(self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float) -> None:
+        self.floor = floor
+        self.params = params
+        self.step_s = step_s
+        self.time_s = 0.0
+        self.bodies = packages
+        n = len(packages)
+        self.mass_kg = np.array([p.mass_kg for p in packages], dtype=float)
+        self.size_xy = np.array([p.size_xy for p in packages], dtype=float).reshape(n, 2)
+        self.pose = np.array([p.start_xyyaw for p in packages], dtype=float).reshape(n, 3)
+        self.velocity = np.zeros((n, 2))
+        self.omega = np.zeros(floor.n_wheels)
+        self.current = np.zeros(floor.n_wheels)
+        self._package_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+        m, w = params.motor, params.wheel
+        a_free = np.array(
+            [
+                [-w.axle_damping_nm_s_per_rad / w.inertia_kg_m2, m.torque_constant_nm_per_a / w.inertia_kg_m2],
+                [-m.back_emf_v_s_per_rad / m.inductance_h, -m.resistance_ohm / m.inductance_h],
+            ]
+        )
+        self._free_phi, self._free_gamma = zero_order_hold(a_free, np.array([[0.0], [1.0 / m.inductance_h]]), step_s)
+        self._deviation_decay = math.exp(-step_s * m.resistance_ohm / m.inductance_h)
+        drive = floor.module.drive_directions_xy
+        axle = floor.module.axle_directions_xy
+        self._dd = np.einsum("ji,jk->jik", drive, drive)  # (3, 2, 2) d_j d_j^T
+        self._aa = np.einsum("ji,jk->jik", axle, axle)
+        self.wheels_under_package: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * n
+
+    # -- the linear system of one package and the wheels rolling on it --------------------------
+    def _package_system(self, counts: tuple[int, int, int], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
+        key = (counts, mass_kg)
+        cached = self._package_cache.get(key)
+        if cached is not None:
+            return cached
+        m, w, f = self.params.motor, self.params.wheel, self.params.friction
+        d = self.floor.module.drive_directions_xy
+        nj = np.asarray(counts, dtype=float)
+        sum_dd = np.einsum("j,jik->ik", nj, self._dd)
+        sum_aa = np.einsum("j,jik->ik", nj, self._aa)
+        mass = mass_kg * np.eye(2) + (w.inertia_kg_m2 / w.radius_m**2) * sum_dd
+        damping = (w.axle_damping_nm_s_per_rad / w.radius_m**2) * sum_dd + f.package_viscous_n_s_per_m * np.eye(2) + w.roller_drag_n_s_per_m * sum_aa
+        inv_mass = np.linalg.inv(mass)
+        # state: x, y, vx, vy, S_0, S_1, S_2; input: U_0, U_1, U_2
+        a = np.zeros((7, 7))
+        a[0:2, 2:4] = np.eye(2)
+        a[2:4, 2:4] = -inv_mass @ damping
+        a[2:4, 4:7] = inv_mass @ ((m.torque_constant_nm_per_a / w.radius_m) * d.T)
+        a[4:7, 2:4] = -(m.back_emf_v_s_per_rad / (m.inductance_h * w.radius_m)) * nj[:, None] * d
+        a[4:7, 4:7] = -(m.resistance_ohm / m.inductance_h) * np.eye(3)
+        b = np.zeros((7, 3))
+        b[4:7, :] = np.eye(3) / m.inductance_h
+        result = zero_order_hold(a, b, self.step_s)
+        self._package_cache[key] = result
+        return result
+
+    def _assign_wheels(self) -> list[np.ndarray]:
+        sets = self.floor.wheels_under(self.pose, self.size_xy)
+        # a wheel under two overlapping footprints rolls with the package whose centre is nearer
+        owner = np.full(self.floor.n_wheels, -1)
+        best = np.full(self.floor.n_wheels, np.inf)
+        for p, idx in enumerate(sets):
+            dist = np.hypot(*(self.floor.wheel_xy[idx] - self.pose[p, :2]).T)
+            take = dist < best[idx]
+            owner[idx[take]] = p
+            best[idx[take]] = dist[take]
+        return [idx[owner[idx] == p] for p, idx in enumerate(sets)]
+
+    def _advance(self, voltages: np.ndarray) -> None:
+        m = self.params.motor
+        sets = self._assign_wheels()
+        under = np.zeros(self.floor.n_wheels, dtype=bool)
+        for idx in sets:
+            under[idx] = True
+        # free wheels: exact 2x2 update, vectorised
+        free = ~under
+        state = np.stack([self.omega[free], self.current[free]])
+        new = self._free_phi @ state + self._free_gamma @ voltages[free][None]
+        self.omega[free], self.current[free] = new[0], new[1]
+        types = self.floor.wheel_type
+        r_w = self.params.wheel.radius_m
+        for p, idx in enumerate(sets):
+            t = types[idx]
+            counts = tuple(int(c) for c in np.bincount(t, minlength=3))
+            phi, gamma = self._package_system(counts, float(self.mass_kg[p]))
+            n_j = np.maximum(np.asarray(counts), 1)
+            s = np.bincount(t, weights=self.current[idx], minlength=3)
+            u = np.bincount(t, weights=voltages[idx], minlength=3)
+            deviation = self.current[idx] - (s / n_j)[t]
+            x = np.concatenate([self.pose[p, :2], self.velocity[p], s])
+            x = phi @ x + gamma @ u
+            self.pose[p, :2], self.velocity[p] = x[0:2], x[2:4]
+            target = (voltages[idx] - (u / n_j)[t]) / m.resistance_ohm
+            deviation = self._deviation_decay * deviation + (1.0 - self._deviation_decay) * target
+            self.current[idx] = (x[4:7] / n_j)[t] + deviation
+            self.omega[idx] = self.floor.wheel_drive_xy[idx] @ self.velocity[p] / r_w
+        self.wheels_under_package = sets
+        self.time_s += self.step_s
+
+    # -- Plant protocol ---------------------------------------------------------------------------
+    def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
+        n_steps = max(1, int(round(duration_s / self.step_s)))
+        for _ in range(n_steps):
+            self._advance(wheel_voltages_v)
+
+    def package_poses(self) -> np.ndarray:
+        return self.pose.copy()
+
+    def package_velocities(self) -> np.ndarray:
+        return self.velocity.copy()
+
+    def wheel_speeds_rad_s(self) -> np.ndarray:
+        return self.omega.copy()
+
+    def wheel_currents_a(self) -> np.ndarray:
+        return self.current.copy()
+
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        return {"wheels_under_count": np.array([len(s) for s in self.wheels_under_package])}
+
+    def warnings(self) -> int:
+        return 0

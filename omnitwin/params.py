@@ -1,0 +1,189 @@
+"""Physical parameters of the conveyor, as frozen dataclasses with SI units in the field names.
+
+Values come from Table 2 of the paper (IEEE Access 2023, DOI 10.1109/ACCESS.2023.3275962)
+unless a field's comment says otherwise. Two named parameter sets exist:
+
+* ``paper``: Table 2 unchanged, including the package viscous friction mu = 98 N s/m of eq. 1.
+* ``physical``: the same motors and wheels, but the package's resistance to motion comes from
+  what a real floor has (passive-roller bearing drag) instead of a 98 N s/m force that no
+  friction contact could overcome (see README, "Parameter sets").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+
+def _require_positive(obj: object, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{type(obj).__name__}.{name} must be a finite number > 0, got {value!r}")
+
+
+def _require_non_negative(obj: object, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+            raise ValueError(f"{type(obj).__name__}.{name} must be a finite number >= 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class MotorParams:
+    """Armature-controlled DC motor of eq. 4 (Table 2)."""
+
+    resistance_ohm: float = 1e-3
+    inductance_h: float = 1e-3
+    back_emf_v_s_per_rad: float = 0.045  # Kb
+    torque_constant_nm_per_a: float = 0.07  # Kt; != Kb in the paper, kept as given
+    max_voltage_v: float = 0.0  # 0 = no saturation (the paper has none)
+
+    def __post_init__(self) -> None:
+        _require_positive(self, "resistance_ohm", "inductance_h", "back_emf_v_s_per_rad", "torque_constant_nm_per_a")
+        _require_non_negative(self, "max_voltage_v")
+
+    @property
+    def electrical_time_constant_s(self) -> float:
+        return self.inductance_h / self.resistance_ohm
+
+
+@dataclass(frozen=True)
+class WheelParams:
+    """Omni-wheel of eq. 3 (Table 2) and its passive rollers (our choice, see README)."""
+
+    radius_m: float = 0.03  # r_W
+    inertia_kg_m2: float = 4.5e-5  # I_W about the axle
+    axle_damping_nm_s_per_rad: float = 0.3  # zeta
+    roller_count: int = 8  # per row; two staggered rows
+    roller_damping_nm_s_per_rad: float = 0.0  # passive roller bearing drag
+    roller_radius_m: float = 0.008  # radius of a roller at its middle (barrel)
+    width_m: float = 0.03  # axial width of the wheel, both rows together
+
+    def __post_init__(self) -> None:
+        _require_positive(self, "radius_m", "inertia_kg_m2", "axle_damping_nm_s_per_rad", "roller_radius_m", "width_m")
+        _require_non_negative(self, "roller_damping_nm_s_per_rad")
+        if not isinstance(self.roller_count, int) or self.roller_count < 3:
+            raise ValueError(f"WheelParams.roller_count must be an integer >= 3, got {self.roller_count!r}")
+
+    @property
+    def roller_drag_n_s_per_m(self) -> float:
+        """Linear drag one touching roller puts on a package sliding along the roller axis."""
+        return self.roller_damping_nm_s_per_rad / self.roller_radius_m**2
+
+
+@dataclass(frozen=True)
+class ModuleGeometry:
+    """Hexagonal module of section II: three wheels at polar (r, pi/3), (r, pi), (r, -pi/3)."""
+
+    wheel_radius_from_centre_m: float = 0.12  # r
+    wheel_angles_rad: tuple[float, float, float] = (math.pi / 3, math.pi, -math.pi / 3)
+
+    def __post_init__(self) -> None:
+        _require_positive(self, "wheel_radius_from_centre_m")
+        if len(self.wheel_angles_rad) != 3:
+            raise ValueError("ModuleGeometry.wheel_angles_rad must hold three angles")
+
+    @property
+    def hex_edge_m(self) -> float:
+        """L = sqrt(3) r, which is also the circumradius of the hexagon."""
+        return math.sqrt(3.0) * self.wheel_radius_from_centre_m
+
+    @property
+    def width_m(self) -> float:
+        """delta = 3 r, flat to flat: the centre-to-centre pitch of the tiling."""
+        return 3.0 * self.wheel_radius_from_centre_m
+
+    @property
+    def wheel_offsets_xy(self) -> np.ndarray:
+        """(3, 2) wheel positions in the module frame."""
+        a = np.asarray(self.wheel_angles_rad)
+        return self.wheel_radius_from_centre_m * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+    @property
+    def drive_directions_xy(self) -> np.ndarray:
+        """(3, 2) matrix D of eq. 16 (transpose of eq. 2): row j is d_j = (-sin theta_j, cos theta_j)."""
+        a = np.asarray(self.wheel_angles_rad)
+        return np.stack([-np.sin(a), np.cos(a)], axis=1)
+
+    @property
+    def axle_directions_xy(self) -> np.ndarray:
+        """(3, 2) unit vectors of the wheel axles (radial); the passive rollers roll along them."""
+        a = np.asarray(self.wheel_angles_rad)
+        return np.stack([np.cos(a), np.sin(a)], axis=1)
+
+
+@dataclass(frozen=True)
+class PackageParams:
+    """A package: a rigid box. Defaults follow READING.md (0.8 x 0.4 footprint, 0.2 m high, 2 kg)."""
+
+    length_m: float = 0.8
+    width_m: float = 0.4
+    height_m: float = 0.2
+    mass_kg: float = 2.0
+
+    def __post_init__(self) -> None:
+        _require_positive(self, "length_m", "width_m", "height_m", "mass_kg")
+        if self.width_m > self.length_m:
+            raise ValueError("PackageParams.width_m must not exceed length_m (width is the short side)")
+
+
+@dataclass(frozen=True)
+class FrictionParams:
+    """Where the package's resistance to motion comes from."""
+
+    package_viscous_n_s_per_m: float = 98.0  # mu of eq. 1, applied at the package centre
+    contact_friction: float = 1.0  # Coulomb coefficient roller-package (rubber on cardboard: 0.6 to 1.0)
+
+    def __post_init__(self) -> None:
+        _require_non_negative(self, "package_viscous_n_s_per_m")
+        _require_positive(self, "contact_friction")
+
+
+@dataclass(frozen=True)
+class ConveyorParams:
+    """Everything physical about the conveyor floor; one named set per ``parameter_set`` key."""
+
+    name: str
+    motor: MotorParams = field(default_factory=MotorParams)
+    wheel: WheelParams = field(default_factory=WheelParams)
+    module: ModuleGeometry = field(default_factory=ModuleGeometry)
+    friction: FrictionParams = field(default_factory=FrictionParams)
+
+    def no_load_speed_rad_s_per_v(self) -> float:
+        """Steady free-wheel speed per volt: V = (R zeta / Kt + Kb) omega."""
+        m, w = self.motor, self.wheel
+        return 1.0 / (m.resistance_ohm * w.axle_damping_nm_s_per_rad / m.torque_constant_nm_per_a + m.back_emf_v_s_per_rad)
+
+
+PAPER = ConveyorParams(name="paper")
+
+# Physical set: mu of eq. 1 is replaced by passive-roller bearing drag. 2e-5 N m s/rad on an 8 mm
+# roller is 0.31 N s/m per touching roller, a few N s/m under a package: the order of a
+# ball-bearing roller's drag, and small enough that Coulomb friction (mu_c = 0.8) can transmit
+# the accelerations the paper's trajectories need.
+PHYSICAL = ConveyorParams(
+    name="physical",
+    wheel=replace(WheelParams(), roller_damping_nm_s_per_rad=2e-5),
+    friction=FrictionParams(package_viscous_n_s_per_m=0.0, contact_friction=0.8),
+)
+
+PARAMETER_SETS: dict[str, ConveyorParams] = {p.name: p for p in (PAPER, PHYSICAL)}
+
+
+def parameter_set(name: str) -> ConveyorParams:
+    try:
+        return PARAMETER_SETS[name]
+    except KeyError:
+        raise KeyError(f"unknown parameter set {name!r}; valid: {', '.join(PARAMETER_SETS)}") from None
+
+
+def as_dict(obj: object) -> dict:
+    """Nested plain-dict view of a parameter dataclass (for hashing and metrics files)."""
+    out = {}
+    for f in fields(obj):  # type: ignore[arg-type]
+        v = getattr(obj, f.name)
+        out[f.name] = as_dict(v) if hasattr(v, "__dataclass_fields__") else (list(v) if isinstance(v, tuple) else v)
+    return out

@@ -1,0 +1,222 @@
+"""The run loop shared by both engines: sense, control, act, log; then metrics.
+
+Rates: the plant integrates at its own physics step inside Plant.step; this loop runs once per
+control period. Controllers see only the camera's measured poses.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Protocol
+
+import numpy as np
+
+from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
+from controllers.pid import PidParams
+from omnitwin.metrics import clearance_series, count_intervals, package_metrics
+from omnitwin.params import ConveyorParams, parameter_set
+from omnitwin.plant import Plant
+from omnitwin.scenario import Scenario
+from omnitwin.sensing import Camera
+
+
+class RunAborted(RuntimeError):
+    """The physics diverged (NaN or a MuJoCo warning); the message gives sim time and cause."""
+
+
+@dataclass
+class StepFrame:
+    """Everything known at one control step, handed to recorders."""
+
+    step: int
+    t_s: float
+    true_xyyaw: np.ndarray
+    measured_xyyaw: np.ndarray
+    control: ControlOutput
+    wheel_currents_a: np.ndarray
+    wheel_speeds_rad_s: np.ndarray
+    diagnostics: dict[str, np.ndarray]
+
+
+class Recorder(Protocol):
+    def begin(self, run: "RunContext") -> None: ...
+    def log_step(self, frame: StepFrame) -> None: ...
+    def end(self, result: "RunResult") -> None: ...
+
+
+@dataclass
+class RunContext:
+    scenario: Scenario
+    engine: str
+    params: ConveyorParams
+    seed: int
+
+
+@dataclass
+class RunResult:
+    context: RunContext
+    t_s: np.ndarray  # (T,)
+    true_xyyaw: np.ndarray  # (T, n, 3)
+    measured_xyyaw: np.ndarray  # (T, n, 3)
+    reference_xy: np.ndarray  # (T, n, 2)
+    error_xy: np.ndarray  # (T, n, 2)
+    sigma_xy: np.ndarray  # (T, n, 2)
+    command_xy: np.ndarray  # (T, n, 2)
+    adjusted_xy: np.ndarray  # (T, n, 2)
+    fica_gain: np.ndarray  # (T, n)
+    fica_deflection_rad: np.ndarray  # (T, n)
+    velocity_xy: np.ndarray  # (T, n, 2) true, for metrics only
+    wheels_under: np.ndarray  # (T, n) number of energised wheels
+    clearance_m: np.ndarray  # (T,)
+    diagnostics: dict[str, np.ndarray]  # (T, ...) each
+    metrics: dict = field(default_factory=dict)
+    aborted: str | None = None
+    wall_time_s: float = 0.0
+
+
+def speed_gain(params: ConveyorParams) -> float:
+    """Package speed per wheel volt with no slip and no load: r_W / (Kb + R zeta / Kt) [m/s/V]."""
+    return params.wheel.radius_m * params.no_load_speed_rad_s_per_v()
+
+
+def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController:
+    configs = [ControllerConfig(p.controller, p.trajectory, (p.body.length_m, p.body.width_m), p.fica, p.feedforward) for p in scenario.packages]
+    k_v = speed_gain(params)
+    lag_s = scenario.packages[0].body.mass_kg / params.friction.package_viscous_n_s_per_m if params.friction.package_viscous_n_s_per_m > 0 else 0.0
+    pid = PidParams.simc(k_v, lag_s, scenario.control_period_s, scenario.pid_closed_loop_time_constant_s)
+    floor = scenario.floor
+    obstacles = scenario.obstacles
+    return ConveyorController(
+        configs,
+        scenario.control_period_s,
+        floor.wheels_under,
+        floor.wheel_xy,
+        floor.wheel_drive_xy,
+        k_v,
+        fstc=scenario.fstc,
+        pid=pid,
+        obstacles_xy=np.array([o.start_xyyaw[:2] for o in obstacles]).reshape(-1, 2),
+        obstacle_width_m=np.array([o.width_m for o in obstacles]),
+        max_voltage_v=params.motor.max_voltage_v,
+    )
+
+
+def make_plant(scenario: Scenario, engine: str, params: ConveyorParams) -> Plant:
+    bodies = [p.body for p in scenario.packages]
+    if engine == "ideal":
+        from omnitwin.engine_ideal import IdealPlant
+
+        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s)
+    if engine == "mujoco":
+        from omnitwin.engine_mujoco import MujocoPlant
+
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s)
+    raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
+
+
+def run_scenario(
+    scenario: Scenario,
+    engine: str = "ideal",
+    recorders: tuple[Recorder, ...] = (),
+    progress: Callable[[float, float], None] | None = None,
+    params: ConveyorParams | None = None,
+    stop_requested: Callable[[], bool] | None = None,
+) -> RunResult:
+    params = params or parameter_set(scenario.parameter_set)
+    context = RunContext(scenario, engine, params, scenario.seed)
+    wall_start = time.perf_counter()
+    plant = make_plant(scenario, engine, params)
+    controller = build_controller(scenario, params)
+    camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
+    for r in recorders:
+        r.begin(context)
+    period = scenario.control_period_s
+    n_steps = int(round(scenario.duration_s / period))
+    n = len(scenario.packages)
+    logs: dict[str, list] = {k: [] for k in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")}
+    diag_log: dict[str, list] = {}
+    aborted = None
+    for k in range(n_steps + 1):
+        t = k * period
+        true = plant.package_poses()
+        measured = camera.measure(t, true)
+        control = controller.update(t, measured)
+        frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+        for name, value in zip(logs, (t, true, measured, control.reference_xy, control.error_xy, control.sigma_xy, control.command_xy, control.adjusted_xy, control.fica_gain, control.fica_deflection_rad, plant.package_velocities(), [len(s) for s in control.wheel_sets])):
+            logs[name].append(value)
+        for name, value in frame.diagnostics.items():
+            diag_log.setdefault(name, []).append(value)
+        for r in recorders:
+            r.log_step(frame)
+        cause = _divergence(plant, true, control)
+        if cause is not None:
+            aborted = f"diverged at t = {t:.3f} s: {cause}"
+            break
+        if k == n_steps or (stop_requested is not None and stop_requested()):
+            if k != n_steps:
+                aborted = f"interrupted at t = {t:.3f} s"
+            break
+        plant.step(control.wheel_voltages_v, period)
+        if progress is not None:
+            progress(t + period, scenario.duration_s)
+    arr = {name: np.asarray(v) for name, v in logs.items()}
+    sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
+    obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
+    obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
+    clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
+    result = RunResult(
+        context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
+        clearance, {name: np.asarray(v) for name, v in diag_log.items()}, aborted=aborted,
+    )
+    result.wall_time_s = time.perf_counter() - wall_start
+    result.metrics = compute_metrics(result, overlap, plant_warnings=int(getattr(plant, "warnings", lambda: 0)()))
+    for r in recorders:
+        r.end(result)
+    return result
+
+
+def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput) -> str | None:
+    if not np.all(np.isfinite(true)):
+        return "NaN or inf in the package state"
+    if not np.all(np.isfinite(control.wheel_voltages_v)):
+        return "NaN or inf in the wheel voltages"
+    warn = getattr(plant, "warning_message", None)
+    if warn is not None:
+        message = warn()
+        if message:
+            return message
+    return None
+
+
+def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int) -> dict:
+    s = result.context.scenario
+    sim_time = float(result.t_s[-1]) if len(result.t_s) else 0.0
+    packages = []
+    for i, spec in enumerate(s.packages):
+        polyline = spec.trajectory.polyline(2000) if spec.trajectory is not None else None
+        m = {"name": spec.body.name, "controller": spec.controller}
+        m.update(package_metrics(result.t_s, result.true_xyyaw[:, i, :2], result.reference_xy[:, i], polyline, s.convergence_tolerance_m, s.settle_time_s))
+        yaw = np.unwrap(result.true_xyyaw[:, i, 2])
+        m["yaw_drift_rad"] = float(np.max(np.abs(yaw - yaw[0])))
+        slip = result.diagnostics.get("slip_m_per_s")
+        m["max_slip_m_per_s"] = float(np.max(slip[:, i])) if slip is not None and slip.size else None
+        no_wheels = result.diagnostics.get("wheels_under_count")
+        m["time_without_wheels_s"] = float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
+        packages.append(m)
+    finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
+    return {
+        "scenario": s.name,
+        "engine": result.context.engine,
+        "parameter_set": result.context.params.name,
+        "seed": result.context.seed,
+        "sim_time_s": sim_time,
+        "wall_time_s": result.wall_time_s,
+        "real_time_factor": sim_time / result.wall_time_s if result.wall_time_s > 0 else None,
+        "min_clearance_m": float(finite_clear.min()) if finite_clear.size else None,
+        "collisions": count_intervals(overlap),
+        "warnings": plant_warnings,
+        "diverged": result.aborted is not None and result.aborted.startswith("diverged"),
+        "aborted": result.aborted,
+        "packages": packages,
+    }

@@ -1,0 +1,394 @@
+"""Scenario files (TOML): loading and validation.
+
+Every error is a :class:`ScenarioError` naming the file, the key and the reason, so the CLI can
+print one line and exit 2. The schema lives in this module only: SCHEMA below lists every key.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from controllers.conveyor import TRACKING_KINDS
+from controllers.fstc import FstcParams
+from omnitwin.floor import Floor
+from omnitwin.params import PARAMETER_SETS
+from omnitwin.plant import BoxBody
+from omnitwin.trajectory import NAMED_CURVES, BezierTrajectory
+
+ENGINES = ("ideal", "mujoco")
+
+
+class ScenarioError(ValueError):
+    def __init__(self, path: str | Path, key: str, reason: str) -> None:
+        self.path, self.key, self.reason = str(path), key, reason
+        super().__init__(f"{path}: {key}: {reason}")
+
+
+@dataclass(frozen=True)
+class PackageSpec:
+    body: BoxBody
+    controller: str
+    trajectory: BezierTrajectory | None
+    fica: bool
+    feedforward: bool
+
+
+@dataclass(frozen=True)
+class SensingSpec:
+    noise_std_m: float = 0.0  # Gaussian, per axis, on the measured x and y
+    rate_hz: float = 0.0  # camera frame rate; 0 = a fresh frame every control step
+    latency_s: float = 0.0  # age of the frame the controller gets
+
+
+@dataclass(frozen=True)
+class Scenario:
+    path: Path
+    name: str
+    description: str
+    duration_s: float
+    seed: int
+    parameter_set: str
+    control_period_s: float
+    physics_step_s: float
+    ideal_step_s: float
+    convergence_tolerance_m: float
+    settle_time_s: float
+    floor: Floor
+    sensing: SensingSpec
+    packages: tuple[PackageSpec, ...]
+    obstacles: tuple[BoxBody, ...]
+    fstc: FstcParams
+    pid_closed_loop_time_constant_s: float
+    expect: dict[str, Any] = field(default_factory=dict)
+
+    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
+        from dataclasses import replace
+
+        return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
+
+
+# --- schema ---------------------------------------------------------------------------------------
+TOP_KEYS = {
+    "name": "string",
+    "description": "string",
+    "duration_s": "number > 0",
+    "seed": "integer >= 0",
+    "parameter_set": f"one of {', '.join(PARAMETER_SETS)}",
+    "control_period_s": "number > 0",
+    "physics_step_s": "number > 0",
+    "ideal_step_s": "number > 0",
+    "convergence_tolerance_m": "number > 0",
+    "settle_time_s": "number >= 0",
+    "floor": "table",
+    "sensing": "table",
+    "packages": "array of tables",
+    "obstacles": "array of tables",
+    "fstc": "table",
+    "pid": "table",
+    "expect": "table",
+}
+FLOOR_KEYS = {"width_m", "height_m"}
+SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s"}
+PACKAGE_KEYS = {"name", "size_m", "mass_kg", "start", "trajectory", "trajectory_duration_s", "controller", "fica", "feedforward"}
+OBSTACLE_KEYS = {"name", "size_m", "pose"}
+PID_KEYS = {"closed_loop_time_constant_s"}
+FSTC_KEYS = {f.name for f in fields(FstcParams)} - {"input_sets", "output_singletons_v"}
+
+
+class _Reader:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, key: str, reason: str) -> ScenarioError:
+        return ScenarioError(self.path, key, reason)
+
+    def check_keys(self, table: dict, valid: set[str] | dict, prefix: str) -> None:
+        for key in table:
+            if key not in valid:
+                raise self.fail(prefix + key, f"unknown key; valid keys: {', '.join(sorted(valid))}")
+
+    def number(self, table: dict, key: str, prefix: str, default: float | None = None, minimum: float | None = None, strict: bool = True) -> float:
+        if key not in table:
+            if default is None:
+                raise self.fail(prefix + key, "required key is missing")
+            return default
+        value = table[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(prefix + key, f"expected a number, got {type(value).__name__} {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.fail(prefix + key, f"must be finite, got {value}")
+        if minimum is not None and (value <= minimum if strict else value < minimum):
+            raise self.fail(prefix + key, f"must be {'>' if strict else '>='} {minimum:g}, got {value:g}")
+        return value
+
+    def vector(self, table: dict, key: str, prefix: str, length: int, default: list | None = None) -> list[float]:
+        if key not in table:
+            if default is None:
+                raise self.fail(prefix + key, "required key is missing")
+            return default
+        value = table[key]
+        if not isinstance(value, list) or len(value) != length:
+            raise self.fail(prefix + key, f"expected a list of {length} numbers, got {value!r}")
+        out = []
+        for i, v in enumerate(value):
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise self.fail(f"{prefix}{key}[{i}]", f"expected a number, got {v!r}")
+            if not math.isfinite(float(v)):
+                raise self.fail(f"{prefix}{key}[{i}]", f"must be finite, got {v}")
+            out.append(float(v))
+        return out
+
+    def boolean(self, table: dict, key: str, prefix: str, default: bool) -> bool:
+        value = table.get(key, default)
+        if not isinstance(value, bool):
+            raise self.fail(prefix + key, f"expected true or false, got {value!r}")
+        return value
+
+    def string(self, table: dict, key: str, prefix: str, default: str | None = None) -> str:
+        if key not in table:
+            if default is None:
+                raise self.fail(prefix + key, "required key is missing")
+            return default
+        value = table[key]
+        if not isinstance(value, str):
+            raise self.fail(prefix + key, f"expected a string, got {value!r}")
+        return value
+
+    def table(self, data: dict, key: str) -> dict:
+        value = data.get(key, {})
+        if not isinstance(value, dict):
+            raise self.fail(key, f"expected a table, got {type(value).__name__}")
+        return value
+
+    def tables(self, data: dict, key: str) -> list[dict]:
+        value = data.get(key, [])
+        if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+            raise self.fail(key, "expected an array of tables ([[" + key + "]])")
+        return value
+
+
+def _footprint_corners(x: float, y: float, yaw: float, length: float, width: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    local = 0.5 * np.array([[length, width], [-length, width], [-length, -width], [length, -width]])
+    return local @ np.array([[c, s], [-s, c]]) + (x, y)
+
+
+def _rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test of two convex quadrilaterals given by their (4, 2) corners."""
+    for poly in (a, b):
+        for i in range(4):
+            edge = poly[(i + 1) % 4] - poly[i]
+            axis = np.array([-edge[1], edge[0]])
+            pa, pb = a @ axis, b @ axis
+            if pa.max() <= pb.min() or pb.max() <= pa.min():
+                return False
+    return True
+
+
+def _box(reader: _Reader, entry: dict, prefix: str, pose_key: str, default_name: str) -> BoxBody:
+    name = reader.string(entry, "name", prefix, default_name)
+    size = reader.vector(entry, "size_m", prefix, 3, [0.8, 0.4, 0.2])
+    for i, v in enumerate(size):
+        if v <= 0:
+            raise reader.fail(f"{prefix}size_m[{i}]", f"must be > 0, got {v:g}")
+    if size[1] > size[0]:
+        raise reader.fail(prefix + "size_m", "give length before width (length >= width)")
+    mass = reader.number(entry, "mass_kg", prefix, 2.0, minimum=0.0)
+    pose = reader.vector(entry, pose_key, prefix, 3)
+    return BoxBody(name, size[0], size[1], size[2], mass, (pose[0], pose[1], pose[2]))
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(path, "(file)", "no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(path, "(file)", "is a directory, not a scenario file") from None
+    except PermissionError:
+        raise ScenarioError(path, "(file)", "not readable (permission denied)") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(path, "(file)", f"not UTF-8 text ({exc.reason})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(path, "(file)", f"not valid TOML: {exc}") from None
+    return parse_scenario(data, path)
+
+
+def parse_scenario(data: dict, path: Path) -> Scenario:
+    r = _Reader(path)
+    r.check_keys(data, TOP_KEYS, "")
+    name = r.string(data, "name", "", path.stem)
+    description = r.string(data, "description", "", "")
+    duration = r.number(data, "duration_s", "", minimum=0.0)
+    seed = data.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise r.fail("seed", f"expected an integer >= 0, got {seed!r}")
+    pset = r.string(data, "parameter_set", "", "paper")
+    if pset not in PARAMETER_SETS:
+        raise r.fail("parameter_set", f"unknown parameter set {pset!r}; valid: {', '.join(PARAMETER_SETS)}")
+    control_period = r.number(data, "control_period_s", "", 0.01, minimum=0.0)
+    physics_step = r.number(data, "physics_step_s", "", 0.001, minimum=0.0)
+    ideal_step = r.number(data, "ideal_step_s", "", control_period, minimum=0.0)
+    for key, step in (("physics_step_s", physics_step), ("ideal_step_s", ideal_step)):
+        ratio = control_period / step
+        if step > control_period or abs(ratio - round(ratio)) > 1e-9:
+            raise r.fail(key, f"must divide control_period_s ({control_period:g} s) a whole number of times, got {step:g}")
+    if control_period > duration:
+        raise r.fail("control_period_s", f"longer than duration_s ({duration:g} s)")
+    tolerance = r.number(data, "convergence_tolerance_m", "", 0.1, minimum=0.0)
+    settle = r.number(data, "settle_time_s", "", 1.5, minimum=0.0, strict=False)
+
+    floor_t = r.table(data, "floor")
+    r.check_keys(floor_t, FLOOR_KEYS, "floor.")
+    floor = Floor(r.number(floor_t, "width_m", "floor.", 10.0, minimum=0.0), r.number(floor_t, "height_m", "floor.", 10.0, minimum=0.0))
+
+    sensing_t = r.table(data, "sensing")
+    r.check_keys(sensing_t, SENSING_KEYS, "sensing.")
+    sensing = SensingSpec(
+        noise_std_m=r.number(sensing_t, "noise_std_m", "sensing.", 0.0, minimum=0.0, strict=False),
+        rate_hz=r.number(sensing_t, "rate_hz", "sensing.", 0.0, minimum=0.0, strict=False),
+        latency_s=r.number(sensing_t, "latency_s", "sensing.", 0.0, minimum=0.0, strict=False),
+    )
+
+    fstc_t = r.table(data, "fstc")
+    r.check_keys(fstc_t, FSTC_KEYS, "fstc.")
+    fstc_kwargs = {k: r.number(fstc_t, k, "fstc.", minimum=0.0) for k in fstc_t}
+    fstc = FstcParams(**fstc_kwargs)
+    pid_t = r.table(data, "pid")
+    r.check_keys(pid_t, PID_KEYS, "pid.")
+    pid_tc = r.number(pid_t, "closed_loop_time_constant_s", "pid.", 0.25, minimum=0.0)
+
+    packages = []
+    seen_names: set[str] = set()
+    for i, entry in enumerate(r.tables(data, "packages")):
+        prefix = f"packages[{i}]."
+        r.check_keys(entry, PACKAGE_KEYS, prefix)
+        body = _box(r, entry, prefix, "start", f"P{i + 1}")
+        controller = r.string(entry, "controller", prefix, "fstc")
+        if controller not in TRACKING_KINDS:
+            raise r.fail(prefix + "controller", f"unknown controller {controller!r}; valid: {', '.join(TRACKING_KINDS)}")
+        trajectory = None
+        if "trajectory" in entry:
+            spec = entry["trajectory"]
+            if isinstance(spec, str):
+                if spec not in NAMED_CURVES:
+                    raise r.fail(prefix + "trajectory", f"unknown curve {spec!r}; valid: {', '.join(NAMED_CURVES)} or a list of [x, y] points")
+                points = NAMED_CURVES[spec]
+            elif isinstance(spec, list) and len(spec) >= 2 and all(isinstance(p, list) and len(p) == 2 for p in spec):
+                points = []
+                for j, p in enumerate(spec):
+                    for v in p:
+                        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+                            raise r.fail(f"{prefix}trajectory[{j}]", f"expected finite numbers, got {p!r}")
+                    points.append((float(p[0]), float(p[1])))
+                points = tuple(points)
+            else:
+                raise r.fail(prefix + "trajectory", f"expected a curve name or a list of [x, y] points, got {spec!r}")
+            traj_duration = r.number(entry, "trajectory_duration_s", prefix, duration, minimum=0.0)
+            trajectory = BezierTrajectory(points, traj_duration)
+            path_pts = trajectory.polyline(200)
+            off = ~floor.contains_xy(path_pts)
+            if np.any(off):
+                x, y = path_pts[np.argmax(off)]
+                raise r.fail(prefix + "trajectory", f"leaves the floor ({floor.width_m:g} x {floor.height_m:g} m) at ({x:.2f}, {y:.2f})")
+        elif controller != "none":
+            raise r.fail(prefix + "trajectory", f"required for a {controller} package")
+        if body.name in seen_names:
+            raise r.fail(prefix + "name", f"duplicate name {body.name!r}")
+        seen_names.add(body.name)
+        packages.append(PackageSpec(body, controller, trajectory, r.boolean(entry, "fica", prefix, True), r.boolean(entry, "feedforward", prefix, False)))
+    if not packages:
+        raise r.fail("packages", "a scenario needs at least one [[packages]] entry")
+
+    obstacles = []
+    for i, entry in enumerate(r.tables(data, "obstacles")):
+        prefix = f"obstacles[{i}]."
+        r.check_keys(entry, OBSTACLE_KEYS, prefix)
+        obstacle = _box(r, entry, prefix, "pose", f"O{i + 1}")
+        if obstacle.name in seen_names:
+            raise r.fail(prefix + "name", f"duplicate name {obstacle.name!r}")
+        seen_names.add(obstacle.name)
+        obstacles.append(obstacle)
+
+    bodies = [(f"packages[{i}]", p.body, "start") for i, p in enumerate(packages)] + [(f"obstacles[{i}]", o, "pose") for i, o in enumerate(obstacles)]
+    for label, body, key in bodies:
+        x, y, _ = body.start_xyyaw
+        if not floor.contains_xy(np.array([x, y])):
+            raise r.fail(f"{label}.{key}", f"centre ({x:g}, {y:g}) is off the {floor.width_m:g} x {floor.height_m:g} m floor")
+        if body.length_m > max(floor.width_m, floor.height_m):
+            raise r.fail(f"{label}.size_m", f"box {body.length_m:g} m long is larger than the floor")
+    corners = [_footprint_corners(*b.start_xyyaw, b.length_m, b.width_m) for _, b, _ in bodies]
+    for i in range(len(bodies)):
+        for j in range(i + 1, len(bodies)):
+            if _rectangles_overlap(corners[i], corners[j]):
+                raise r.fail(f"{bodies[j][0]}.{bodies[j][2]}", f"footprint overlaps {bodies[i][1].name!r} at the start")
+
+    expect = r.table(data, "expect")
+    _validate_expect(r, expect, {p.body.name for p in packages})
+    return Scenario(
+        path=path,
+        name=name,
+        description=description,
+        duration_s=duration,
+        seed=seed,
+        parameter_set=pset,
+        control_period_s=control_period,
+        physics_step_s=physics_step,
+        ideal_step_s=ideal_step,
+        convergence_tolerance_m=tolerance,
+        settle_time_s=settle,
+        floor=floor,
+        sensing=sensing,
+        packages=tuple(packages),
+        obstacles=tuple(obstacles),
+        fstc=fstc,
+        pid_closed_loop_time_constant_s=pid_tc,
+        expect=expect,
+    )
+
+
+def _validate_bound(r: _Reader, bound: Any, key: str) -> None:
+    if not isinstance(bound, dict) or not bound or set(bound) - {"min", "max"}:
+        raise r.fail(key, "expected a bound { min = .., max = .. } (either or both)")
+    for side, v in bound.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+            raise r.fail(f"{key}.{side}", f"expected a finite number, got {v!r}")
+    if "min" in bound and "max" in bound and bound["min"] > bound["max"]:
+        raise r.fail(key, f"min {bound['min']} is above max {bound['max']}")
+
+
+def _validate_expect(r: _Reader, expect: dict, package_names: set[str]) -> None:
+    from omnitwin.metrics import PACKAGE_METRICS, RUN_METRICS
+
+    for engine, table in expect.items():
+        if engine not in ENGINES:
+            raise r.fail(f"expect.{engine}", f"unknown engine; valid: {', '.join(ENGINES)}")
+        if not isinstance(table, dict):
+            raise r.fail(f"expect.{engine}", "expected a table")
+        for key, bound in table.items():
+            if key == "packages":
+                if not isinstance(bound, dict):
+                    raise r.fail(f"expect.{engine}.packages", "expected a table of package names")
+                for pname, ptable in bound.items():
+                    if pname not in package_names:
+                        raise r.fail(f"expect.{engine}.packages.{pname}", f"no such package; packages: {', '.join(sorted(package_names))}")
+                    if not isinstance(ptable, dict):
+                        raise r.fail(f"expect.{engine}.packages.{pname}", "expected a table of bounds")
+                    for metric, b in ptable.items():
+                        if metric not in PACKAGE_METRICS:
+                            raise r.fail(f"expect.{engine}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
+                        _validate_bound(r, b, f"expect.{engine}.packages.{pname}.{metric}")
+            else:
+                if key not in RUN_METRICS:
+                    raise r.fail(f"expect.{engine}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
+                _validate_bound(r, bound, f"expect.{engine}.{key}")

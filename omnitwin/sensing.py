@@ -1,0 +1,39 @@
+"""The overhead camera: the only thing controllers see is a package's measured planar pose.
+
+Frames are taken at ``rate_hz`` (every control step when 0) and carry Gaussian noise on x and y
+(standard deviation ``noise_std_m``), drawn once per frame from the run's seeded generator.
+A controller at time t gets the newest frame taken at or before t - latency_s; before the first
+such frame exists it gets the first frame (the camera saw the start pose).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from omnitwin.scenario import SensingSpec
+
+
+class Camera:
+    def __init__(self, spec: SensingSpec, control_period_s: float, rng: np.random.Generator) -> None:
+        self.spec = spec
+        self.rng = rng
+        self.frame_period_s = 1.0 / spec.rate_hz if spec.rate_hz > 0 else control_period_s
+        self._next_frame_s = 0.0
+        self._frames: deque[tuple[float, np.ndarray]] = deque()
+        self._eps = 1e-9 * control_period_s
+
+    def measure(self, t_s: float, true_xyyaw: np.ndarray) -> np.ndarray:
+        """(n, 3) measured poses at control time t_s, given the (n, 3) true poses now."""
+        if t_s + self._eps >= self._next_frame_s:
+            frame = true_xyyaw.copy()
+            if self.spec.noise_std_m > 0:
+                frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
+            self._frames.append((t_s, frame))
+            while self._next_frame_s <= t_s + self._eps:
+                self._next_frame_s += self.frame_period_s
+        cutoff = t_s - self.spec.latency_s + self._eps
+        while len(self._frames) > 1 and self._frames[1][0] <= cutoff:
+            self._frames.popleft()
+        return self._frames[0][1].copy()

@@ -1,0 +1,79 @@
+"""Bezier trajectories of any order (eq. 17-18): B(s) = sum_k C(n,k) (1-s)^(n-k) s^k P_k, s = t / T."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import comb
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class BezierTrajectory:
+    control_points_xy: tuple[tuple[float, float], ...]
+    duration_s: float
+
+    def __post_init__(self) -> None:
+        pts = np.asarray(self.control_points_xy, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 2:
+            raise ValueError("a Bezier curve needs at least two (x, y) control points")
+        if not np.all(np.isfinite(pts)):
+            raise ValueError("Bezier control points must be finite")
+        if not (np.isfinite(self.duration_s) and self.duration_s > 0):
+            raise ValueError(f"trajectory duration must be > 0, got {self.duration_s!r}")
+
+    @property
+    def order(self) -> int:
+        return len(self.control_points_xy) - 1
+
+    def _points(self) -> np.ndarray:
+        return np.asarray(self.control_points_xy, dtype=float)
+
+    @staticmethod
+    def _bernstein(n: int, s: np.ndarray) -> np.ndarray:
+        k = np.arange(n + 1)
+        binom = np.array([comb(n, i) for i in k], dtype=float)
+        s = s[..., None]
+        return binom * (1.0 - s) ** (n - k) * s**k
+
+    def at_s(self, s: np.ndarray | float) -> np.ndarray:
+        """Position(s) at curve parameter s in [0, 1]; shape (..., 2)."""
+        s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+        return self._bernstein(self.order, s) @ self._points()
+
+    def position(self, t_s: np.ndarray | float) -> np.ndarray:
+        """B(t) [m]; held at the end point after the duration."""
+        return self.at_s(np.asarray(t_s, dtype=float) / self.duration_s)
+
+    def velocity(self, t_s: np.ndarray | float) -> np.ndarray:
+        """dB/dt [m/s]; zero after the duration."""
+        t = np.asarray(t_s, dtype=float)
+        s = np.clip(t / self.duration_s, 0.0, 1.0)
+        p = self._points()
+        deriv_points = self.order * (p[1:] - p[:-1])
+        v = self._bernstein(self.order - 1, s) @ deriv_points / self.duration_s
+        return np.where((t > self.duration_s)[..., None], 0.0, v)
+
+    def polyline(self, n: int = 400) -> np.ndarray:
+        """(n, 2) points along the curve, for path errors and drawing."""
+        return self.at_s(np.linspace(0.0, 1.0, n))
+
+    def length_m(self, n: int = 20001) -> float:
+        pts = self.polyline(n)
+        return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+
+
+def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.ndarray:
+    """Shortest distance [m] from each of (n, 2) points to a (k, 2) polyline (cross-track error)."""
+    p = np.atleast_2d(points_xy)[:, None, :]
+    a = polyline_xy[:-1][None]
+    ab = (polyline_xy[1:] - polyline_xy[:-1])[None]
+    t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-18), 0.0, 1.0)
+    closest = a + t[..., None] * ab
+    return np.min(np.linalg.norm(p - closest, axis=-1), axis=1)
+
+
+# READING.md: B1's first control point was lost in extraction; (1, 1) restores the 13.387 m length.
+PAPER_B1 = ((1.0, 1.0), (21 / 4, 1 / 3), (11 / 2, 5.0), (23 / 4, 29 / 3), (10.0, 9.0))
+PAPER_B2 = ((9.0, 1.0), (15 / 2, 4.0), (5.0, 5.0), (5 / 2, 6.0), (1.0, 10.0))
+NAMED_CURVES = {"B1": PAPER_B1, "B2": PAPER_B2}

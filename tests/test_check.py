@@ -1,0 +1,91 @@
+"""`omnitwin check` on every paper scenario, and proof that it bites."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from omnitwin.check import evaluate
+from omnitwin.cli import main
+from omnitwin.runner import run_scenario
+from omnitwin.scenario import load_scenario
+
+from .conftest import PAPER_SCENARIOS, ROOT
+
+
+@pytest.mark.parametrize("path", PAPER_SCENARIOS, ids=lambda p: p.stem)
+def test_check_ideal_holds_every_expectation(path, tmp_path, capsys):
+    code = main(["check", str(path), "--engine", "ideal", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    report = json.loads((tmp_path / "check.json").read_text())
+    assert report["passed"] and len(report["rows"]) >= 3
+
+
+def test_detuned_fstc_fails_check(tmp_path, capsys):
+    text = (ROOT / "scenarios" / "paper" / "fstc_case1.toml").read_text()
+    bad = tmp_path / "fstc_detuned.toml"
+    bad.write_text(text + "\n[fstc]\nsurface_gain_a_per_s0 = 0.3  # 10x below Table 2\n")
+    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out and "P1." in out
+
+
+def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
+    text = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
+    bad = tmp_path / "two_packages_no_fica.toml"
+    bad.write_text(text.replace("fica = true", "fica = false"))
+    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    rows = json.loads((tmp_path / "check.json").read_text())["rows"]
+    failed = {r["metric"] for r in rows if not r["passed"]}
+    assert "collisions" in failed
+
+
+def test_tightened_bound_fails_with_the_metric_named(tmp_path, capsys):
+    text = (ROOT / "scenarios" / "paper" / "fstc_case2.toml").read_text()
+    bad = tmp_path / "tight.toml"
+    bad.write_text(text.replace("[expect.ideal.packages.P1]\n", "[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n"))
+    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    line = next(line for line in out.splitlines() if "P1.final_error_m" in line)
+    assert "FAIL" in line and "max=0.001" in line
+
+
+def test_fstc_beats_pid_after_settling_on_both_cases():
+    # paper: FSTC's tracking errors are smaller than PID's (Fig. 8 vs Fig. 10)
+    for case in ("case1", "case2"):
+        fstc = run_scenario(load_scenario(ROOT / f"scenarios/paper/fstc_{case}.toml")).metrics["packages"][0]
+        pid = run_scenario(load_scenario(ROOT / f"scenarios/paper/pid_{case}.toml")).metrics["packages"][0]
+        assert pid["convergence_time_s"] is not None  # PID converges
+        assert fstc["rms_error_after_settle_m"] < pid["rms_error_after_settle_m"]
+
+
+def test_same_seed_is_bit_identical_and_other_seeds_differ():
+    s = load_scenario(ROOT / "scenarios/paper/two_packages_noise.toml").with_overrides(duration_s=3.0)
+    a, b = run_scenario(s), run_scenario(s)
+    c = run_scenario(s.with_overrides(seed=1))
+    np.testing.assert_array_equal(a.true_xyyaw, b.true_xyyaw)
+    np.testing.assert_array_equal(a.measured_xyyaw, b.measured_xyyaw)
+    strip = lambda m: {k: v for k, v in m.items() if k not in ("wall_time_s", "real_time_factor")}  # noqa: E731
+    assert strip(a.metrics) == strip(b.metrics)
+    assert not np.array_equal(a.measured_xyyaw, c.measured_xyyaw)
+
+
+def test_evaluate_treats_a_missing_metric_as_failure():
+    s = load_scenario(ROOT / "scenarios/paper/fstc_case1.toml")
+    metrics = {"collisions": 0, "diverged": False, "packages": [{"name": "P1", "convergence_time_s": None, "rms_error_after_settle_m": 0.0, "final_path_error_m": 0.0, "path_rms_error_m": 0.0}]}
+    rows = evaluate(replace(s), "ideal", metrics)
+    assert not next(r for r in rows if r.metric == "P1.convergence_time_s").passed
+
+
+def test_run_writes_metrics_json_with_the_documented_keys(tmp_path, capsys):
+    assert main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--out", str(tmp_path), "--duration", "2", "--no-record"]) == 0
+    m = json.loads((tmp_path / "fstc_case2.ideal.metrics.json").read_text())
+    for key in ("scenario", "engine", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "min_clearance_m", "collisions", "warnings"):
+        assert key in m
+    p = m["packages"][0]
+    for key in ("name", "controller", "convergence_time_s", "max_error_after_convergence_m", "rms_error_m", "final_error_m", "path_rms_error_m", "final_path_error_m"):
+        assert key in p
+    assert m["sim_time_s"] == pytest.approx(2.0)
+    assert "fstc_case2" in capsys.readouterr().out

@@ -1,0 +1,89 @@
+"""Eq. 2 / 16 matrices, module geometry, floor tiling and the footprint query."""
+
+import math
+
+import numpy as np
+import pytest
+
+from omnitwin.floor import Floor
+from omnitwin.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams, PackageParams
+
+S3 = math.sqrt(3) / 2
+
+
+def test_drive_matrix_is_eq16_and_its_transpose_is_eq2():
+    d = ModuleGeometry().drive_directions_xy
+    eq16 = np.array([[-S3, 0.5], [0.0, -1.0], [S3, 0.5]])
+    eq2 = np.array([[-S3, 0.0, S3], [0.5, -1.0, 0.5]])
+    np.testing.assert_allclose(d, eq16, atol=1e-15)
+    np.testing.assert_allclose(d.T, eq2, atol=1e-15)
+
+
+def test_drive_directions_are_tangential_to_the_wheel_positions():
+    g = ModuleGeometry()
+    np.testing.assert_allclose(np.sum(g.drive_directions_xy * g.wheel_offsets_xy, axis=1), 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(g.drive_directions_xy, axis=1), 1.0)
+
+
+def test_module_dimensions_from_section_ii():
+    g = ModuleGeometry()
+    assert g.hex_edge_m == pytest.approx(math.sqrt(3) * 0.12)
+    assert g.width_m == pytest.approx(0.36)
+
+
+def test_no_load_speed_per_volt_matches_reading():
+    # READING.md: 1 V gives 20.29 rad/s, rim speed 0.609 m/s
+    assert PAPER.no_load_speed_rad_s_per_v() == pytest.approx(20.29, abs=0.005)
+    assert PAPER.no_load_speed_rad_s_per_v() * PAPER.wheel.radius_m == pytest.approx(0.609, abs=0.0005)
+
+
+def test_parameter_sets_keep_table2_motor():
+    assert PAPER.motor == MotorParams() and PHYSICAL.motor == PAPER.motor
+    assert PAPER.friction.package_viscous_n_s_per_m == 98.0
+    assert PHYSICAL.friction.package_viscous_n_s_per_m == 0.0
+
+
+@pytest.mark.parametrize("field", ["resistance_ohm", "inductance_h", "back_emf_v_s_per_rad", "torque_constant_nm_per_a"])
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
+def test_motor_params_are_validated(field, bad):
+    with pytest.raises(ValueError, match=field):
+        MotorParams(**{field: bad})
+
+
+def test_package_params_reject_non_positive_mass():
+    with pytest.raises(ValueError, match="mass_kg"):
+        PackageParams(mass_kg=0.0)
+
+
+def test_floor_tiling_pitch_and_count():
+    floor = Floor(10.0, 10.0)
+    c = floor.module_centres_xy
+    d = np.linalg.norm(c[:, None] - c[None], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    np.testing.assert_allclose(d.min(axis=1), 0.36, atol=1e-12)  # every module touches a neighbour flat to flat
+    assert floor.n_wheels == 3 * floor.n_modules
+    assert 850 <= floor.n_modules <= 950  # "about 880 modules" on 10 x 10 m
+    assert np.all(floor.contains_xy(c))
+
+
+def _brute_force_under(floor, pose, size):
+    x, y, yaw = pose
+    d = floor.wheel_xy - (x, y)
+    c, s = math.cos(yaw), math.sin(yaw)
+    lx, ly = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+    return np.flatnonzero((np.abs(lx) <= size[0] / 2) & (np.abs(ly) <= size[1] / 2))
+
+
+def test_wheels_under_matches_brute_force_on_random_poses():
+    floor = Floor(4.0, 3.0)
+    rng = np.random.default_rng(1)
+    poses = np.column_stack([rng.uniform(-0.5, 4.5, 200), rng.uniform(-0.5, 3.5, 200), rng.uniform(-np.pi, np.pi, 200)])
+    sizes = np.column_stack([rng.uniform(0.2, 1.5, 200), rng.uniform(0.1, 0.6, 200)])
+    for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes):
+        np.testing.assert_array_equal(got, _brute_force_under(floor, pose, size))
+
+
+def test_a_default_package_covers_several_modules():
+    floor = Floor(10.0, 10.0)
+    counts = [len(w) for w in floor.wheels_under(np.array([[5.0, 5.0, a] for a in np.linspace(0, np.pi, 7)]), np.array([[0.8, 0.4]] * 7))]
+    assert min(counts) >= 5 and max(counts) <= 14

@@ -1,0 +1,139 @@
+"""Every loader error names the file, the key and the reason; the CLI turns it into exit 2."""
+
+import math
+import os
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from omnitwin.cli import main
+from omnitwin.scenario import ScenarioError, load_scenario
+
+from .conftest import PAPER_SCENARIOS, ROOT
+
+BASE = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
+
+
+def _write(tmp_path: Path, text: str, name: str = "bad.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _replace(old: str, new: str) -> str:
+    assert old in BASE, old
+    return BASE.replace(old, new, 1)
+
+
+BAD_CASES = {
+    "unknown_top_key": (BASE.replace("seed = 0", "sede = 0"), "sede", "valid keys"),
+    "unknown_package_key": (_replace('controller = "fstc"', 'controler = "fstc"'), "packages[0].controler", "valid keys"),
+    "unknown_floor_key": (_replace("width_m = 10.0", "widht_m = 10.0"), "floor.widht_m", "valid keys"),
+    "wrong_type_duration": (_replace("duration_s = 20.0", 'duration_s = "20"'), "duration_s", "expected a number"),
+    "nan_duration": (_replace("duration_s = 20.0", "duration_s = nan"), "duration_s", "finite"),
+    "inf_noise": (_replace("noise_std_m = 0.0", "noise_std_m = inf"), "sensing.noise_std_m", "finite"),
+    "negative_noise": (_replace("noise_std_m = 0.0", "noise_std_m = -0.1"), "sensing.noise_std_m", ">= 0"),
+    "zero_duration": (_replace("duration_s = 20.0", "duration_s = 0.0"), "duration_s", "> 0"),
+    "negative_mass": (_replace("mass_kg = 2.0", "mass_kg = -2.0"), "packages[0].mass_kg", "> 0"),
+    "zero_size": (_replace("size_m = [0.8, 0.4, 0.2]", "size_m = [0.8, 0.0, 0.2]"), "packages[0].size_m[1]", "> 0"),
+    "size_not_list": (_replace("size_m = [0.8, 0.4, 0.2]", "size_m = 0.8"), "packages[0].size_m", "list of 3"),
+    "start_off_floor": (_replace("start = [0.0, 4.0, 0.0]", "start = [-1.0, 4.0, 0.0]"), "packages[0].start", "off the"),
+    "overlapping_starts": (_replace("start = [7.0, 0.0, 0.0]", "start = [0.3, 4.0, 0.0]"), "packages[1].start", "overlaps"),
+    "package_larger_than_floor": (_replace("size_m = [0.8, 0.4, 0.2]", "size_m = [12.0, 0.4, 0.2]"), "packages[0].size_m", "larger than the floor"),
+    "trajectory_leaves_floor": (_replace('trajectory = "B1"', "trajectory = [[1.0, 1.0], [14.0, 5.0], [9.0, 9.0]]"), "packages[0].trajectory", "leaves the floor"),
+    "unknown_curve": (_replace('trajectory = "B1"', 'trajectory = "B3"'), "packages[0].trajectory", "unknown curve"),
+    "unknown_controller": (_replace('controller = "fstc"', 'controller = "lqr"'), "packages[0].controller", "unknown controller"),
+    "seed_not_integer": (_replace("seed = 0", "seed = 1.5"), "seed", "integer"),
+    "seed_negative": (_replace("seed = 0", "seed = -3"), "seed", "integer"),
+    "unknown_parameter_set": (_replace('parameter_set = "paper"', 'parameter_set = "fast"'), "parameter_set", "unknown parameter set"),
+    "physics_step_not_dividing": (_replace("physics_step_s = 0.001", "physics_step_s = 0.003"), "physics_step_s", "whole number"),
+    "control_period_negative": (_replace("control_period_s = 0.01", "control_period_s = -0.01"), "control_period_s", "> 0"),
+    "fica_not_bool": (_replace("fica = true", 'fica = "yes"'), "packages[0].fica", "true or false"),
+    "duplicate_name": (_replace('name = "P2"', 'name = "P1"'), "packages[1].name", "duplicate"),
+    "no_packages": ("duration_s = 5.0\n", "packages", "at least one"),
+    "expect_unknown_engine": (BASE + "\n[expect.gazebo]\ncollisions = { max = 0 }\n", "expect.gazebo", "unknown engine"),
+    "expect_unknown_metric": (BASE.replace("[expect.ideal]\n", "[expect.ideal]\ncolisions = { max = 0 }\n"), "expect.ideal.colisions", "unknown run metric"),
+    "expect_bad_bound": (BASE.replace("[expect.ideal]\n", "[expect.ideal]\nwarnings = 0\n"), "expect.ideal.warnings", "expected a bound"),
+    "expect_unknown_package": (BASE + "\n[expect.ideal.packages.P9]\nrms_error_m = { max = 1 }\n", "expect.ideal.packages.P9", "no such package"),
+    "fstc_unknown_gain": (BASE + "\n[fstc]\ngain_a = 3.0\n", "fstc.gain_a", "valid keys"),
+    "bad_toml": ("duration_s = = 3\n", "(file)", "not valid TOML"),
+    "not_utf8": (None, "(file)", "UTF-8"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CASES))
+def test_loader_rejects_with_file_key_and_reason(tmp_path, case):
+    text, key, reason = BAD_CASES[case]
+    path = tmp_path / "bad.toml"
+    if text is None:
+        path.write_bytes(b"\xff\xfe duration_s = 1\n")
+    else:
+        path.write_text(text)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    assert err.value.key == key
+    assert reason in err.value.reason
+    assert str(path) in str(err.value)
+
+
+def test_unknown_key_lists_the_valid_ones(tmp_path):
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(_write(tmp_path, BASE.replace("seed = 0", "sede = 0")))
+    for valid in ("seed", "duration_s", "packages", "control_period_s"):
+        assert valid in err.value.reason
+
+
+def test_missing_file_and_directory(tmp_path):
+    with pytest.raises(ScenarioError, match="no such file"):
+        load_scenario(tmp_path / "nope.toml")
+    with pytest.raises(ScenarioError, match="is a directory"):
+        load_scenario(tmp_path)
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads any file")
+def test_unreadable_file(tmp_path):
+    p = _write(tmp_path, BASE)
+    p.chmod(0)
+    with pytest.raises(ScenarioError, match="not readable"):
+        load_scenario(p)
+
+
+@pytest.mark.parametrize("path", PAPER_SCENARIOS, ids=lambda p: p.stem)
+def test_every_paper_scenario_loads(path):
+    s = load_scenario(path)
+    assert s.name == path.stem and s.duration_s == 20.0
+    assert "ideal" in s.expect
+    assert tomllib.loads(path.read_text())  # plain TOML
+
+
+def test_noise_case_reads_variance_as_square_metres():
+    s = load_scenario(ROOT / "scenarios" / "paper" / "two_packages_noise.toml")
+    assert s.sensing.noise_std_m == pytest.approx(math.sqrt(0.1))
+
+
+@pytest.mark.parametrize("case", ["unknown_top_key", "nan_duration", "overlapping_starts", "bad_toml"])
+def test_cli_exit_code_2_one_line_and_no_output(tmp_path, capsys, case):
+    text, key, _ = BAD_CASES[case]
+    path = _write(tmp_path, text)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(path) in err[0] and key in err[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("flags", [["--seed", "x"], ["--seed", "-1"], ["--duration", "0"], ["--duration", "nan"], ["--record-hz", "-5"], ["--engine", "bullet"]])
+def test_cli_flags_out_of_range_exit_2(tmp_path, capsys, flags):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", str(PAPER_SCENARIOS[0]), "--out", str(tmp_path / "o"), *flags])
+    assert exc.value.code == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_unwritable_output_dir_fails_before_simulating(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["run", str(PAPER_SCENARIOS[0]), "--out", str(blocker / "sub"), "--no-record"]) == 2
+    assert "omnitwin: error" in capsys.readouterr().err
