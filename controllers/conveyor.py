@@ -95,6 +95,11 @@ class ConveyorController:
             filter_s = np.where(self.kind == "pid", pid.derivative_filter_s, filter_s)
         self._diffs = [FilteredDifferentiator(control_period_s, float(tc)) for tc in filter_s]
         self._integral = np.zeros((n, 2))
+        groups: dict[FstcParams, list[int]] = {}
+        for i, params in enumerate(self.fstc_per_package):
+            if self.kind[i] == "fstc":
+                groups.setdefault(params, []).append(i)
+        self._fstc_groups = [(params, np.array(rows)) for params, rows in groups.items()]
         if np.any(self.kind == "pid") and pid is None:
             raise ValueError("a pid package needs PidParams")
 
@@ -106,10 +111,9 @@ class ConveyorController:
         error_rate = np.stack([d.update(error[i]) for i, d in enumerate(self._diffs)]) if n else np.zeros((0, 2))
         sigma = np.zeros((n, 2))
         command = np.zeros((n, 2))
-        for i, params in enumerate(self.fstc_per_package):
-            if self.kind[i] == "fstc":
-                sigma[i] = sliding_surface(params, error[i], error_rate[i])
-                command[i] = fstc_output(params, sigma[i][None])[0]
+        for params, rows in self._fstc_groups:  # one vectorised call per distinct parameter set
+            sigma[rows] = sliding_surface(params, error[rows], error_rate[rows])
+            command[rows] = fstc_output(params, sigma[rows])
         pid_rows = self.kind == "pid"
         if np.any(pid_rows):
             p = self.pid

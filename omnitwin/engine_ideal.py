@@ -15,6 +15,12 @@ freely under eq. 3-4. Voltages are held over a step, so every subsystem is linea
 and is advanced with its exact zero-order-hold discretisation (matrix exponential), cached per
 (n_0, n_1, n_2). Yaw is constant: eq. 1 has no rotational dynamics. Boxes do not collide here;
 overlaps are only counted by the metrics.
+
+Faults (omnitwin/faults.py): a dead motor gives no torque and carries no current (open circuit),
+but its wheel still rolls with the package (inertia, zeta). A seized hub cannot turn, so no-slip
+cannot hold there: the package slides over it and kinetic Coulomb friction mu_c N acts against the
+slip along d_j, with N = m g / (wheels under the package) and the sign smoothed over 1 cm/s.
+That force is evaluated at the start of each step and held (explicit), a documented approximation.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
+from omnitwin.faults import WheelFaults
 from omnitwin.floor import Floor
 from omnitwin.params import ConveyorParams
 from omnitwin.plant import BoxBody
@@ -42,7 +49,9 @@ def zero_order_hold(a: np.ndarray, b: np.ndarray, h: float) -> tuple[np.ndarray,
 class IdealPlant:
     """Plant protocol implementation of the paper's ideal model (see module docstring)."""
 
-    def __init__(self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float) -> None:
+    def __init__(
+        self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float, faults: WheelFaults | None = None
+    ) -> None:
         self.floor = floor
         self.params = params
         self.step_s = step_s
@@ -70,30 +79,38 @@ class IdealPlant:
         self._dd = np.einsum("ji,jk->jik", drive, drive)  # (3, 2, 2) d_j d_j^T
         self._aa = np.einsum("ji,jk->jik", axle, axle)
         self.wheels_under_package: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * n
+        self.faults = faults or WheelFaults.none(floor.n_wheels)
+        self._live = ~(self.faults.dead | self.faults.seized)
 
     # -- the linear system of one package and the wheels rolling on it --------------------------
-    def _package_system(self, counts: tuple[int, int, int], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
-        key = (counts, mass_kg)
+    def _package_system(self, rolling: tuple[int, int, int], live: tuple[int, int, int], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
+        """ZOH of one package with `rolling` wheels per type rolling on it, `live` of them driven.
+
+        State: x, y, vx, vy, S_0, S_1, S_2 (sums of live currents); input: U_0..U_2 (sums of live
+        voltages), Fx, Fy (external force, e.g. friction from a seized hub).
+        """
+        key = (rolling, live, mass_kg)
         cached = self._package_cache.get(key)
         if cached is not None:
             return cached
         m, w, f = self.params.motor, self.params.wheel, self.params.friction
         d = self.floor.module.drive_directions_xy
-        nj = np.asarray(counts, dtype=float)
-        sum_dd = np.einsum("j,jik->ik", nj, self._dd)
-        sum_aa = np.einsum("j,jik->ik", nj, self._aa)
+        n_roll = np.asarray(rolling, dtype=float)
+        n_live = np.asarray(live, dtype=float)
+        sum_dd = np.einsum("j,jik->ik", n_roll, self._dd)
+        sum_aa = np.einsum("j,jik->ik", n_roll, self._aa)
         mass = mass_kg * np.eye(2) + (w.inertia_kg_m2 / w.radius_m**2) * sum_dd
         damping = (w.axle_damping_nm_s_per_rad / w.radius_m**2) * sum_dd + f.package_viscous_n_s_per_m * np.eye(2) + w.roller_drag_n_s_per_m * sum_aa
         inv_mass = np.linalg.inv(mass)
-        # state: x, y, vx, vy, S_0, S_1, S_2; input: U_0, U_1, U_2
         a = np.zeros((7, 7))
         a[0:2, 2:4] = np.eye(2)
         a[2:4, 2:4] = -inv_mass @ damping
         a[2:4, 4:7] = inv_mass @ ((m.torque_constant_nm_per_a / w.radius_m) * d.T)
-        a[4:7, 2:4] = -(m.back_emf_v_s_per_rad / (m.inductance_h * w.radius_m)) * nj[:, None] * d
+        a[4:7, 2:4] = -(m.back_emf_v_s_per_rad / (m.inductance_h * w.radius_m)) * n_live[:, None] * d
         a[4:7, 4:7] = -(m.resistance_ohm / m.inductance_h) * np.eye(3)
-        b = np.zeros((7, 3))
-        b[4:7, :] = np.eye(3) / m.inductance_h
+        b = np.zeros((7, 5))
+        b[4:7, 0:3] = np.eye(3) / m.inductance_h
+        b[2:4, 3:5] = inv_mass
         result = zero_order_hold(a, b, self.step_s)
         self._package_cache[key] = result
         return result
@@ -121,25 +138,47 @@ class IdealPlant:
         state = np.stack([self.omega[free], self.current[free]])
         new = self._free_phi @ state + self._free_gamma @ voltages[free][None]
         self.omega[free], self.current[free] = new[0], new[1]
+        self._apply_fault_state()
         types = self.floor.wheel_type
         r_w = self.params.wheel.radius_m
+        gravity = 9.81
         for p, idx in enumerate(sets):
-            t = types[idx]
-            counts = tuple(int(c) for c in np.bincount(t, minlength=3))
-            phi, gamma = self._package_system(counts, float(self.mass_kg[p]))
-            n_j = np.maximum(np.asarray(counts), 1)
-            s = np.bincount(t, weights=self.current[idx], minlength=3)
-            u = np.bincount(t, weights=voltages[idx], minlength=3)
-            deviation = self.current[idx] - (s / n_j)[t]
+            seized = idx[self.faults.seized[idx]]
+            rolling = idx[~self.faults.seized[idx]]
+            live = idx[self._live[idx]]
+            t_live = types[live]
+            n_live = np.bincount(t_live, minlength=3)
+            counts_roll = tuple(int(c) for c in np.bincount(types[rolling], minlength=3))
+            phi, gamma = self._package_system(counts_roll, tuple(int(c) for c in n_live), float(self.mass_kg[p]))
+            n_j = np.maximum(n_live, 1)
+            s = np.bincount(t_live, weights=self.current[live], minlength=3)
+            u = np.bincount(t_live, weights=voltages[live], minlength=3)
+            deviation = self.current[live] - (s / n_j)[t_live]
+            force = np.zeros(2)
+            if len(seized):
+                normal = self.mass_kg[p] * gravity / len(idx)
+                drive = self.floor.wheel_drive_xy[seized]
+                slip = drive @ self.velocity[p]
+                force = -self.params.friction.contact_friction * normal * (np.tanh(slip / 0.01) @ drive)
             x = np.concatenate([self.pose[p, :2], self.velocity[p], s])
-            x = phi @ x + gamma @ u
+            x = phi @ x + gamma @ np.concatenate([u, force])
             self.pose[p, :2], self.velocity[p] = x[0:2], x[2:4]
-            target = (voltages[idx] - (u / n_j)[t]) / m.resistance_ohm
+            target = (voltages[live] - (u / n_j)[t_live]) / m.resistance_ohm
             deviation = self._deviation_decay * deviation + (1.0 - self._deviation_decay) * target
-            self.current[idx] = (x[4:7] / n_j)[t] + deviation
-            self.omega[idx] = self.floor.wheel_drive_xy[idx] @ self.velocity[p] / r_w
+            self.current[live] = (x[4:7] / n_j)[t_live] + deviation
+            self.omega[rolling] = self.floor.wheel_drive_xy[rolling] @ self.velocity[p] / r_w
+        self._apply_fault_state()
         self.wheels_under_package = sets
         self.time_s += self.step_s
+
+    def _apply_fault_state(self) -> None:
+        dead, seized = self.faults.dead, self.faults.seized
+        if np.any(dead | seized):
+            self.current[dead | seized] = 0.0
+            self.omega[seized] = 0.0
+            # a dead free wheel coasts down under zeta alone: exact decay over one step
+            free_dead = dead & ~np.isin(np.arange(self.floor.n_wheels), np.concatenate(self.wheels_under_package) if self.wheels_under_package else [])
+            self.omega[free_dead] *= math.exp(-self.step_s * self.params.wheel.axle_damping_nm_s_per_rad / self.params.wheel.inertia_kg_m2)
 
     # -- Plant protocol ---------------------------------------------------------------------------
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:

@@ -14,6 +14,7 @@ import numpy as np
 
 from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
 from controllers.pid import PidParams
+from omnitwin.faults import Drive
 from omnitwin.metrics import clearance_series, count_intervals, package_metrics
 from omnitwin.params import ConveyorParams, parameter_set
 from omnitwin.plant import Plant
@@ -107,11 +108,11 @@ def make_plant(scenario: Scenario, engine: str, params: ConveyorParams) -> Plant
     if engine == "ideal":
         from omnitwin.engine_ideal import IdealPlant
 
-        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s)
+        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=scenario.wheel_faults())
     if engine == "mujoco":
         from omnitwin.engine_mujoco import MujocoPlant
 
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s)
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=scenario.wheel_faults())
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
 
@@ -129,50 +130,58 @@ def run_scenario(
     plant = make_plant(scenario, engine, params)
     controller = build_controller(scenario, params)
     camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
-    for r in recorders:
-        r.begin(context)
-    period = scenario.control_period_s
-    n_steps = int(round(scenario.duration_s / period))
-    n = len(scenario.packages)
-    logs: dict[str, list] = {k: [] for k in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")}
-    diag_log: dict[str, list] = {}
-    aborted = None
-    for k in range(n_steps + 1):
-        t = k * period
-        true = plant.package_poses()
-        measured = camera.measure(t, true)
-        control = controller.update(t, measured)
-        frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
-        for name, value in zip(logs, (t, true, measured, control.reference_xy, control.error_xy, control.sigma_xy, control.command_xy, control.adjusted_xy, control.fica_gain, control.fica_deflection_rad, plant.package_velocities(), [len(s) for s in control.wheel_sets])):
-            logs[name].append(value)
-        for name, value in frame.diagnostics.items():
-            diag_log.setdefault(name, []).append(value)
+    drive = Drive(scenario.limits, speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
+    try:
         for r in recorders:
-            r.log_step(frame)
-        cause = _divergence(plant, true, control)
-        if cause is not None:
-            aborted = f"diverged at t = {t:.3f} s: {cause}"
-            break
-        if k == n_steps or (stop_requested is not None and stop_requested()):
-            if k != n_steps:
-                aborted = f"interrupted at t = {t:.3f} s"
-            break
-        plant.step(control.wheel_voltages_v, period)
-        if progress is not None:
-            progress(t + period, scenario.duration_s)
-    arr = {name: np.asarray(v) for name, v in logs.items()}
-    sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
-    obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
-    obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
-    clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
-    result = RunResult(
-        context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
-        clearance, {name: np.asarray(v) for name, v in diag_log.items()}, aborted=aborted,
-    )
-    result.wall_time_s = time.perf_counter() - wall_start
-    result.metrics = compute_metrics(result, overlap, plant_warnings=int(getattr(plant, "warnings", lambda: 0)()))
-    for r in recorders:
-        r.end(result)
+            r.begin(context)
+        period = scenario.control_period_s
+        n_steps = int(round(scenario.duration_s / period))
+        n = len(scenario.packages)
+        logs: dict[str, list] = {k: [] for k in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")}
+        diag_log: dict[str, list] = {}
+        aborted = None
+        for k in range(n_steps + 1):
+            t = k * period
+            true = plant.package_poses()
+            measured = camera.measure(t, true)
+            control = controller.update(t, measured)
+            control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
+            frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+            for name, value in zip(logs, (t, true, measured, control.reference_xy, control.error_xy, control.sigma_xy, control.command_xy, control.adjusted_xy, control.fica_gain, control.fica_deflection_rad, plant.package_velocities(), [len(s) for s in control.wheel_sets])):
+                logs[name].append(value)
+            for name, value in frame.diagnostics.items():
+                diag_log.setdefault(name, []).append(value)
+            for r in recorders:
+                r.log_step(frame)
+            cause = _divergence(plant, true, control)
+            if cause is not None:
+                aborted = f"diverged at t = {t:.3f} s: {cause}"
+                break
+            if k == n_steps or (stop_requested is not None and stop_requested()):
+                if k != n_steps:
+                    aborted = f"interrupted at t = {t:.3f} s"
+                break
+            plant.step(control.wheel_voltages_v, period)
+            if progress is not None:
+                progress(t + period, scenario.duration_s)
+        arr = {name: np.asarray(v) for name, v in logs.items()}
+        sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
+        obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
+        obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
+        clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
+        result = RunResult(
+            context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
+            clearance, {name: np.asarray(v) for name, v in diag_log.items()}, aborted=aborted,
+        )
+        result.wall_time_s = time.perf_counter() - wall_start
+        result.metrics = compute_metrics(result, overlap, plant_warnings=int(getattr(plant, "warnings", lambda: 0)()))
+        for r in recorders:
+            r.end(result)
+    finally:
+        for r in recorders:  # a crash still leaves a valid partial recording
+            close = getattr(r, "close", None)
+            if close is not None:
+                close()
     return result
 
 

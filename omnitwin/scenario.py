@@ -16,6 +16,7 @@ import numpy as np
 
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
+from omnitwin.faults import DriveLimits, WheelFaults, modules_along
 from omnitwin.floor import Floor
 from omnitwin.params import PARAMETER_SETS
 from omnitwin.plant import BoxBody
@@ -39,11 +40,23 @@ class PackageSpec:
     feedforward: bool
 
 
+DROPOUT_POLICIES = ("hold", "predict")
+
+
 @dataclass(frozen=True)
 class SensingSpec:
     noise_std_m: float = 0.0  # Gaussian, per axis, on the measured x and y
     rate_hz: float = 0.0  # camera frame rate; 0 = a fresh frame every control step
     latency_s: float = 0.0  # age of the frame the controller gets
+    dropouts_s: tuple[tuple[float, float], ...] = ()  # (start, duration): no new frame meanwhile
+    dropout_policy: str = "hold"  # "hold" the last frame, or "predict" at its constant velocity
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    dead_wheels: tuple[int, ...] = ()
+    seized_wheels: tuple[int, ...] = ()
+    dead_wheel_per_module_along: tuple[str, ...] = ()  # package names: one dead wheel in each module under their path
 
 
 @dataclass(frozen=True)
@@ -65,7 +78,23 @@ class Scenario:
     obstacles: tuple[BoxBody, ...]
     fstc: FstcParams
     pid_closed_loop_time_constant_s: float
+    faults: FaultSpec = FaultSpec()
+    limits: DriveLimits = DriveLimits()
     expect: dict[str, Any] = field(default_factory=dict)
+
+    def wheel_faults(self) -> WheelFaults:
+        """Fault masks over the floor's wheels. A dead wheel "per module along a path" is wheel
+        j = module % 3 of every module whose centre lies within half the package diagonal of the path."""
+        n = self.floor.n_wheels
+        dead = np.zeros(n, dtype=bool)
+        seized = np.zeros(n, dtype=bool)
+        dead[list(self.faults.dead_wheels)] = True
+        seized[list(self.faults.seized_wheels)] = True
+        for pname in self.faults.dead_wheel_per_module_along:
+            spec = next(p for p in self.packages if p.body.name == pname)
+            modules = modules_along(self.floor, spec.trajectory.polyline(400), 0.5 * float(np.hypot(spec.body.length_m, spec.body.width_m)))
+            dead[3 * modules + modules % 3] = True
+        return WheelFaults(dead, seized)
 
     def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
         from dataclasses import replace
@@ -92,9 +121,13 @@ TOP_KEYS = {
     "fstc": "table",
     "pid": "table",
     "expect": "table",
+    "faults": "table",
+    "limits": "table",
 }
 FLOOR_KEYS = {"width_m", "height_m"}
-SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s"}
+SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s", "dropouts", "dropout_policy"}
+FAULT_KEYS = {"dead_wheels", "seized_wheels", "dead_wheel_per_module_along"}
+LIMIT_KEYS = {"max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2"}
 PACKAGE_KEYS = {"name", "size_m", "mass_kg", "start", "trajectory", "trajectory_duration_s", "controller", "fica", "feedforward"}
 OBSTACLE_KEYS = {"name", "size_m", "pose"}
 PID_KEYS = {"closed_loop_time_constant_s"}
@@ -254,11 +287,29 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
 
     sensing_t = r.table(data, "sensing")
     r.check_keys(sensing_t, SENSING_KEYS, "sensing.")
+    dropouts = []
+    raw_dropouts = sensing_t.get("dropouts", [])
+    if not isinstance(raw_dropouts, list):
+        raise r.fail("sensing.dropouts", "expected a list of [start_s, duration_s] pairs")
+    for i, _ in enumerate(raw_dropouts):
+        start, length = r.vector({f"dropouts[{i}]": raw_dropouts[i]}, f"dropouts[{i}]", "sensing.", 2)
+        if start < 0 or length <= 0:
+            raise r.fail(f"sensing.dropouts[{i}]", f"needs start >= 0 and duration > 0 s, got {raw_dropouts[i]!r}")
+        dropouts.append((start, length))
+    policy = r.string(sensing_t, "dropout_policy", "sensing.", "hold")
+    if policy not in DROPOUT_POLICIES:
+        raise r.fail("sensing.dropout_policy", f"unknown policy {policy!r}; valid: {', '.join(DROPOUT_POLICIES)}")
     sensing = SensingSpec(
         noise_std_m=r.number(sensing_t, "noise_std_m", "sensing.", 0.0, minimum=0.0, strict=False),
         rate_hz=r.number(sensing_t, "rate_hz", "sensing.", 0.0, minimum=0.0, strict=False),
         latency_s=r.number(sensing_t, "latency_s", "sensing.", 0.0, minimum=0.0, strict=False),
+        dropouts_s=tuple(dropouts),
+        dropout_policy=policy,
     )
+
+    limits_t = r.table(data, "limits")
+    r.check_keys(limits_t, LIMIT_KEYS, "limits.")
+    limits = DriveLimits(**{k: r.number(limits_t, k, "limits.", minimum=0.0) for k in limits_t})
 
     fstc_t = r.table(data, "fstc")
     r.check_keys(fstc_t, FSTC_KEYS, "fstc.")
@@ -333,6 +384,26 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
             if _rectangles_overlap(corners[i], corners[j]):
                 raise r.fail(f"{bodies[j][0]}.{bodies[j][2]}", f"footprint overlaps {bodies[i][1].name!r} at the start")
 
+    faults_t = r.table(data, "faults")
+    r.check_keys(faults_t, FAULT_KEYS, "faults.")
+    wheel_lists = {}
+    for key in ("dead_wheels", "seized_wheels"):
+        value = faults_t.get(key, [])
+        if not isinstance(value, list) or not all(isinstance(v, int) and not isinstance(v, bool) for v in value):
+            raise r.fail(f"faults.{key}", f"expected a list of wheel indices, got {value!r}")
+        bad = [v for v in value if not 0 <= v < floor.n_wheels]
+        if bad:
+            raise r.fail(f"faults.{key}", f"wheel index {bad[0]} is outside 0..{floor.n_wheels - 1} of this floor")
+        wheel_lists[key] = tuple(value)
+    along = faults_t.get("dead_wheel_per_module_along", [])
+    if not isinstance(along, list) or not all(isinstance(v, str) for v in along):
+        raise r.fail("faults.dead_wheel_per_module_along", f"expected a list of package names, got {along!r}")
+    for pname in along:
+        match = [p for p in packages if p.body.name == pname]
+        if not match or match[0].trajectory is None:
+            raise r.fail("faults.dead_wheel_per_module_along", f"{pname!r} is not a package with a trajectory")
+    faults = FaultSpec(wheel_lists["dead_wheels"], wheel_lists["seized_wheels"], tuple(along))
+
     expect = r.table(data, "expect")
     _validate_expect(r, expect, {p.body.name for p in packages})
     return Scenario(
@@ -353,6 +424,8 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         obstacles=tuple(obstacles),
         fstc=fstc,
         pid_closed_loop_time_constant_s=pid_tc,
+        faults=faults,
+        limits=limits,
         expect=expect,
     )
 

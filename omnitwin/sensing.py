@@ -4,6 +4,10 @@ Frames are taken at ``rate_hz`` (every control step when 0) and carry Gaussian n
 (standard deviation ``noise_std_m``), drawn once per frame from the run's seeded generator.
 A controller at time t gets the newest frame taken at or before t - latency_s; before the first
 such frame exists it gets the first frame (the camera saw the start pose).
+
+During a dropout no frame is taken. Policy "hold": the controller keeps getting the last frame.
+Policy "predict": the last frame extrapolated at the velocity between the last two frames
+(a constant-velocity predictor; with noisy frames it extrapolates the noise too).
 """
 
 from __future__ import annotations
@@ -22,18 +26,30 @@ class Camera:
         self.frame_period_s = 1.0 / spec.rate_hz if spec.rate_hz > 0 else control_period_s
         self._next_frame_s = 0.0
         self._frames: deque[tuple[float, np.ndarray]] = deque()
+        self._previous_delivered: tuple[float, np.ndarray] | None = None
         self._eps = 1e-9 * control_period_s
+
+    def in_dropout(self, t_s: float) -> bool:
+        return any(start - self._eps <= t_s < start + length - self._eps for start, length in self.spec.dropouts_s)
 
     def measure(self, t_s: float, true_xyyaw: np.ndarray) -> np.ndarray:
         """(n, 3) measured poses at control time t_s, given the (n, 3) true poses now."""
         if t_s + self._eps >= self._next_frame_s:
-            frame = true_xyyaw.copy()
-            if self.spec.noise_std_m > 0:
-                frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
-            self._frames.append((t_s, frame))
+            if not self.in_dropout(t_s) or not self._frames:
+                frame = true_xyyaw.copy()
+                if self.spec.noise_std_m > 0:
+                    frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
+                self._frames.append((t_s, frame))
             while self._next_frame_s <= t_s + self._eps:
                 self._next_frame_s += self.frame_period_s
         cutoff = t_s - self.spec.latency_s + self._eps
         while len(self._frames) > 1 and self._frames[1][0] <= cutoff:
-            self._frames.popleft()
-        return self._frames[0][1].copy()
+            self._previous_delivered = self._frames.popleft()
+        taken_s, frame = self._frames[0]
+        frame = frame.copy()
+        stale_s = t_s - self.spec.latency_s - taken_s
+        if self.spec.dropout_policy == "predict" and self._previous_delivered is not None and stale_s > self.frame_period_s + self._eps:
+            t0, f0 = self._previous_delivered
+            if taken_s > t0:
+                frame[:, :2] += (frame[:, :2] - f0[:, :2]) / (taken_s - t0) * stale_s
+        return frame

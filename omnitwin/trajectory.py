@@ -8,6 +8,9 @@ from math import comb
 import numpy as np
 
 
+_BINOMIALS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
 @dataclass(frozen=True)
 class BezierTrajectory:
     control_points_xy: tuple[tuple[float, float], ...]
@@ -31,8 +34,7 @@ class BezierTrajectory:
 
     @staticmethod
     def _bernstein(n: int, s: np.ndarray) -> np.ndarray:
-        k = np.arange(n + 1)
-        binom = np.array([comb(n, i) for i in k], dtype=float)
+        k, binom = _BINOMIALS.get(n) or _BINOMIALS.setdefault(n, (np.arange(n + 1), np.array([comb(n, i) for i in range(n + 1)], dtype=float)))
         s = s[..., None]
         return binom * (1.0 - s) ** (n - k) * s**k
 
@@ -64,13 +66,30 @@ class BezierTrajectory:
 
 
 def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.ndarray:
-    """Shortest distance [m] from each of (n, 2) points to a (k, 2) polyline (cross-track error)."""
-    p = np.atleast_2d(points_xy)[:, None, :]
-    a = polyline_xy[:-1][None]
-    ab = (polyline_xy[1:] - polyline_xy[:-1])[None]
+    """Shortest distance [m] from each of (n, 2) points to a (k, 2) polyline (cross-track error).
+
+    Exact for polylines whose segments are short compared with the point's distance to the
+    nearest vertex: the nearest vertex is found with a k-d tree, then the two segments that
+    meet there are measured exactly. Falls back to all segments for short polylines.
+    """
+    from scipy.spatial import cKDTree
+
+    p = np.atleast_2d(np.asarray(points_xy, dtype=float))
+    line = np.asarray(polyline_xy, dtype=float)
+    if len(line) < 64:
+        return _segments_distance(p[:, None, :], line[:-1][None], line[1:][None]).min(axis=1)
+    _, nearest = cKDTree(line).query(p, k=4)
+    best = np.full(len(p), np.inf)
+    for column in nearest.T:
+        for lo in (np.maximum(column - 1, 0), np.minimum(column, len(line) - 2)):
+            best = np.minimum(best, _segments_distance(p, line[lo], line[lo + 1]))
+    return best
+
+
+def _segments_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
     t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-18), 0.0, 1.0)
-    closest = a + t[..., None] * ab
-    return np.min(np.linalg.norm(p - closest, axis=-1), axis=1)
+    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
 
 
 # READING.md: B1's first control point was lost in extraction; (1, 1) restores the 13.387 m length.

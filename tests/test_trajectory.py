@@ -44,3 +44,16 @@ def test_reference_holds_at_the_end_point():
 def test_distance_to_polyline():
     line = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
     np.testing.assert_allclose(distance_to_polyline(np.array([[0.5, 0.3], [2.0, 0.5], [-1.0, 0.0]]), line), [0.3, 1.0, 1.0])
+
+
+def test_fast_polyline_distance_equals_brute_force():
+    b = BezierTrajectory(PAPER_B1, 20.0)
+    line = b.polyline(2000)
+    pts = np.random.default_rng(0).uniform(-1, 11, (500, 2))
+    brute = np.array([np.min([_seg(p, line[i], line[i + 1]) for i in range(len(line) - 1)]) for p in pts[:60]])
+    np.testing.assert_allclose(distance_to_polyline(pts[:60], line), brute, atol=1e-12)
+
+
+def _seg(p, a, b):
+    t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0, 1)
+    return np.linalg.norm(p - (a + t * (b - a)))

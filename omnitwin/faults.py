@@ -1,0 +1,68 @@
+"""Faults and drive limits a real conveyor has, as scenario keys ([faults], [limits]).
+
+* Dead motor: no torque and no current (open circuit); the wheel still turns passively.
+* Seized wheel: the hub cannot turn.
+* Camera dropout: no new frame for a while (omnitwin/sensing.py; policy "hold" or "predict").
+* Drive limits, applied to each motor's terminal voltage after the controller (the motor
+  drive's firmware, not the control law): voltage saturation; a rim speed limit, as a clamp at
+  the no-load voltage of that rim speed; a rim acceleration limit, as a slew-rate limit on the
+  voltage of a_max / k_v volts per second (k_v = no-load rim speed per volt).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class WheelFaults:
+    dead: np.ndarray  # (n_wheels,) bool
+    seized: np.ndarray  # (n_wheels,) bool
+
+    @classmethod
+    def none(cls, n_wheels: int) -> "WheelFaults":
+        return cls(np.zeros(n_wheels, dtype=bool), np.zeros(n_wheels, dtype=bool))
+
+    @property
+    def any(self) -> bool:
+        return bool(np.any(self.dead) or np.any(self.seized))
+
+
+@dataclass(frozen=True)
+class DriveLimits:
+    max_voltage_v: float = 0.0  # 0 = none
+    max_rim_speed_m_per_s: float = 0.0
+    max_rim_accel_m_per_s2: float = 0.0
+
+    @property
+    def active(self) -> bool:
+        return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
+
+
+class Drive:
+    """Applies DriveLimits to the controller's voltages once per control step."""
+
+    def __init__(self, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, control_period_s: float, n_wheels: int) -> None:
+        self.limits = limits
+        caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / rim_speed_per_volt_m_per_s if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]
+        self.cap_v = min(caps) if caps else np.inf
+        self.max_step_v = limits.max_rim_accel_m_per_s2 / rim_speed_per_volt_m_per_s * control_period_s if limits.max_rim_accel_m_per_s2 > 0 else np.inf
+        self.previous = np.zeros(n_wheels)
+
+    def apply(self, voltages: np.ndarray) -> np.ndarray:
+        if not self.limits.active:
+            return voltages
+        out = np.clip(voltages, -self.cap_v, self.cap_v)
+        if np.isfinite(self.max_step_v):
+            out = self.previous + np.clip(out - self.previous, -self.max_step_v, self.max_step_v)
+        self.previous = out
+        return out
+
+
+def modules_along(floor, polyline_xy: np.ndarray, half_width_m: float) -> np.ndarray:
+    """Indices of the modules whose centre lies within half_width_m of a path."""
+    from omnitwin.trajectory import distance_to_polyline
+
+    return np.flatnonzero(distance_to_polyline(floor.module_centres_xy, polyline_xy) <= half_width_m)
