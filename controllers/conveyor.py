@@ -86,27 +86,47 @@ class ConveyorController:
         self.obstacle_width_m = np.zeros(0) if obstacle_width_m is None else np.asarray(obstacle_width_m, float)
         self.max_voltage_v = max_voltage_v
         n = len(self.packages)
-        self.kind = np.array([p.tracking for p in self.packages])
+        self.active = np.ones(n, dtype=bool)
         self.size_xy = np.array([p.size_xy for p in self.packages], dtype=float).reshape(n, 2)
-        self.fica_on = np.array([p.fica for p in self.packages], dtype=bool)
-        self.feedforward = np.array([p.feedforward for p in self.packages], dtype=bool)
-        filter_s = np.array([f.derivative_filter_s for f in self.fstc_per_package])
-        if pid is not None:
-            filter_s = np.where(self.kind == "pid", pid.derivative_filter_s, filter_s)
-        self._diffs = [FilteredDifferentiator(control_period_s, float(tc)) for tc in filter_s]
+        self._diffs = [self._differentiator(i) for i in range(n)]
         self._integral = np.zeros((n, 2))
+        self._refresh()
+        if np.any(self.kind == "pid") and pid is None:
+            raise ValueError("a pid package needs PidParams")
+
+    def _differentiator(self, i: int) -> FilteredDifferentiator:
+        tc = self.pid.derivative_filter_s if self.packages[i].tracking == "pid" and self.pid is not None else self.fstc_per_package[i].derivative_filter_s
+        return FilteredDifferentiator(self.period_s, float(tc))
+
+    def _refresh(self) -> None:
+        """Derive the per-package arrays from the configs and the active mask."""
+        self.kind = np.array([p.tracking if self.active[i] else "none" for i, p in enumerate(self.packages)])
+        self.fica_on = np.array([p.fica for p in self.packages], dtype=bool) & self.active
+        self.feedforward = np.array([p.feedforward for p in self.packages], dtype=bool) & self.active
         groups: dict[FstcParams, list[int]] = {}
         for i, params in enumerate(self.fstc_per_package):
             if self.kind[i] == "fstc":
                 groups.setdefault(params, []).append(i)
         self._fstc_groups = [(params, np.array(rows)) for params, rows in groups.items()]
-        if np.any(self.kind == "pid") and pid is None:
-            raise ValueError("a pid package needs PidParams")
+
+    def assign(self, i: int, config: ControllerConfig) -> None:
+        """Slot i takes a new package (one fed onto the floor): fresh derivative filter and integral."""
+        self.packages[i] = config
+        self.size_xy[i] = config.size_xy
+        self.active[i] = True
+        self._diffs[i] = self._differentiator(i)
+        self._integral[i] = 0.0
+        self._refresh()
+
+    def release(self, i: int) -> None:
+        """Slot i's package has left the floor: it is no longer controlled nor avoided."""
+        self.active[i] = False
+        self._refresh()
 
     def update(self, t_s: float, measured_xyyaw: np.ndarray) -> ControlOutput:
         n = len(self.packages)
         xy = measured_xyyaw[:, :2]
-        reference = np.array([p.reference.position(t_s) if p.reference is not None else xy[i] for i, p in enumerate(self.packages)]).reshape(n, 2)
+        reference = np.array([p.reference.position(t_s) if p.reference is not None and self.active[i] else xy[i] for i, p in enumerate(self.packages)]).reshape(n, 2)
         error = reference - xy
         error_rate = np.stack([d.update(error[i]) for i, d in enumerate(self._diffs)]) if n else np.zeros((0, 2))
         sigma = np.zeros((n, 2))
@@ -127,7 +147,8 @@ class ConveyorController:
         gain = np.ones(n)
         deflection = np.zeros(n)
         if np.any(self.fica_on) and n:
-            others_xy = np.concatenate([xy, self.obstacles_xy])
+            # packages that are not on the floor are placed out of every neighbour's reach
+            others_xy = np.concatenate([np.where(self.active[:, None], xy, 1e9), self.obstacles_xy])
             others_w = np.concatenate([self.size_xy[:, 1], self.obstacle_width_m])
             d_cc, theta_cc, _ = nearest_neighbour_inputs(xy, reference, others_xy, others_w, exclude_self=True)
             g, th = fica_inference(self.fica, np.where(np.isfinite(d_cc), d_cc, 1e9), theta_cc)

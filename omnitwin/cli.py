@@ -174,6 +174,9 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--engine", choices=(*ENGINES, "all"), default="ideal")
     check.add_argument("--out", default="runs")
     check.set_defaults(func=cmd_check)
+    from omnitwin.compare import add_compare_parser
+
+    add_compare_parser(sub)
     return parser
 
 
