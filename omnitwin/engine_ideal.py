@@ -186,6 +186,10 @@ class IdealPlant:
         for _ in range(n_steps):
             self._advance(wheel_voltages_v)
 
+    def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
+        self.pose[i] = xyyaw
+        self.velocity[i] = 0.0
+
     def package_poses(self) -> np.ndarray:
         return self.pose.copy()
 

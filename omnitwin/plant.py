@@ -37,6 +37,9 @@ class Plant(Protocol):
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
         """Hold the (n_wheels,) terminal voltages for duration_s [s] and integrate."""
 
+    def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
+        """Put package i at rest at a planar pose (feeding it on, or parking it off the floor)."""
+
     def package_poses(self) -> np.ndarray:
         """(n, 3) true planar poses x [m], y [m], yaw [rad]."""
 

@@ -6,6 +6,7 @@ control period. Controllers see only the camera's measured poses.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Protocol
@@ -15,6 +16,7 @@ import numpy as np
 from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
 from controllers.pid import PidParams
 from omnitwin.faults import Drive
+from omnitwin.feed import FeedState
 from omnitwin.metrics import clearance_series, count_intervals, package_metrics
 from omnitwin.params import ConveyorParams, parameter_set
 from omnitwin.plant import Plant
@@ -88,7 +90,7 @@ def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorCont
     pid = PidParams.simc(k_v, lag_s, scenario.control_period_s, scenario.pid_closed_loop_time_constant_s)
     floor = scenario.floor
     obstacles = scenario.obstacles
-    return ConveyorController(
+    controller = ConveyorController(
         configs,
         scenario.control_period_s,
         floor.wheels_under,
@@ -101,6 +103,10 @@ def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorCont
         obstacle_width_m=np.array([o.width_m for o in obstacles]),
         max_voltage_v=params.motor.max_voltage_v,
     )
+    for i, p in enumerate(scenario.packages):
+        if p.fed:
+            controller.release(i)  # parked until the feed releases it
+    return controller
 
 
 def make_plant(scenario: Scenario, engine: str, params: ConveyorParams) -> Plant:
@@ -137,22 +143,24 @@ def run_scenario(
         period = scenario.control_period_s
         n_steps = int(round(scenario.duration_s / period))
         n = len(scenario.packages)
-        logs: dict[str, list] = {k: [] for k in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")}
-        diag_log: dict[str, list] = {}
+        log = _Log(n_steps + 1, n)
+        feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
+        memory_mb = []
         aborted = None
         for k in range(n_steps + 1):
             t = k * period
+            if feed is not None:
+                feed.update(t, plant.package_poses(), plant, controller)
             true = plant.package_poses()
             measured = camera.measure(t, true)
             control = controller.update(t, measured)
             control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
             frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
-            for name, value in zip(logs, (t, true, measured, control.reference_xy, control.error_xy, control.sigma_xy, control.command_xy, control.adjusted_xy, control.fica_gain, control.fica_deflection_rad, plant.package_velocities(), [len(s) for s in control.wheel_sets])):
-                logs[name].append(value)
-            for name, value in frame.diagnostics.items():
-                diag_log.setdefault(name, []).append(value)
+            log.record(k, t, true, measured, control, plant.package_velocities(), frame.diagnostics)
             for r in recorders:
                 r.log_step(frame)
+            if k % int(round(60.0 / period)) == 0:
+                memory_mb.append(_resident_memory_mb())
             cause = _divergence(plant, true, control)
             if cause is not None:
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
@@ -164,17 +172,22 @@ def run_scenario(
             plant.step(control.wheel_voltages_v, period)
             if progress is not None:
                 progress(t + period, scenario.duration_s)
-        arr = {name: np.asarray(v) for name, v in logs.items()}
+        memory_mb.append(_resident_memory_mb())
+        arr = log.trimmed(k + 1)
         sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
         obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
         obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
         clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
         result = RunResult(
             context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
-            clearance, {name: np.asarray(v) for name, v in diag_log.items()}, aborted=aborted,
+            clearance, arr["diagnostics"], aborted=aborted,
         )
         result.wall_time_s = time.perf_counter() - wall_start
-        result.metrics = compute_metrics(result, overlap, plant_warnings=int(getattr(plant, "warnings", lambda: 0)()))
+        result.metrics = compute_metrics(result, overlap, plant_warnings=_warning_count(plant))
+        if feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
+            result.metrics["feed"] = feed.metrics(float(result.t_s[-1]))
+            after_first_minute = memory_mb[1:] if len(memory_mb) > 2 else memory_mb[-1:]
+            result.metrics["memory_mb"] = {"samples_per_minute": memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
         for r in recorders:
             r.end(result)
     finally:
@@ -183,6 +196,71 @@ def run_scenario(
             if close is not None:
                 close()
     return result
+
+
+class _Log:
+    """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
+
+    def __init__(self, steps: int, n: int) -> None:
+        self.a = {
+            "t": np.zeros(steps),
+            "true": np.zeros((steps, n, 3)),
+            "meas": np.zeros((steps, n, 3)),
+            "ref": np.zeros((steps, n, 2)),
+            "err": np.zeros((steps, n, 2)),
+            "sig": np.zeros((steps, n, 2)),
+            "cmd": np.zeros((steps, n, 2)),
+            "adj": np.zeros((steps, n, 2)),
+            "gain": np.zeros((steps, n)),
+            "defl": np.zeros((steps, n)),
+            "vel": np.zeros((steps, n, 2)),
+            "under": np.zeros((steps, n), dtype=np.int64),
+        }
+        self.steps = steps
+        self.diagnostics: dict[str, np.ndarray] = {}
+
+    def record(self, k: int, t: float, true, measured, control: ControlOutput, velocity, diagnostics: dict) -> None:
+        a = self.a
+        a["t"][k] = t
+        a["true"][k] = true
+        a["meas"][k] = measured
+        a["ref"][k] = control.reference_xy
+        a["err"][k] = control.error_xy
+        a["sig"][k] = control.sigma_xy
+        a["cmd"][k] = control.command_xy
+        a["adj"][k] = control.adjusted_xy
+        a["gain"][k] = control.fica_gain
+        a["defl"][k] = control.fica_deflection_rad
+        a["vel"][k] = velocity
+        a["under"][k] = [len(w) for w in control.wheel_sets]
+        for name, value in diagnostics.items():
+            value = np.asarray(value)
+            store = self.diagnostics.get(name)
+            if store is None or store.shape[1:] != value.shape:
+                if store is not None:  # a variable-size signal (e.g. contact points): not kept in the run log
+                    continue
+                store = self.diagnostics[name] = np.zeros((self.steps, *value.shape), dtype=value.dtype)
+            store[k] = value
+
+    def trimmed(self, count: int) -> dict:
+        out = {name: v[:count] for name, v in self.a.items()}
+        out["diagnostics"] = {name: v[:count] for name, v in self.diagnostics.items()}
+        return out
+
+
+def _resident_memory_mb() -> float:
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except OSError:  # not Linux
+        return float("nan")
+
+
+def _warning_count(plant: Plant) -> int:
+    count = getattr(plant, "warning_count", None)
+    if count is not None:
+        return int(count())
+    return 0
 
 
 def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput) -> str | None:

@@ -17,6 +17,7 @@ import numpy as np
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
 from omnitwin.faults import DriveLimits, WheelFaults, modules_along
+from omnitwin.feed import FeedSpec, lane_trajectory, parking_pose
 from omnitwin.floor import Floor
 from omnitwin.params import PARAMETER_SETS
 from omnitwin.plant import BoxBody
@@ -38,6 +39,7 @@ class PackageSpec:
     trajectory: BezierTrajectory | None
     fica: bool
     feedforward: bool
+    fed: bool = False  # a slot of the continuous feed: parked until released (omnitwin/feed.py)
 
 
 DROPOUT_POLICIES = ("hold", "predict")
@@ -80,6 +82,7 @@ class Scenario:
     pid_closed_loop_time_constant_s: float
     faults: FaultSpec = FaultSpec()
     limits: DriveLimits = DriveLimits()
+    feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
 
     def wheel_faults(self) -> WheelFaults:
@@ -123,10 +126,12 @@ TOP_KEYS = {
     "expect": "table",
     "faults": "table",
     "limits": "table",
+    "feed": "table",
 }
 FLOOR_KEYS = {"width_m", "height_m"}
 SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s", "dropouts", "dropout_policy"}
 FAULT_KEYS = {"dead_wheels", "seized_wheels", "dead_wheel_per_module_along"}
+FEED_KEYS = {"pool", "interval_s", "lanes", "speed_m_per_s", "size_m", "mass_kg", "exit_grace_s", "entry_clearance_m", "exit_tolerance_m", "controller"}
 LIMIT_KEYS = {"max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2"}
 PACKAGE_KEYS = {"name", "size_m", "mass_kg", "start", "trajectory", "trajectory_duration_s", "controller", "fica", "feedforward"}
 OBSTACLE_KEYS = {"name", "size_m", "pose"}
@@ -358,8 +363,9 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
             raise r.fail(prefix + "name", f"duplicate name {body.name!r}")
         seen_names.add(body.name)
         packages.append(PackageSpec(body, controller, trajectory, r.boolean(entry, "fica", prefix, True), r.boolean(entry, "feedforward", prefix, False)))
-    if not packages:
-        raise r.fail("packages", "a scenario needs at least one [[packages]] entry")
+    feed = _parse_feed(r, r.table(data, "feed"), floor) if "feed" in data else None
+    if not packages and feed is None:
+        raise r.fail("packages", "a scenario needs at least one [[packages]] entry (or a [feed])")
 
     obstacles = []
     for i, entry in enumerate(r.tables(data, "obstacles")):
@@ -371,7 +377,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         seen_names.add(obstacle.name)
         obstacles.append(obstacle)
 
-    bodies = [(f"packages[{i}]", p.body, "start") for i, p in enumerate(packages)] + [(f"obstacles[{i}]", o, "pose") for i, o in enumerate(obstacles)]
+    bodies = [(f"packages[{i}]", p.body, "start") for i, p in enumerate(packages) if not p.fed] + [(f"obstacles[{i}]", o, "pose") for i, o in enumerate(obstacles)]
     for label, body, key in bodies:
         x, y, _ = body.start_xyyaw
         if not floor.contains_xy(np.array([x, y])):
@@ -383,6 +389,14 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         for j in range(i + 1, len(bodies)):
             if _rectangles_overlap(corners[i], corners[j]):
                 raise r.fail(f"{bodies[j][0]}.{bodies[j][2]}", f"footprint overlaps {bodies[i][1].name!r} at the start")
+
+    if feed is not None:
+        for k in range(feed.pool):
+            name = f"F{k + 1}"
+            if name in seen_names:
+                raise r.fail("feed.pool", f"feed slot name {name!r} is already a package or obstacle name")
+            body = BoxBody(name, feed.size_m[0], feed.size_m[1], feed.size_m[2], feed.mass_kg, parking_pose(len(packages)))
+            packages.append(PackageSpec(body, "none", None, True, False, fed=True))
 
     faults_t = r.table(data, "faults")
     r.check_keys(faults_t, FAULT_KEYS, "faults.")
@@ -426,8 +440,51 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         pid_closed_loop_time_constant_s=pid_tc,
         faults=faults,
         limits=limits,
+        feed=feed,
         expect=expect,
     )
+
+
+def _parse_feed(r: _Reader, t: dict, floor: Floor) -> FeedSpec:
+    r.check_keys(t, FEED_KEYS, "feed.")
+    pool = t.get("pool")
+    if isinstance(pool, bool) or not isinstance(pool, int) or pool < 1:
+        raise r.fail("feed.pool", f"expected an integer >= 1, got {pool!r}")
+    raw_lanes = t.get("lanes")
+    if not isinstance(raw_lanes, list) or not raw_lanes:
+        raise r.fail("feed.lanes", "expected a list of [[x0, y0], [x1, y1]] entry-exit pairs")
+    lanes = []
+    for i, lane in enumerate(raw_lanes):
+        if not isinstance(lane, list) or len(lane) != 2:
+            raise r.fail(f"feed.lanes[{i}]", f"expected [[x0, y0], [x1, y1]], got {lane!r}")
+        a = r.vector({"entry": lane[0]}, "entry", f"feed.lanes[{i}].", 2)
+        b = r.vector({"exit": lane[1]}, "exit", f"feed.lanes[{i}].", 2)
+        if not (floor.contains_xy(np.array(a)) and floor.contains_xy(np.array(b))):
+            raise r.fail(f"feed.lanes[{i}]", f"entry {a} or exit {b} is off the {floor.width_m:g} x {floor.height_m:g} m floor")
+        if a == b:
+            raise r.fail(f"feed.lanes[{i}]", "entry and exit are the same point")
+        lanes.append((tuple(a), tuple(b)))
+    size = r.vector(t, "size_m", "feed.", 3, [0.8, 0.4, 0.2])
+    if min(size) <= 0 or size[1] > size[0]:
+        raise r.fail("feed.size_m", f"expected positive length >= width, got {size}")
+    controller = r.string(t, "controller", "feed.", "fstc")
+    if controller not in ("fstc", "pid"):
+        raise r.fail("feed.controller", f"expected fstc or pid, got {controller!r}")
+    spec = FeedSpec(
+        pool=pool,
+        interval_s=r.number(t, "interval_s", "feed.", minimum=0.0),
+        lanes=tuple(lanes),
+        speed_m_per_s=r.number(t, "speed_m_per_s", "feed.", minimum=0.0),
+        size_m=(size[0], size[1], size[2]),
+        mass_kg=r.number(t, "mass_kg", "feed.", 2.0, minimum=0.0),
+        exit_grace_s=r.number(t, "exit_grace_s", "feed.", 5.0, minimum=0.0, strict=False),
+        entry_clearance_m=r.number(t, "entry_clearance_m", "feed.", 1.2, minimum=0.0, strict=False),
+        exit_tolerance_m=r.number(t, "exit_tolerance_m", "feed.", 0.3, minimum=0.0),
+        controller=controller,
+    )
+    for a, b in spec.lanes:
+        lane_trajectory(a, b, spec.speed_m_per_s)  # validates
+    return spec
 
 
 def _validate_bound(r: _Reader, bound: Any, key: str) -> None:
