@@ -147,16 +147,22 @@ def run_scenario(
         feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         memory_mb = []
         aborted = None
+        recorded = 0
         for k in range(n_steps + 1):
             t = k * period
             if feed is not None:
                 feed.update(t, plant.package_poses(), plant, controller)
             true = plant.package_poses()
+            cause = _divergence(plant, true, None)
+            if cause is not None:  # before the controllers see it
+                aborted = f"diverged at t = {t:.3f} s: {cause}"
+                break
             measured = camera.measure(t, true)
             control = controller.update(t, measured)
             control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
             frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
             log.record(k, t, true, measured, control, plant.package_velocities(), frame.diagnostics)
+            recorded = k + 1
             for r in recorders:
                 r.log_step(frame)
             if k % int(round(60.0 / period)) == 0:
@@ -173,7 +179,7 @@ def run_scenario(
             if progress is not None:
                 progress(t + period, scenario.duration_s)
         memory_mb.append(_resident_memory_mb())
-        arr = log.trimmed(k + 1)
+        arr = log.trimmed(recorded)
         sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
         obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
         obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
@@ -263,10 +269,11 @@ def _warning_count(plant: Plant) -> int:
     return 0
 
 
-def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput) -> str | None:
+def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput | None) -> str | None:
     if not np.all(np.isfinite(true)):
-        return "NaN or inf in the package state"
-    if not np.all(np.isfinite(control.wheel_voltages_v)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
+        return f"NaN or inf in the state of package {bad}"
+    if control is not None and not np.all(np.isfinite(control.wheel_voltages_v)):
         return "NaN or inf in the wheel voltages"
     warn = getattr(plant, "warning_message", None)
     if warn is not None:

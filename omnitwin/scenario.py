@@ -392,10 +392,10 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
 
     if feed is not None:
         for k in range(feed.pool):
-            name = f"F{k + 1}"
-            if name in seen_names:
-                raise r.fail("feed.pool", f"feed slot name {name!r} is already a package or obstacle name")
-            body = BoxBody(name, feed.size_m[0], feed.size_m[1], feed.size_m[2], feed.mass_kg, parking_pose(len(packages)))
+            slot_name = f"F{k + 1}"
+            if slot_name in seen_names:
+                raise r.fail("feed.pool", f"feed slot name {slot_name!r} is already a package or obstacle name")
+            body = BoxBody(slot_name, feed.size_m[0], feed.size_m[1], feed.size_m[2], feed.mass_kg, parking_pose(len(packages)))
             packages.append(PackageSpec(body, "none", None, True, False, fed=True))
 
     faults_t = r.table(data, "faults")

@@ -6,8 +6,9 @@ A controller at time t gets the newest frame taken at or before t - latency_s; b
 such frame exists it gets the first frame (the camera saw the start pose).
 
 During a dropout no frame is taken. Policy "hold": the controller keeps getting the last frame.
-Policy "predict": the last frame extrapolated at the velocity between the last two frames
-(a constant-velocity predictor; with noisy frames it extrapolates the noise too).
+Policy "predict": the last frame extrapolated to the present at the velocity between the last
+two frames (a constant-velocity predictor: it also bridges latency and the gaps between frames
+of a slow camera; with noisy frames it extrapolates the noise too).
 """
 
 from __future__ import annotations
@@ -47,8 +48,8 @@ class Camera:
             self._previous_delivered = self._frames.popleft()
         taken_s, frame = self._frames[0]
         frame = frame.copy()
-        stale_s = t_s - self.spec.latency_s - taken_s
-        if self.spec.dropout_policy == "predict" and self._previous_delivered is not None and stale_s > self.frame_period_s + self._eps:
+        stale_s = t_s - taken_s
+        if self.spec.dropout_policy == "predict" and self._previous_delivered is not None and stale_s > self._eps:
             t0, f0 = self._previous_delivered
             if taken_s > t0:
                 frame[:, :2] += (frame[:, :2] - f0[:, :2]) / (taken_s - t0) * stale_s

@@ -1,0 +1,189 @@
+"""Faults, drive limits, divergence, interruption, crowding and soak (ideal engine; the twin's are slow tests)."""
+
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from omnitwin.cli import main
+from omnitwin.engine_ideal import IdealPlant
+from omnitwin.faults import Drive, DriveLimits
+from omnitwin.params import PAPER
+from omnitwin.runner import run_scenario
+from omnitwin.scenario import SensingSpec, load_scenario
+from omnitwin.sensing import Camera
+
+from .conftest import ROOT
+
+FAULTS = sorted((ROOT / "scenarios" / "faults").glob("*.toml"))
+
+
+def _camera(**kw) -> Camera:
+    return Camera(SensingSpec(**kw), 0.01, np.random.default_rng(0))
+
+
+def _truth(t: float) -> np.ndarray:
+    return np.array([[t, 2 * t, 0.0]])  # a package moving at (1, 2) m/s
+
+
+def test_camera_rate_and_latency():
+    cam = _camera(rate_hz=25.0, latency_s=0.04)
+    seen = {round(t, 2): cam.measure(t, _truth(t))[0, 0] for t in np.arange(0, 0.3, 0.01)}
+    # frames every 40 ms, delivered 40 ms late: at t = 0.13 the newest deliverable frame is from 0.08
+    assert seen[0.13] == pytest.approx(0.08)
+    assert seen[0.12] == pytest.approx(0.08)
+    assert seen[0.11] == pytest.approx(0.04)
+    assert seen[0.02] == pytest.approx(0.0)  # before any frame is old enough: the first frame
+
+
+def test_camera_dropout_hold_and_predict():
+    hold = _camera(dropouts_s=((0.1, 0.1),))
+    predict = _camera(dropouts_s=((0.1, 0.1),), dropout_policy="predict")
+    for t in np.arange(0, 0.3, 0.01):
+        h, p = hold.measure(t, _truth(t)), predict.measure(t, _truth(t))
+        if 0.1 <= t < 0.2 - 1e-9:
+            assert h[0, 0] == pytest.approx(0.09)  # the last frame before the dropout
+            np.testing.assert_allclose(p[0, :2], _truth(t)[0, :2], atol=1e-9)  # exact for constant velocity
+        else:
+            np.testing.assert_allclose(h[0, :2], _truth(t)[0, :2], atol=1e-12)
+
+
+def test_drive_limits_clamp_and_slew():
+    k_v = 0.6  # m/s per V
+    drive = Drive(DriveLimits(max_voltage_v=24.0, max_rim_speed_m_per_s=1.2, max_rim_accel_m_per_s2=3.0), k_v, 0.01, 2)
+    out = [drive.apply(np.array([10.0, -10.0])) for _ in range(100)]
+    assert out[0] == pytest.approx([0.05, -0.05])  # 3 m/s^2 / 0.6 * 0.01 s = 0.05 V per step
+    assert out[-1] == pytest.approx([2.0, -2.0])  # 1.2 m/s / 0.6 = 2 V cap, below the 24 V saturation
+
+
+def test_dead_wheels_carry_no_current_and_seized_wheels_never_turn():
+    s = load_scenario(ROOT / "scenarios/faults/dead_wheel_per_module.toml").with_overrides(duration_s=6.0)
+    faults = s.wheel_faults()
+    assert 20 < np.count_nonzero(faults.dead) < s.floor.n_modules  # one per module along two paths
+    plant_holder = {}
+    import omnitwin.runner as runner
+
+    original = runner.make_plant
+
+    def spy(*a, **kw):
+        plant_holder["p"] = original(*a, **kw)
+        return plant_holder["p"]
+
+    runner.make_plant = spy
+    try:
+        m = run_scenario(s).metrics
+    finally:
+        runner.make_plant = original
+    plant = plant_holder["p"]
+    assert np.all(plant.wheel_currents_a()[faults.dead] == 0.0)
+    assert m["collisions"] == 0
+
+    s2 = load_scenario(ROOT / "scenarios/faults/seized_wheels.toml")
+    seized = s2.wheel_faults().seized
+    p = IdealPlant(s2.floor, PAPER, [pk.body for pk in s2.packages], 0.01, faults=s2.wheel_faults())
+    for _ in range(50):
+        p.step(np.full(s2.floor.n_wheels, 2.0), 0.01)
+    assert np.all(p.wheel_speeds_rad_s()[seized] == 0.0)
+    free = ~seized
+    free[np.concatenate(p.wheels_under_package)] = False
+    assert np.all(p.wheel_speeds_rad_s()[free] > 10.0)  # the others spin up towards 40.6 rad/s at 2 V
+
+
+def test_a_seized_wheel_brakes_a_package_sliding_over_it():
+    from omnitwin.faults import WheelFaults
+    from omnitwin.floor import Floor
+    from omnitwin.params import PHYSICAL
+    from omnitwin.plant import BoxBody
+
+    floor = Floor(3.0, 2.0)
+    body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
+    under = floor.wheels_under(np.array([body.start_xyyaw]), body.size_xy[None])[0]
+    seized = np.zeros(floor.n_wheels, dtype=bool)
+    seized[under[floor.wheel_type[under] == 1]] = True  # the wheels driving along -y
+    speeds = []
+    for faults in (WheelFaults.none(floor.n_wheels), WheelFaults(np.zeros(floor.n_wheels, bool), seized)):
+        plant = IdealPlant(floor, PHYSICAL, [body], 0.01, faults=faults)
+        volts = np.zeros(floor.n_wheels)
+        volts[under] = floor.wheel_drive_xy[under] @ np.array([0.0, 0.3])
+        for _ in range(30):
+            plant.step(volts, 0.01)
+        speeds.append(plant.package_velocities()[0, 1])
+    # the live motors (R = 1 mOhm: nearly stiff speed sources) make up most of the ~4 N drag,
+    # so the package loses a few percent of its speed rather than stopping
+    assert 0.9 * speeds[0] < speeds[1] < speeds[0] - 1e-3
+
+
+@pytest.mark.parametrize("path", FAULTS + [ROOT / "scenarios/crowding/crowd_12.toml"], ids=lambda p: p.stem)
+def test_fault_and_crowding_scenarios_hold_their_expectations(path, tmp_path, capsys):
+    assert main(["check", str(path), "--engine", "ideal", "--out", str(tmp_path)]) == 0, capsys.readouterr().out
+
+
+def test_crowding_has_twelve_packages_and_no_collision():
+    s = load_scenario(ROOT / "scenarios/crowding/crowd_12.toml")
+    assert len(s.packages) >= 12
+    m = run_scenario(s).metrics
+    assert m["collisions"] == 0 and m["min_clearance_m"] > 0
+
+
+def test_soak_first_minute_is_stable_and_delivers():
+    s = load_scenario(ROOT / "scenarios/soak/continuous_feed.toml").with_overrides(duration_s=60.0)
+    m = run_scenario(s).metrics
+    feed = m["feed"]
+    assert not m["diverged"] and m["warnings"] == 0 and m["collisions"] == 0
+    # two lanes, a release every 3 s, 14.7 s transit: ~16 delivered in the first minute
+    assert feed["released"] == 21 and feed["delivered"] >= 14 and feed["failed"] == 0
+    assert feed["throughput_per_hour"] == pytest.approx(feed["delivered"] * 60)
+
+
+def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatch, capsys):
+    original = IdealPlant.package_poses
+
+    def poisoned(self):
+        poses = original(self)
+        if self.time_s > 0.5:
+            poses[0, 0] = math.nan
+        return poses
+
+    monkeypatch.setattr(IdealPlant, "package_poses", poisoned)
+    code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--out", str(tmp_path), "--no-record"])
+    assert code == 1
+    metrics = json.loads((tmp_path / "fstc_case1.ideal.metrics.json").read_text())
+    assert metrics["diverged"] is True
+    assert "t = 0.50" in metrics["aborted"] and "NaN" in metrics["aborted"]  # the first step whose state is poisoned
+    assert "diverged at t = 0.50" in capsys.readouterr().err
+
+
+def _rerun_cli() -> str:
+    exe = Path(sys.executable).with_name("rerun")
+    return str(exe) if exe.exists() else shutil.which("rerun")
+
+
+def test_sigterm_mid_run_leaves_valid_files(tmp_path):
+    out = tmp_path / "out"
+    old = out / "continuous_feed.ideal.metrics.json"
+    out.mkdir()
+    old.write_text('{"earlier": true}\n')  # an earlier run's output: replaced only by a complete file
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "omnitwin", "run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+    )
+    rrd = out / "continuous_feed.ideal.rrd"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not any(out.glob(".continuous_feed.ideal.rrd*")):
+        time.sleep(0.2)
+    time.sleep(3.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err.decode()
+    metrics = json.loads(old.read_text())
+    assert metrics["aborted"].startswith("interrupted at t =") and 0 < metrics["sim_time_s"] < 600
+    assert not list(out.glob(".*.tmp")) and not list(out.glob(".*tmp*"))
+    subprocess.run([_rerun_cli(), "rrd", "verify", str(rrd)], check=True, capture_output=True)
