@@ -1,0 +1,205 @@
+"""Validation of the MuJoCo twin against the no-slip linear model of eq. 3-4 (PHYSICAL params).
+
+Set-up: a small cluster of modules (not a single module: a single module's three wheels form a
+triangle 0.21 m across, so a package's centre of mass leaves it after ~0.1 s at 0.6 m/s and the
+package tips). The package starts in the steady state of the no-slip model, because the motor's
+electrical time constant L/R = 1 s would otherwise need metres of floor to reach steady state;
+if the twin slips or judders it drifts away from that state, which is what the tests measure.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from omnitwin import mjcf
+from omnitwin.engine_mujoco import MujocoPlant
+from omnitwin.floor import Floor
+from omnitwin.params import PHYSICAL, ConveyorParams
+from omnitwin.plant import BoxBody
+
+CLUSTER = Floor(1.8, 1.6)  # 5 x 6 modules around (0.9, 0.78)
+START = (0.9, 0.78, 0.0)
+PACKAGE = BoxBody("box", 0.8, 0.4, 0.2, 2.0, START)
+
+
+def noslip_steady_state(params: ConveyorParams, floor: Floor, wheels: np.ndarray, voltages: np.ndarray) -> np.ndarray:
+    """Steady package velocity (2,) [m/s] if the wheels under it roll without slip.
+
+    Per wheel k: V_k = R i_k + Kb w_k, w_k = d_k . v / r_W, and eq. 3 at steady state
+    Kt i_k = zeta w_k + r_W F_k. The package: sum_k F_k d_k = c sum_k (a_k . v) a_k + mu v, with c the
+    lateral drag of one touching roller (its bearing damping / roller radius^2, one roller per wheel).
+    Eliminating i_k and F_k gives a 2 x 2 linear system in v.
+    """
+    m, w = params.motor, params.wheel
+    d = floor.wheel_drive_xy[wheels]
+    a = floor.wheel_axle_xy[wheels]
+    v_k = voltages[wheels]
+    k_drive = (m.torque_constant_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + w.axle_damping_nm_s_per_rad) / w.radius_m**2
+    lhs = k_drive * d.T @ d + w.roller_drag_n_s_per_m * a.T @ a + params.friction.package_viscous_n_s_per_m * np.eye(2)
+    rhs = (m.torque_constant_nm_per_a / (w.radius_m * m.resistance_ohm)) * d.T @ v_k
+    return np.linalg.solve(lhs, rhs)
+
+
+def start_in_steady_state(plant: MujocoPlant, voltages: np.ndarray, v_pkg: np.ndarray) -> None:
+    p, floor = plant.params, plant.floor
+    omega = floor.wheel_drive_xy @ v_pkg / p.wheel.radius_m  # every wheel turns as if a package rolled on it
+    current = (voltages - p.motor.back_emf_v_s_per_rad * omega) / p.motor.resistance_ohm
+    plant.set_state(wheel_speeds_rad_s=omega, wheel_currents_a=current, package_velocities=v_pkg[None])
+
+
+@pytest.fixture(scope="module")
+def cluster_model():
+    return mjcf.compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
+
+
+def _settled_plant(model, settle_s: float = 0.2) -> MujocoPlant:
+    plant = MujocoPlant(CLUSTER, PHYSICAL, [PACKAGE], [], 1e-3, model=model)
+    plant.step(np.zeros(CLUSTER.n_wheels), settle_s)
+    return plant
+
+
+@pytest.mark.parametrize("direction_deg", [0, 60, 120, 180, 240, 300])
+def test_steady_speed_matches_noslip_model(cluster_model, direction_deg):
+    plant = _settled_plant(cluster_model)
+    u = np.array([math.cos(math.radians(direction_deg)), math.sin(math.radians(direction_deg))])  # [V]
+    voltages = CLUSTER.wheel_drive_xy @ u
+    wheels = CLUSTER.wheels_under(plant.package_poses(), PACKAGE.size_xy[None])[0]
+    v_pred = noslip_steady_state(PHYSICAL, CLUSTER, wheels, voltages)
+    start_in_steady_state(plant, voltages, v_pred)
+    z0 = plant.package_heights_m()[0]
+    speeds, heights, yaw_rates = [], [], []
+    for _ in range(300):  # 0.3 s, 0.18 m
+        plant.step(voltages, 0.001)
+        speeds.append(plant.package_velocities()[0])
+        heights.append(plant.package_heights_m()[0])
+        yaw_rates.append(plant.package_yaw_rates_rad_s()[0])
+    v_mean = np.mean(speeds[100:], axis=0)
+    print(
+        f"dir {direction_deg}: v {v_mean} pred {v_pred} ratio {np.linalg.norm(v_mean) / np.linalg.norm(v_pred):.4f} "
+        f"ripple {1e3 * np.ptp(heights):.3f} mm max yaw rate {np.max(np.abs(yaw_rates)):.4f} rad/s"
+    )
+    assert np.linalg.norm(v_mean - v_pred) < 0.05 * np.linalg.norm(v_pred)
+    assert np.max(np.abs(yaw_rates)) < 0.05
+    assert np.ptp(heights) < 1e-3 and abs(z0 - heights[-1]) < 1e-3
+    assert plant.warning_count() == 0
+
+
+def test_package_at_rest_does_not_drift_at_zero_volts(cluster_model):
+    plant = _settled_plant(cluster_model)
+    p0 = plant.package_poses()[0]
+    plant.step(np.zeros(CLUSTER.n_wheels), 5.0)
+    p1 = plant.package_poses()[0]
+    print(f"drift in 5 s: {1e3 * np.hypot(*(p1[:2] - p0[:2])):.4f} mm, yaw {p1[2] - p0[2]:.2e} rad")
+    assert np.hypot(*(p1[:2] - p0[:2])) < 1e-3
+    assert plant.warning_count() == 0
+
+
+@pytest.mark.slow
+def test_speed_kept_crossing_modules():
+    floor = Floor(3.0, 1.0)
+    pkg = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, 0.0))
+    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, use_cache=False)
+    plant.step(np.zeros(floor.n_wheels), 0.2)
+    voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
+    wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
+    v_pred = noslip_steady_state(PHYSICAL, floor, wheels, voltages)
+    start_in_steady_state(plant, voltages, v_pred)
+    speeds = []
+    for _ in range(2500):  # 2.5 s, 1.5 m: about four module pitches
+        plant.step(voltages, 0.001)
+        speeds.append(np.linalg.norm(plant.package_velocities()[0]))
+    speeds = np.asarray(speeds)
+    # 20 ms moving average: the speed the package keeps, not the judder of one roller hand-over
+    smooth = np.convolve(speeds, np.ones(20) / 20, mode="valid")
+    x_end = plant.package_poses()[0, 0]
+    print(f"crossing: x {x_end:.3f} m, speed min {smooth.min():.4f} max {smooth.max():.4f} pred {np.linalg.norm(v_pred):.4f}")
+    assert x_end > 1.8
+    assert np.all(np.abs(smooth / np.linalg.norm(v_pred) - 1) < 0.10)
+    assert plant.warning_count() == 0
+
+
+# --- window layout (big floors) ---------------------------------------------------------------
+def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0):
+    floor = Floor(3.0, 1.0)
+    pkg = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, yaw))
+    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, layout=layout, use_cache=False)
+    plant.step(np.zeros(floor.n_wheels), 0.2)
+    voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
+    wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
+    start_in_steady_state(plant, voltages, noslip_steady_state(PHYSICAL, floor, wheels, voltages))
+    used = 0
+    for _ in range(steps):  # 10 ms control steps
+        plant.step(voltages, 0.01)
+        used = max(used, int(plant.diagnostics()["window_slots_used"][0]))
+    return plant, used
+
+
+def test_window_layout_matches_the_full_floor():
+    """Moving module slots under the package gives the same motion as simulating every module:
+    wheels outside the window are unloaded, so eq. 3-4 with F = 0 (advanced exactly) is all
+    they do. Tolerance: the hand-over copies hub states exactly, so only round-off differs."""
+    full, _ = _drive_across("full")
+    window, used = _drive_across("window")
+    assert window.n_slots < full.n_slots and used <= window.n_slots
+    np.testing.assert_allclose(window.package_poses(), full.package_poses(), atol=1e-6)
+    np.testing.assert_allclose(window.wheel_speeds_rad_s(), full.wheel_speeds_rad_s(), atol=1e-4)
+    np.testing.assert_allclose(window.wheel_currents_a(), full.wheel_currents_a(), atol=1e-3)
+    assert window.warning_count() == 0
+
+
+def test_window_pool_size_covers_a_rotated_package():
+    _, used = _drive_across("window", steps=60, yaw=math.pi / 4)
+    from omnitwin.engine_mujoco import window_slots_needed
+
+    assert used <= window_slots_needed(Floor(3.0, 1.0), [PACKAGE])
+
+
+def test_window_pool_exhaustion_is_an_error():
+    floor = Floor(3.0, 1.0)
+    with pytest.raises(RuntimeError, match="exhausted"):
+        MujocoPlant(floor, PHYSICAL, [BoxBody("box", 0.8, 0.4, 0.2, 2.0, (1.5, 0.47, 0.0))], [], layout="window", n_slots=2, use_cache=False)
+
+
+def test_runs_are_deterministic():
+    a, _ = _drive_across("window", steps=30)
+    b, _ = _drive_across("window", steps=30)
+    np.testing.assert_array_equal(a.package_poses(), b.package_poses())
+    np.testing.assert_array_equal(a.wheel_currents_a(), b.wheel_currents_a())
+
+
+# --- faults, feeds -------------------------------------------------------------------------------
+@pytest.mark.parametrize("layout", ["full", "window"])
+def test_dead_and_seized_wheels(layout):
+    from omnitwin.faults import WheelFaults
+
+    floor = Floor(1.8, 1.6)
+    dead = np.zeros(floor.n_wheels, bool)
+    seized = np.zeros(floor.n_wheels, bool)
+    dead[[0, 4]] = True
+    seized[[1, 5]] = True
+    plant = MujocoPlant(floor, PHYSICAL, [], [], faults=WheelFaults(dead, seized), layout=layout, use_cache=False)
+    plant.set_state(wheel_speeds_rad_s=np.full(floor.n_wheels, 10.0))
+    plant.step(np.ones(floor.n_wheels), 0.05)
+    i, w = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
+    assert np.all(i[dead | seized] == 0.0)
+    assert np.all(np.abs(w[seized]) < 1e-3)
+    # a dead wheel coasts down under zeta alone: 10 exp(-t zeta / I_W) is ~0 after 50 ms
+    assert np.all(np.abs(w[dead]) < 1e-3)
+    live = ~(dead | seized)
+    assert np.all(i[live] > 0) and np.all(w[live] > 5)
+
+
+def test_place_package_parks_off_the_floor_and_returns():
+    plant = MujocoPlant(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
+    plant.place_package(0, (-50.0, -50.0, 0.0))
+    plant.step(np.zeros(CLUSTER.n_wheels), 0.5)
+    pose = plant.package_poses()[0]
+    np.testing.assert_allclose(pose, [-50.0, -50.0, 0.0], atol=1e-9)  # gravity-compensated, still
+    plant.place_package(0, (0.9, 0.78, 0.3))
+    plant.step(np.zeros(CLUSTER.n_wheels), 0.3)
+    np.testing.assert_allclose(plant.package_poses()[0], [0.9, 0.78, 0.3], atol=1e-4)
+    assert abs(plant.package_heights_m()[0] - (mjcf.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
+    assert plant.warning_count() == 0 and plant.warning_message() is None
