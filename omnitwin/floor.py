@@ -21,20 +21,27 @@ class Floor:
     width_m: float
     height_m: float
     module: ModuleGeometry = field(default_factory=ModuleGeometry)
+    margin_m: float = 0.0  # modules also tile this far beyond the nominal rectangle on every side
 
     def __post_init__(self) -> None:
         for name in ("width_m", "height_m"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"Floor.{name} must be a finite number > 0, got {v!r}")
+        if not (math.isfinite(self.margin_m) and self.margin_m >= 0):
+            raise ValueError(f"Floor.margin_m must be a finite number >= 0, got {self.margin_m!r}")
         pitch = self.module.width_m
         row_dy = pitch * math.sqrt(3.0) / 2.0
         centres = []
-        for row in range(int(math.floor(self.height_m / row_dy + 1e-9)) + 1):
+        # lattice anchored at the nominal origin, so a margin adds rings without moving modules
+        row_lo = -int(math.floor(self.margin_m / row_dy + 1e-9))
+        row_hi = int(math.floor((self.height_m + self.margin_m) / row_dy + 1e-9))
+        for row in range(row_lo, row_hi + 1):
             x0 = 0.5 * pitch if row % 2 else 0.0
-            n = int(math.floor((self.width_m - x0) / pitch + 1e-9)) + 1
-            xs = x0 + pitch * np.arange(n)
-            centres.append(np.stack([xs, np.full(n, row * row_dy)], axis=1))
+            k_lo = int(math.ceil((-self.margin_m - x0) / pitch - 1e-9))
+            k_hi = int(math.floor((self.width_m + self.margin_m - x0) / pitch + 1e-9))
+            xs = x0 + pitch * np.arange(k_lo, k_hi + 1)
+            centres.append(np.stack([xs, np.full(len(xs), row * row_dy)], axis=1))
         module_centres = np.concatenate(centres).astype(np.float64)
         offsets = self.module.wheel_offsets_xy
         wheel_xy = (module_centres[:, None, :] + offsets[None, :, :]).reshape(-1, 2)
@@ -82,7 +89,7 @@ class Floor:
         return self.module_centres_xy[:, None, :] + corners[None, :, :]
 
     def contains_xy(self, xy: np.ndarray) -> np.ndarray:
-        """True where a point lies on the floor's nominal rectangle [0, W] x [0, H]."""
+        """True where a point lies on the floor's nominal rectangle [0, W] x [0, H] (margin excluded)."""
         xy = np.asarray(xy, dtype=float)
         return (xy[..., 0] >= 0) & (xy[..., 0] <= self.width_m) & (xy[..., 1] >= 0) & (xy[..., 1] <= self.height_m)
 

@@ -576,7 +576,7 @@ def model_key(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] 
         "n_slots": n_slots,
         "generator_version": GENERATOR_VERSION,
         "mujoco_version": mujoco.__version__,
-        "floor": {"width_m": floor.width_m, "height_m": floor.height_m, "module": as_dict(floor.module)},
+        "floor": {"width_m": floor.width_m, "height_m": floor.height_m, "margin_m": floor.margin_m, "module": as_dict(floor.module)},
         "params": as_dict(params),
         "packages": [_box_dict(b) for b in packages],
         "obstacles": [_box_dict(b) for b in obstacles],

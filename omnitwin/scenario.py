@@ -128,7 +128,7 @@ TOP_KEYS = {
     "limits": "table",
     "feed": "table",
 }
-FLOOR_KEYS = {"width_m", "height_m"}
+FLOOR_KEYS = {"width_m", "height_m", "margin_m"}
 SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s", "dropouts", "dropout_policy"}
 FAULT_KEYS = {"dead_wheels", "seized_wheels", "dead_wheel_per_module_along"}
 FEED_KEYS = {"pool", "interval_s", "lanes", "speed_m_per_s", "size_m", "mass_kg", "exit_grace_s", "entry_clearance_m", "exit_tolerance_m", "controller"}
@@ -288,7 +288,11 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
 
     floor_t = r.table(data, "floor")
     r.check_keys(floor_t, FLOOR_KEYS, "floor.")
-    floor = Floor(r.number(floor_t, "width_m", "floor.", 10.0, minimum=0.0), r.number(floor_t, "height_m", "floor.", 10.0, minimum=0.0))
+    floor = Floor(
+        r.number(floor_t, "width_m", "floor.", 10.0, minimum=0.0),
+        r.number(floor_t, "height_m", "floor.", 10.0, minimum=0.0),
+        margin_m=r.number(floor_t, "margin_m", "floor.", 0.0, minimum=0.0, strict=False),
+    )
 
     sensing_t = r.table(data, "sensing")
     r.check_keys(sensing_t, SENSING_KEYS, "sensing.")
