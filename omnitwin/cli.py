@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+from omnitwin.params import PARAMETER_SETS
 from omnitwin.scenario import ENGINES, ScenarioError, load_scenario
 
 EXIT_BAD_INPUT = 2
@@ -133,7 +134,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from omnitwin.check import default_scenarios, evaluate, format_table
+    from omnitwin.check import default_scenarios, evaluate, format_table, parameter_sets_expected
+    from omnitwin.params import parameter_set
     from omnitwin.io import ensure_writable_dir, write_json_atomic
     from omnitwin.runner import run_scenario
 
@@ -146,10 +148,11 @@ def cmd_check(args: argparse.Namespace) -> int:
     rows = []
     for scenario in scenarios:
         for engine in engines:
-            if engine not in scenario.expect:
-                continue
-            result = run_scenario(scenario, engine)
-            rows.extend(evaluate(scenario, engine, result.metrics))
+            for pset in parameter_sets_expected(scenario, engine):
+                if args.params and pset != args.params:
+                    continue
+                result = run_scenario(scenario, engine, params=parameter_set(pset))
+                rows.extend(evaluate(scenario, engine, result.metrics, pset))
     print(format_table(rows))
     failed = [r for r in rows if not r.passed]
     write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows]})
@@ -157,12 +160,30 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def cmd_suggest(args: argparse.Namespace) -> int:
+    import datetime
+
+    from omnitwin.check import suggest_expectations
+    from omnitwin.params import parameter_set
+    from omnitwin.runner import run_scenario
+
+    scenario = load_scenario(args.scenario)
+    pset = args.params or scenario.parameter_set
+    metrics = run_scenario(scenario, args.engine, params=parameter_set(pset)).metrics
+    block = suggest_expectations(scenario, args.engine, metrics, pset, datetime.date.today().isoformat())
+    if args.append:
+        with open(args.scenario, "a") as f:
+            f.write("\n" + block)
+    print(block, end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="omnitwin", description="Digital twin of an omnidirectional conveyor (IEEE Access 2023).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="run one scenario, write metrics and a Rerun recording")
     run.add_argument("scenario")
-    run.add_argument("--engine", choices=ENGINES, default="ideal")
+    run.add_argument("--engine", choices=ENGINES, default="mujoco")
     run.add_argument("--out", default="runs")
     run.add_argument("--seed", type=_seed)
     run.add_argument("--duration", type=_positive_float("--duration"))
@@ -171,12 +192,22 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=cmd_run)
     check = sub.add_parser("check", help="run scenarios and compare their metrics with the [expect] bounds")
     check.add_argument("scenarios", nargs="*")
-    check.add_argument("--engine", choices=(*ENGINES, "all"), default="ideal")
+    check.add_argument("--engine", choices=(*ENGINES, "all"), default="all")
     check.add_argument("--out", default="runs")
+    check.add_argument("--params", choices=tuple(PARAMETER_SETS), help="only this parameter set's expectations")
     check.set_defaults(func=cmd_check)
+    suggest = sub.add_parser("suggest-expect", help="run a scenario and print [expect] bounds from what it measures")
+    suggest.add_argument("scenario")
+    suggest.add_argument("--engine", choices=ENGINES, default="ideal")
+    suggest.add_argument("--params", choices=tuple(PARAMETER_SETS))
+    suggest.add_argument("--append", action="store_true", help="append the block to the scenario file")
+    suggest.set_defaults(func=cmd_suggest)
     from omnitwin.compare import add_compare_parser
 
     add_compare_parser(sub)
+    from omnitwin.bench import add_bench_parser
+
+    add_bench_parser(sub)
     return parser
 
 

@@ -53,8 +53,8 @@ from omnitwin.plant import BoxBody
 
 FULL_LAYOUT_MAX_MODULES = 100
 # Window reach beyond a package footprint [m]: a roller touches a package up to ~0.03 m from its
-# wheel centre, and a package at 2 m/s moves 0.04 m in a 20 ms control step.
-WINDOW_MARGIN_M = 0.25
+# wheel centre, and a package at 7 m/s moves 0.07 m in a 10 ms control step (faster is refused).
+WINDOW_MARGIN_M = 0.12
 # Axle damping of a seized hub: a 10 N rim force turns it at 3e-4 rad/s (1e-5 m/s at the rim).
 # Much more trips MuJoCo's "huge qacc" check (explicit qacc = -D w / I_W) for a wheel seized
 # while turning.
@@ -85,6 +85,7 @@ class _SlotIndex:
         for b in range(model.nbody):  # bodies come after their parents
             if slot_of_body[b] < 0 and parent[b] != b and slot_of_body[parent[b]] >= 0:
                 slot_of_body[b] = slot_of_body[parent[b]]
+        self.slot_of_body = slot_of_body
         jnt_slot = slot_of_body[model.jnt_bodyid]
         self.slot_dofs = [model.jnt_dofadr[np.flatnonzero(jnt_slot == s)].astype(np.int64) for s in range(len(prefixes))]
         self.slot_qpos = [model.jnt_qposadr[np.flatnonzero(jnt_slot == s)].astype(np.int64) for s in range(len(prefixes))]
@@ -130,6 +131,7 @@ class MujocoPlant:
         faults: WheelFaults | None = None,
         layout: str = "auto",
         n_slots: int | None = None,
+        mask_parked_slots: bool = True,
         model: mujoco.MjModel | None = None,
         use_cache: bool = True,
     ) -> None:
@@ -182,6 +184,15 @@ class MujocoPlant:
         self._size_xy = np.array([p.size_xy for p in self.packages]).reshape(-1, 2)
         self._height_m = np.array([p.height_m for p in self.packages])
         self._r_w = params.wheel.radius_m
+        # Parked slots' bodies leave the broad phase (a sweep-and-prune over bodies that tests
+        # contype/conaffinity only afterwards): zero their compiled per-body collision masks.
+        self._mask_parked = window and mask_parked_slots
+        self._body_contype = m.body_contype.copy()
+        self._body_conaffinity = m.body_conaffinity.copy()
+        self._slot_bodies = [np.flatnonzero(self._idx.slot_of_body == s_) for s_ in range(n_slot)]
+        if self._mask_parked:
+            for s_ in range(n_slot):
+                self._set_slot_collisions(s_, False)
         for s in range(n_slot):
             if self._slot_module[s] >= 0:
                 self._configure_slot_faults(s)
@@ -401,10 +412,19 @@ class MujocoPlant:
             x, y = self.floor.module_centres_xy[k]
             self.model.body_pos[self._idx.base[s]] = (x, y, 0.0)
             self._configure_slot_faults(s)
+            if self._mask_parked:
+                self._set_slot_collisions(s, True)
         if len(new_modules):
             self._push_slots(free[: len(new_modules)])
 
+    def _set_slot_collisions(self, s: int, on: bool) -> None:
+        bodies = self._slot_bodies[s]
+        self.model.body_contype[bodies] = self._body_contype[bodies] if on else 0
+        self.model.body_conaffinity[bodies] = self._body_conaffinity[bodies] if on else 0
+
     def _park_slot(self, s: int) -> None:
+        if self._mask_parked:
+            self._set_slot_collisions(s, False)
         self.model.body_pos[self._idx.base[s]] = mjcf.slot_parking_xyz(int(s))
         d = self.data
         d.qpos[self._idx.slot_qpos[s]] = 0.0

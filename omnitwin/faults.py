@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from omnitwin.params import DriveLimits
+
 
 @dataclass(frozen=True)
 class WheelFaults:
@@ -30,15 +32,13 @@ class WheelFaults:
         return bool(np.any(self.dead) or np.any(self.seized))
 
 
-@dataclass(frozen=True)
-class DriveLimits:
-    max_voltage_v: float = 0.0  # 0 = none
-    max_rim_speed_m_per_s: float = 0.0
-    max_rim_accel_m_per_s2: float = 0.0
+def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
+    """The tighter of two limit sets, field by field (0 = no limit)."""
 
-    @property
-    def active(self) -> bool:
-        return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
+    def tighter(x: float, y: float) -> float:
+        return min(v for v in (x, y) if v > 0) if (x > 0 or y > 0) else 0.0
+
+    return DriveLimits(*(tighter(getattr(a, f), getattr(b, f)) for f in ("max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2")))
 
 
 class Drive:

@@ -143,6 +143,20 @@ class FrictionParams:
 
 
 @dataclass(frozen=True)
+class DriveLimits:
+    """Limits of the motor drives, on each terminal voltage after the controller (omnitwin/faults.py)."""
+
+    max_voltage_v: float = 0.0  # 0 = none
+    max_rim_speed_m_per_s: float = 0.0
+    max_rim_accel_m_per_s2: float = 0.0
+
+    @property
+    def active(self) -> bool:
+        return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
+
+
+
+@dataclass(frozen=True)
 class ConveyorParams:
     """Everything physical about the conveyor floor; one named set per ``parameter_set`` key."""
 
@@ -151,6 +165,7 @@ class ConveyorParams:
     wheel: WheelParams = field(default_factory=WheelParams)
     module: ModuleGeometry = field(default_factory=ModuleGeometry)
     friction: FrictionParams = field(default_factory=FrictionParams)
+    drive: DriveLimits = field(default_factory=DriveLimits)
 
     def no_load_speed_rad_s_per_v(self) -> float:
         """Steady free-wheel speed per volt: V = (R zeta / Kt + Kb) omega."""
@@ -163,11 +178,15 @@ PAPER = ConveyorParams(name="paper")
 # Physical set: mu of eq. 1 is replaced by passive-roller bearing drag. 2e-5 N m s/rad on an 8 mm
 # roller is 0.31 N s/m per touching roller, a few N s/m under a package: the order of a
 # ball-bearing roller's drag, and small enough that Coulomb friction (mu_c = 0.8) can transmit
-# the accelerations the paper's trajectories need.
+# the accelerations the paper's trajectories need. The drives cap the rim speed at 1.5 m/s
+# (omni-wheel conveyors in service run at 1 to 2 m/s): with R = 1 mOhm a wheel is a stiff speed
+# source, and FSTC's +-10 V would ask for 6 m/s rims that slip and throw boxes off the rollers
+# (measured on the twin: 17 mm hops, README "Findings").
 PHYSICAL = ConveyorParams(
     name="physical",
     wheel=replace(WheelParams(), roller_damping_nm_s_per_rad=2e-5),
     friction=FrictionParams(package_viscous_n_s_per_m=0.0, contact_friction=0.8),
+    drive=DriveLimits(max_rim_speed_m_per_s=1.5),
 )
 
 PARAMETER_SETS: dict[str, ConveyorParams] = {p.name: p for p in (PAPER, PHYSICAL)}

@@ -15,7 +15,7 @@ import numpy as np
 
 from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
 from controllers.pid import PidParams
-from omnitwin.faults import Drive
+from omnitwin.faults import Drive, combine_limits
 from omnitwin.feed import FeedState
 from omnitwin.metrics import clearance_series, count_intervals, package_metrics
 from omnitwin.params import ConveyorParams, parameter_set
@@ -109,7 +109,8 @@ def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorCont
     return controller
 
 
-def make_plant(scenario: Scenario, engine: str, params: ConveyorParams) -> Plant:
+def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None) -> Plant:
+    """The engine's plant. options go to the MuJoCo plant (layout, use_cache: benchmark levers)."""
     bodies = [p.body for p in scenario.packages]
     if engine == "ideal":
         from omnitwin.engine_ideal import IdealPlant
@@ -118,7 +119,7 @@ def make_plant(scenario: Scenario, engine: str, params: ConveyorParams) -> Plant
     if engine == "mujoco":
         from omnitwin.engine_mujoco import MujocoPlant
 
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=scenario.wheel_faults())
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=scenario.wheel_faults(), **(options or {}))
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
 
@@ -129,14 +130,18 @@ def run_scenario(
     progress: Callable[[float, float], None] | None = None,
     params: ConveyorParams | None = None,
     stop_requested: Callable[[], bool] | None = None,
+    stage_times_s: dict[str, list[float]] | None = None,
+    plant_options: dict | None = None,
 ) -> RunResult:
+    """Run one scenario on one engine. stage_times_s, if given, collects per-control-step wall
+    times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks."""
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
-    plant = make_plant(scenario, engine, params)
+    plant = make_plant(scenario, engine, params, plant_options)
     controller = build_controller(scenario, params)
     camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
-    drive = Drive(scenario.limits, speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
+    drive = Drive(combine_limits(scenario.limits, params.drive), speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
     try:
         for r in recorders:
             r.begin(context)
@@ -148,8 +153,10 @@ def run_scenario(
         memory_mb = []
         aborted = None
         recorded = 0
+        clock = StageClock(stage_times_s)
         for k in range(n_steps + 1):
             t = k * period
+            clock.start()
             if feed is not None:
                 feed.update(t, plant.package_poses(), plant, controller)
             true = plant.package_poses()
@@ -158,13 +165,17 @@ def run_scenario(
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
             measured = camera.measure(t, true)
+            clock.lap("sensing")
             control = controller.update(t, measured)
             control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
+            clock.lap("controllers")
             frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
             log.record(k, t, true, measured, control, plant.package_velocities(), frame.diagnostics)
             recorded = k + 1
+            clock.lap("logging")
             for r in recorders:
                 r.log_step(frame)
+            clock.lap("recording")
             if k % int(round(60.0 / period)) == 0:
                 memory_mb.append(_resident_memory_mb())
             cause = _divergence(plant, true, control)
@@ -176,6 +187,7 @@ def run_scenario(
                     aborted = f"interrupted at t = {t:.3f} s"
                 break
             plant.step(control.wheel_voltages_v, period)
+            clock.lap("physics")
             if progress is not None:
                 progress(t + period, scenario.duration_s)
         memory_mb.append(_resident_memory_mb())
@@ -202,6 +214,24 @@ def run_scenario(
             if close is not None:
                 close()
     return result
+
+
+class StageClock:
+    """Per-stage wall-clock laps; a no-op unless a dict to fill is given."""
+
+    def __init__(self, sink: dict[str, list[float]] | None) -> None:
+        self.sink = sink
+        self._last = 0.0
+
+    def start(self) -> None:
+        if self.sink is not None:
+            self._last = time.perf_counter()
+
+    def lap(self, stage: str) -> None:
+        if self.sink is not None:
+            now = time.perf_counter()
+            self.sink.setdefault(stage, []).append(now - self._last)
+            self._last = now
 
 
 class _Log:

@@ -16,10 +16,10 @@ import numpy as np
 
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
-from omnitwin.faults import DriveLimits, WheelFaults, modules_along
+from omnitwin.faults import WheelFaults, modules_along
 from omnitwin.feed import FeedSpec, lane_trajectory, parking_pose
 from omnitwin.floor import Floor
-from omnitwin.params import PARAMETER_SETS
+from omnitwin.params import PARAMETER_SETS, DriveLimits
 from omnitwin.plant import BoxBody
 from omnitwin.trajectory import NAMED_CURVES, BezierTrajectory
 
@@ -275,7 +275,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     if pset not in PARAMETER_SETS:
         raise r.fail("parameter_set", f"unknown parameter set {pset!r}; valid: {', '.join(PARAMETER_SETS)}")
     control_period = r.number(data, "control_period_s", "", 0.01, minimum=0.0)
-    physics_step = r.number(data, "physics_step_s", "", 0.001, minimum=0.0)
+    physics_step = r.number(data, "physics_step_s", "", 0.002, minimum=0.0)
     ideal_step = r.number(data, "ideal_step_s", "", control_period, minimum=0.0)
     for key, step in (("physics_step_s", physics_step), ("ideal_step_s", ideal_step)):
         ratio = control_period / step
@@ -502,27 +502,42 @@ def _validate_bound(r: _Reader, bound: Any, key: str) -> None:
 
 
 def _validate_expect(r: _Reader, expect: dict, package_names: set[str]) -> None:
-    from omnitwin.metrics import PACKAGE_METRICS, RUN_METRICS
-
+    """[expect.<engine>] bounds hold for the file's parameter set; [expect.<engine>.params.<set>]
+    holds bounds for the same scenario run with another parameter set (same layout inside)."""
     for engine, table in expect.items():
         if engine not in ENGINES:
             raise r.fail(f"expect.{engine}", f"unknown engine; valid: {', '.join(ENGINES)}")
         if not isinstance(table, dict):
             raise r.fail(f"expect.{engine}", "expected a table")
-        for key, bound in table.items():
-            if key == "packages":
-                if not isinstance(bound, dict):
-                    raise r.fail(f"expect.{engine}.packages", "expected a table of package names")
-                for pname, ptable in bound.items():
-                    if pname not in package_names:
-                        raise r.fail(f"expect.{engine}.packages.{pname}", f"no such package; packages: {', '.join(sorted(package_names))}")
-                    if not isinstance(ptable, dict):
-                        raise r.fail(f"expect.{engine}.packages.{pname}", "expected a table of bounds")
-                    for metric, b in ptable.items():
-                        if metric not in PACKAGE_METRICS:
-                            raise r.fail(f"expect.{engine}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
-                        _validate_bound(r, b, f"expect.{engine}.packages.{pname}.{metric}")
-            else:
-                if key not in RUN_METRICS:
-                    raise r.fail(f"expect.{engine}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
-                _validate_bound(r, bound, f"expect.{engine}.{key}")
+        _validate_expect_table(r, table, package_names, f"expect.{engine}", allow_params=True)
+
+
+def _validate_expect_table(r: _Reader, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:
+    from omnitwin.metrics import PACKAGE_METRICS, RUN_METRICS
+
+    for key, bound in table.items():
+        if key == "params" and allow_params:
+            if not isinstance(bound, dict):
+                raise r.fail(f"{prefix}.params", "expected a table of parameter-set names")
+            for pset, ptable in bound.items():
+                if pset not in PARAMETER_SETS:
+                    raise r.fail(f"{prefix}.params.{pset}", f"unknown parameter set; valid: {', '.join(PARAMETER_SETS)}")
+                if not isinstance(ptable, dict):
+                    raise r.fail(f"{prefix}.params.{pset}", "expected a table of bounds")
+                _validate_expect_table(r, ptable, package_names, f"{prefix}.params.{pset}", allow_params=False)
+        elif key == "packages":
+            if not isinstance(bound, dict):
+                raise r.fail(f"{prefix}.packages", "expected a table of package names")
+            for pname, ptable in bound.items():
+                if pname not in package_names:
+                    raise r.fail(f"{prefix}.packages.{pname}", f"no such package; packages: {', '.join(sorted(package_names))}")
+                if not isinstance(ptable, dict):
+                    raise r.fail(f"{prefix}.packages.{pname}", "expected a table of bounds")
+                for metric, b in ptable.items():
+                    if metric not in PACKAGE_METRICS:
+                        raise r.fail(f"{prefix}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
+                    _validate_bound(r, b, f"{prefix}.packages.{pname}.{metric}")
+        else:
+            if key not in RUN_METRICS:
+                raise r.fail(f"{prefix}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
+            _validate_bound(r, bound, f"{prefix}.{key}")

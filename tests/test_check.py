@@ -11,16 +11,26 @@ from omnitwin.cli import main
 from omnitwin.runner import run_scenario
 from omnitwin.scenario import load_scenario
 
-from .conftest import PAPER_SCENARIOS, ROOT
+from .conftest import ROOT
 
 
-@pytest.mark.parametrize("path", PAPER_SCENARIOS, ids=lambda p: p.stem)
-def test_check_ideal_holds_every_expectation(path, tmp_path, capsys):
-    code = main(["check", str(path), "--engine", "ideal", "--out", str(tmp_path)])
+# every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
+CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name != "soak")
+CASES = [pytest.param(p, "ideal", id=f"{p.stem}-ideal") for p in CHECKED] + [
+    pytest.param(p, "mujoco", id=f"{p.stem}-mujoco", marks=pytest.mark.slow) for p in CHECKED
+]
+
+
+@pytest.mark.parametrize(("path", "engine"), CASES)
+def test_check_holds_every_expectation(path, engine, tmp_path, capsys):
+    code = main(["check", str(path), "--engine", engine, "--out", str(tmp_path)])
     out = capsys.readouterr().out
     assert code == 0, out
     report = json.loads((tmp_path / "check.json").read_text())
-    assert report["passed"] and len(report["rows"]) >= 3
+    assert report["passed"]
+    # both parameter sets hold bounds for this engine, and each holds more than the run-level ones
+    assert {r["parameter_set"] for r in report["rows"]} == {"paper", "physical"}
+    assert len(report["rows"]) >= 8
 
 
 def test_detuned_fstc_fails_check(tmp_path, capsys):
@@ -80,7 +90,7 @@ def test_evaluate_treats_a_missing_metric_as_failure():
 
 
 def test_run_writes_metrics_json_with_the_documented_keys(tmp_path, capsys):
-    assert main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--out", str(tmp_path), "--duration", "2", "--no-record"]) == 0
+    assert main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--engine", "ideal", "--out", str(tmp_path), "--duration", "2", "--no-record"]) == 0
     m = json.loads((tmp_path / "fstc_case2.ideal.metrics.json").read_text())
     for key in ("scenario", "engine", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "min_clearance_m", "collisions", "warnings"):
         assert key in m

@@ -2,7 +2,6 @@
 
 import json
 import math
-import os
 import shutil
 import signal
 import subprocess
@@ -15,7 +14,8 @@ import pytest
 
 from omnitwin.cli import main
 from omnitwin.engine_ideal import IdealPlant
-from omnitwin.faults import Drive, DriveLimits
+from omnitwin.faults import Drive
+from omnitwin.params import DriveLimits
 from omnitwin.params import PAPER
 from omnitwin.runner import run_scenario
 from omnitwin.scenario import SensingSpec, load_scenario
@@ -23,7 +23,6 @@ from omnitwin.sensing import Camera
 
 from .conftest import ROOT
 
-FAULTS = sorted((ROOT / "scenarios" / "faults").glob("*.toml"))
 
 
 def _camera(**kw) -> Camera:
@@ -121,11 +120,6 @@ def test_a_seized_wheel_brakes_a_package_sliding_over_it():
     assert 0.9 * speeds[0] < speeds[1] < speeds[0] - 1e-3
 
 
-@pytest.mark.parametrize("path", FAULTS + [ROOT / "scenarios/crowding/crowd_12.toml"], ids=lambda p: p.stem)
-def test_fault_and_crowding_scenarios_hold_their_expectations(path, tmp_path, capsys):
-    assert main(["check", str(path), "--engine", "ideal", "--out", str(tmp_path)]) == 0, capsys.readouterr().out
-
-
 def test_crowding_has_twelve_packages_and_no_collision():
     s = load_scenario(ROOT / "scenarios/crowding/crowd_12.toml")
     assert len(s.packages) >= 12
@@ -133,9 +127,10 @@ def test_crowding_has_twelve_packages_and_no_collision():
     assert m["collisions"] == 0 and m["min_clearance_m"] > 0
 
 
-def test_soak_first_minute_is_stable_and_delivers():
+@pytest.mark.parametrize("engine", ["ideal", pytest.param("mujoco", marks=pytest.mark.slow)])
+def test_soak_first_minute_is_stable_and_delivers(engine):
     s = load_scenario(ROOT / "scenarios/soak/continuous_feed.toml").with_overrides(duration_s=60.0)
-    m = run_scenario(s).metrics
+    m = run_scenario(s, engine).metrics
     feed = m["feed"]
     assert not m["diverged"] and m["warnings"] == 0 and m["collisions"] == 0
     # two lanes, a release every 3 s, 14.7 s transit: ~16 delivered in the first minute
@@ -153,7 +148,7 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
         return poses
 
     monkeypatch.setattr(IdealPlant, "package_poses", poisoned)
-    code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--out", str(tmp_path), "--no-record"])
+    code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--engine", "ideal", "--out", str(tmp_path), "--no-record"])
     assert code == 1
     metrics = json.loads((tmp_path / "fstc_case1.ideal.metrics.json").read_text())
     assert metrics["diverged"] is True
@@ -172,7 +167,7 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     out.mkdir()
     old.write_text('{"earlier": true}\n')  # an earlier run's output: replaced only by a complete file
     proc = subprocess.Popen(
-        [sys.executable, "-m", "omnitwin", "run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--out", str(out)],
+        [sys.executable, "-m", "omnitwin", "run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--engine", "ideal", "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
     )
     rrd = out / "continuous_feed.ideal.rrd"

@@ -23,6 +23,8 @@ from omnitwin.plant import BoxBody
 CLUSTER = Floor(1.8, 1.6)  # 5 x 6 modules around (0.9, 0.78)
 START = (0.9, 0.78, 0.0)
 PACKAGE = BoxBody("box", 0.8, 0.4, 0.2, 2.0, START)
+# The physics steps the scenarios may use: every validation test runs at each of them.
+PHYSICS_STEPS_S = [1e-3, 2e-3]
 
 
 def noslip_steady_state(params: ConveyorParams, floor: Floor, wheels: np.ndarray, voltages: np.ndarray) -> np.ndarray:
@@ -55,15 +57,16 @@ def cluster_model():
     return mjcf.compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
 
 
-def _settled_plant(model, settle_s: float = 0.2) -> MujocoPlant:
-    plant = MujocoPlant(CLUSTER, PHYSICAL, [PACKAGE], [], 1e-3, model=model)
+def _settled_plant(model, dt: float, settle_s: float = 0.2) -> MujocoPlant:
+    plant = MujocoPlant(CLUSTER, PHYSICAL, [PACKAGE], [], dt, model=model)
     plant.step(np.zeros(CLUSTER.n_wheels), settle_s)
     return plant
 
 
+@pytest.mark.parametrize("dt", PHYSICS_STEPS_S)
 @pytest.mark.parametrize("direction_deg", [0, 60, 120, 180, 240, 300])
-def test_steady_speed_matches_noslip_model(cluster_model, direction_deg):
-    plant = _settled_plant(cluster_model)
+def test_steady_speed_matches_noslip_model(cluster_model, direction_deg, dt):
+    plant = _settled_plant(cluster_model, dt)
     u = np.array([math.cos(math.radians(direction_deg)), math.sin(math.radians(direction_deg))])  # [V]
     voltages = CLUSTER.wheel_drive_xy @ u
     wheels = CLUSTER.wheels_under(plant.package_poses(), PACKAGE.size_xy[None])[0]
@@ -71,12 +74,12 @@ def test_steady_speed_matches_noslip_model(cluster_model, direction_deg):
     start_in_steady_state(plant, voltages, v_pred)
     z0 = plant.package_heights_m()[0]
     speeds, heights, yaw_rates = [], [], []
-    for _ in range(300):  # 0.3 s, 0.18 m
-        plant.step(voltages, 0.001)
+    for _ in range(int(round(0.3 / dt))):  # 0.3 s, 0.18 m
+        plant.step(voltages, dt)
         speeds.append(plant.package_velocities()[0])
         heights.append(plant.package_heights_m()[0])
         yaw_rates.append(plant.package_yaw_rates_rad_s()[0])
-    v_mean = np.mean(speeds[100:], axis=0)
+    v_mean = np.mean(speeds[len(speeds) // 3 :], axis=0)
     print(
         f"dir {direction_deg}: v {v_mean} pred {v_pred} ratio {np.linalg.norm(v_mean) / np.linalg.norm(v_pred):.4f} "
         f"ripple {1e3 * np.ptp(heights):.3f} mm max yaw rate {np.max(np.abs(yaw_rates)):.4f} rad/s"
@@ -87,8 +90,9 @@ def test_steady_speed_matches_noslip_model(cluster_model, direction_deg):
     assert plant.warning_count() == 0
 
 
-def test_package_at_rest_does_not_drift_at_zero_volts(cluster_model):
-    plant = _settled_plant(cluster_model)
+@pytest.mark.parametrize("dt", PHYSICS_STEPS_S)
+def test_package_at_rest_does_not_drift_at_zero_volts(cluster_model, dt):
+    plant = _settled_plant(cluster_model, dt)
     p0 = plant.package_poses()[0]
     plant.step(np.zeros(CLUSTER.n_wheels), 5.0)
     p1 = plant.package_poses()[0]
@@ -98,22 +102,24 @@ def test_package_at_rest_does_not_drift_at_zero_volts(cluster_model):
 
 
 @pytest.mark.slow
-def test_speed_kept_crossing_modules():
+@pytest.mark.parametrize("dt", PHYSICS_STEPS_S)
+def test_speed_kept_crossing_modules(dt):
     floor = Floor(3.0, 1.0)
     pkg = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, 0.0))
-    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, use_cache=False)
+    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], dt, use_cache=False)
     plant.step(np.zeros(floor.n_wheels), 0.2)
     voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
     wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
     v_pred = noslip_steady_state(PHYSICAL, floor, wheels, voltages)
     start_in_steady_state(plant, voltages, v_pred)
     speeds = []
-    for _ in range(2500):  # 2.5 s, 1.5 m: about four module pitches
-        plant.step(voltages, 0.001)
+    for _ in range(int(round(2.5 / dt))):  # 2.5 s, 1.5 m: about four module pitches
+        plant.step(voltages, dt)
         speeds.append(np.linalg.norm(plant.package_velocities()[0]))
     speeds = np.asarray(speeds)
     # 20 ms moving average: the speed the package keeps, not the judder of one roller hand-over
-    smooth = np.convolve(speeds, np.ones(20) / 20, mode="valid")
+    window = int(round(0.02 / dt))
+    smooth = np.convolve(speeds, np.ones(window) / window, mode="valid")
     x_end = plant.package_poses()[0, 0]
     print(f"crossing: x {x_end:.3f} m, speed min {smooth.min():.4f} max {smooth.max():.4f} pred {np.linalg.norm(v_pred):.4f}")
     assert x_end > 1.8
@@ -122,10 +128,10 @@ def test_speed_kept_crossing_modules():
 
 
 # --- window layout (big floors) ---------------------------------------------------------------
-def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0):
+def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0, mask_parked_slots: bool = True):
     floor = Floor(3.0, 1.0)
     pkg = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, yaw))
-    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, layout=layout, use_cache=False)
+    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, layout=layout, use_cache=False, mask_parked_slots=mask_parked_slots)
     plant.step(np.zeros(floor.n_wheels), 0.2)
     voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
     wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
@@ -148,6 +154,16 @@ def test_window_layout_matches_the_full_floor():
     np.testing.assert_allclose(window.wheel_speeds_rad_s(), full.wheel_speeds_rad_s(), atol=1e-4)
     np.testing.assert_allclose(window.wheel_currents_a(), full.wheel_currents_a(), atol=1e-3)
     assert window.warning_count() == 0
+
+
+def test_masking_parked_slots_never_misses_a_contact():
+    """Parked slots leave the broad phase (zeroed body masks): the motion must be the same as
+    with every slot in it. Tolerance: contact order may differ, so round-off only."""
+    masked, _ = _drive_across("window", steps=80)
+    unmasked, _ = _drive_across("window", steps=80, mask_parked_slots=False)
+    np.testing.assert_allclose(masked.package_poses(), unmasked.package_poses(), atol=1e-9)
+    np.testing.assert_allclose(masked.wheel_speeds_rad_s(), unmasked.wheel_speeds_rad_s(), atol=1e-7)
+    assert masked.data.ncon == unmasked.data.ncon
 
 
 def test_window_pool_size_covers_a_rotated_package():

@@ -1,0 +1,244 @@
+"""`omnitwin bench`: speed of the twin (and the ideal engine beside it), measured, never asserted.
+
+Figures: model build time cold (empty cache) and cached (second load); wall time per physics step
+(median and 95th percentile over control periods, each period's wall time divided by its
+physics steps); real-time factor; time per MuJoCo stage (mjData.timer, from a separate pass with
+a timer callback, whose own cost would otherwise bias the step times) and per Python stage of
+the run loop (sensing, controllers, logging, recording, physics). The ideal engine's figures for
+the same scenario are always measured in the same run.
+
+Levers (`--levers`): each changed alone against the baseline, in one process, one after another.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import math
+import os
+import platform
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from omnitwin.scenario import Scenario, load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_SCENARIO = ROOT / "scenarios" / "paper" / "four_packages.toml"
+
+
+def machine_info() -> dict:
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import mujoco
+
+    return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "platform": platform.platform(), "cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "mujoco": mujoco.__version__}
+
+
+def lane_packages_scenario(base: Scenario, n: int) -> Scenario:
+    """n packages on straight west-east lanes spread over the floor's height, FSTC + FICA."""
+    from omnitwin.feed import lane_trajectory
+    from omnitwin.plant import BoxBody
+    from omnitwin.scenario import PackageSpec
+
+    floor = base.floor
+    lanes = np.linspace(0.6, floor.height_m - 0.6, n) if n > 1 else np.array([floor.height_m / 2])
+    packages = []
+    for i, y in enumerate(lanes):
+        traj = lane_trajectory((0.6, float(y)), (floor.width_m - 0.6, float(y)), 0.4)
+        packages.append(PackageSpec(BoxBody(f"P{i + 1}", 0.8, 0.4, 0.2, 2.0, (0.6, float(y), 0.0)), "fstc", traj, True, False))
+    return replace(base, name=f"lanes_{n}", packages=tuple(packages), obstacles=())
+
+
+def _percentiles(values: list[float]) -> dict:
+    a = np.asarray(values)
+    return {"median": float(np.median(a)), "p95": float(np.percentile(a, 95)), "mean": float(np.mean(a))}
+
+
+def build_times(scenario: Scenario, params, plant_options: dict) -> dict:
+    """Cold build (fresh cache dir) and cached load of the twin's model, in seconds."""
+    from omnitwin.engine_mujoco import MujocoPlant
+
+    bodies = [p.body for p in scenario.packages]
+    old = os.environ.get("OMNITWIN_CACHE_DIR")
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["OMNITWIN_CACHE_DIR"] = cache
+        try:
+            t0 = time.perf_counter()
+            MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, **plant_options)
+            cold = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, **plant_options)
+            cached = time.perf_counter() - t0
+        finally:
+            if old is None:
+                os.environ.pop("OMNITWIN_CACHE_DIR", None)
+            else:
+                os.environ["OMNITWIN_CACHE_DIR"] = old
+    return {"cold_s": cold, "cached_s": cached}
+
+
+def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_options: dict | None = None) -> dict:
+    from omnitwin.runner import run_scenario
+
+    stages: dict[str, list[float]] = {}
+    recorders = ()
+    tmp = tempfile.TemporaryDirectory()
+    if record:
+        from omnitwin.recording import RerunRecorder
+
+        recorders = (RerunRecorder(Path(tmp.name) / "bench.rrd", 50.0),)
+    t0 = time.perf_counter()
+    result = run_scenario(scenario, engine, recorders, params=params, stage_times_s=stages, plant_options=plant_options)
+    wall = time.perf_counter() - t0
+    tmp.cleanup()
+    substeps = int(round(scenario.control_period_s / (scenario.physics_step_s if engine == "mujoco" else scenario.ideal_step_s)))
+    per_step_ms = [1e3 * s / substeps for s in stages.get("physics", [])]
+    sim = float(result.t_s[-1])
+    return {
+        "engine": engine,
+        "sim_time_s": sim,
+        "wall_time_s": wall,
+        "real_time_factor": sim / wall,
+        "ms_per_physics_step": _percentiles(per_step_ms) if per_step_ms else None,
+        "python_stage_ms_per_control_step": {k: _percentiles([1e3 * x for x in v]) for k, v in stages.items()},
+        "collisions": result.metrics["collisions"],
+        "warnings": result.metrics["warnings"],
+    }
+
+
+def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: int = 2000) -> dict:
+    """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on)."""
+    import mujoco
+
+    from omnitwin.runner import build_controller, make_plant
+
+    plant = make_plant(scenario, "mujoco", params, plant_options)
+    controller = build_controller(scenario, params)
+    mujoco.set_mjcb_time(time.perf_counter)
+    try:
+        period = scenario.control_period_s
+        for k in range(int(round(steps * scenario.physics_step_s / period))):
+            out = controller.update(k * period, plant.package_poses())
+            plant.step(out.wheel_voltages_v, period)
+        timer = plant.data.timer
+        n = max(int(timer[mujoco.mjtTimer.mjTIMER_STEP].number), 1)
+        return {name: 1e3 * float(timer[i].duration) / n for i, name in enumerate(mujoco.mjTIMERSTRING)}
+    finally:
+        mujoco.set_mjcb_time(None)
+
+
+def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers: bool = False) -> dict:
+    from omnitwin.params import parameter_set
+
+    params = parameter_set(scenario.parameter_set)
+    options = {"layout": layout}
+    report = {"machine": machine_info(), "scenario": scenario.name, "floor_m": [scenario.floor.width_m, scenario.floor.height_m],
+              "modules": scenario.floor.n_modules, "motors": scenario.floor.n_wheels, "packages": len(scenario.packages),
+              "duration_s": scenario.duration_s, "recording": record, "layout": layout}
+    report["build"] = build_times(scenario, params, options)
+    report["mujoco"] = timed_run(scenario, "mujoco", params, record, options)
+    report["ideal"] = timed_run(scenario, "ideal", params, record)
+    report["mujoco_stage_ms_per_step"] = mujoco_stage_times(scenario, params, options)
+    report["ratio_ideal_over_mujoco_speed"] = report["ideal"]["real_time_factor"] / report["mujoco"]["real_time_factor"]
+    if levers:
+        report["levers"] = lever_table(scenario, params, record)
+    return report
+
+
+def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
+    """Each lever alone against the baseline (window layout, 1 ms physics, 10 ms control, recording)."""
+    rows = []
+
+    def row(name: str, s: Scenario, rec: bool, options: dict) -> None:
+        r = timed_run(s, "mujoco", params, rec, options)
+        rows.append({"lever": name, "ms_per_physics_step_median": r["ms_per_physics_step"]["median"], "ms_per_physics_step_p95": r["ms_per_physics_step"]["p95"], "real_time_factor": r["real_time_factor"], "collisions": r["collisions"], "warnings": r["warnings"]})
+
+    row("baseline: window layout, 1 ms physics, 10 ms control, recording on", scenario, record, {"layout": "window"})
+    row("recording off", scenario, False, {"layout": "window"})
+    row("physics step 2 ms", replace(scenario, physics_step_s=0.002), record, {"layout": "window"})
+    row("control period 20 ms", replace(scenario, control_period_s=0.02, ideal_step_s=0.02), record, {"layout": "window"})
+    short = scenario.with_overrides(duration_s=min(1.0, scenario.duration_s))
+    row("full layout (every module in MuJoCo), first 1 s only", short, record, {"layout": "full"})
+    return rows
+
+
+def format_report(r: dict) -> str:
+    m, i = r["mujoco"], r["ideal"]
+    lines = [
+        f"omnitwin bench  {r['machine']['date']}  {r['machine']['cpu']} ({r['machine']['cores']} cores), mujoco {r['machine']['mujoco']}",
+        f"scenario {r['scenario']}: {r['floor_m'][0]:g} x {r['floor_m'][1]:g} m, {r['modules']} modules, {r['motors']} motors, {r['packages']} packages, "
+        f"{r['duration_s']:g} s, recording {'on' if r['recording'] else 'off'}, layout {r['layout']}",
+        f"model build: cold {r['build']['cold_s']:.2f} s, cached {r['build']['cached_s']:.3f} s",
+        f"mujoco: {m['ms_per_physics_step']['median']:.3f} ms/step median, {m['ms_per_physics_step']['p95']:.3f} p95, real-time factor {m['real_time_factor']:.2f}",
+        f"ideal:  real-time factor {i['real_time_factor']:.1f}  ({r['ratio_ideal_over_mujoco_speed']:.1f}x the twin's speed)",
+        "python stages, ms per control step (median): " + ", ".join(f"{k} {v['median']:.3f}" for k, v in m["python_stage_ms_per_control_step"].items()),
+        "mujoco stages, ms per physics step (mean): " + ", ".join(f"{k} {v:.3f}" for k, v in r["mujoco_stage_ms_per_step"].items() if v > 0),
+    ]
+    for row in r.get("levers", []):
+        lines.append(f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/step, RTF {row['real_time_factor']:.2f}")
+    return "\n".join(lines)
+
+
+def _floor_arg(text: str) -> tuple[float, float]:
+    try:
+        w, h = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--floor must look like 10x10, got {text!r}") from None
+    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
+        raise argparse.ArgumentTypeError(f"--floor sides must be finite and > 0, got {text!r}")
+    return w, h
+
+
+def _count_arg(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--packages must be an integer, got {text!r}") from None
+    if not 1 <= n <= 64:
+        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 64, got {n}")
+    return n
+
+
+def add_bench_parser(sub) -> None:
+    from omnitwin.cli import _positive_float
+
+    p = sub.add_parser("bench", help="measure the twin's speed (and the ideal engine's) on the four-package scenario")
+    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
+    p.add_argument("--floor", type=_floor_arg, help="WxH in metres; packages then run on straight lanes")
+    p.add_argument("--packages", type=_count_arg, help="N packages on straight lanes instead of the scenario's")
+    p.add_argument("--duration", type=_positive_float("--duration"))
+    p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
+    p.add_argument("--no-record", action="store_true")
+    p.add_argument("--levers", action="store_true", help="also measure each speed lever alone")
+    p.add_argument("--json", help="write the figures to this file")
+    p.set_defaults(func=cmd_bench)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from omnitwin.floor import Floor
+    from omnitwin.io import write_json_atomic
+
+    scenario = load_scenario(args.scenario)
+    if args.floor is not None:
+        scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))
+    if args.packages is not None or args.floor is not None:
+        scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
+    if args.duration is not None:
+        scenario = scenario.with_overrides(duration_s=args.duration)
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    report = bench(scenario, record=not args.no_record, layout=args.layout, levers=args.levers)
+    print(format_report(report))
+    if args.json:
+        write_json_atomic(args.json, report)
+    return 0
