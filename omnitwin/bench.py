@@ -104,11 +104,13 @@ def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_optio
     substeps = int(round(scenario.control_period_s / (scenario.physics_step_s if engine == "mujoco" else scenario.ideal_step_s)))
     per_step_ms = [1e3 * s / substeps for s in stages.get("physics", [])]
     sim = float(result.t_s[-1])
+    loop_s = sum(sum(v) for v in stages.values())
     return {
         "engine": engine,
         "sim_time_s": sim,
         "wall_time_s": wall,
         "real_time_factor": sim / wall,
+        "loop_real_time_factor": sim / loop_s if loop_s > 0 else None,  # without model build / load
         "ms_per_physics_step": _percentiles(per_step_ms) if per_step_ms else None,
         "python_stage_ms_per_control_step": {k: _percentiles([1e3 * x for x in v]) for k, v in stages.items()},
         "collisions": result.metrics["collisions"],
@@ -161,14 +163,19 @@ def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
 
     def row(name: str, s: Scenario, rec: bool, options: dict) -> None:
         r = timed_run(s, "mujoco", params, rec, options)
-        rows.append({"lever": name, "ms_per_physics_step_median": r["ms_per_physics_step"]["median"], "ms_per_physics_step_p95": r["ms_per_physics_step"]["p95"], "real_time_factor": r["real_time_factor"], "collisions": r["collisions"], "warnings": r["warnings"]})
+        stages = r["python_stage_ms_per_control_step"]
+        rows.append({"lever": name, "ms_per_physics_step_median": r["ms_per_physics_step"]["median"], "ms_per_physics_step_p95": r["ms_per_physics_step"]["p95"],
+                     "ms_per_control_step_median": sum(v["median"] for v in stages.values()), "loop_real_time_factor": r["loop_real_time_factor"],
+                     "real_time_factor": r["real_time_factor"], "collisions": r["collisions"], "warnings": r["warnings"]})
 
-    row("baseline: window layout, 1 ms physics, 10 ms control, recording on", scenario, record, {"layout": "window"})
+    step_ms = 1e3 * scenario.physics_step_s
+    row(f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, 10 ms control, recording {'on' if record else 'off'}", scenario, record, {"layout": "window"})
     row("recording off", scenario, False, {"layout": "window"})
-    row("physics step 2 ms", replace(scenario, physics_step_s=0.002), record, {"layout": "window"})
+    row("physics step 1 ms (before)", replace(scenario, physics_step_s=0.001), record, {"layout": "window"})
+    row("parked slots left in the broad phase (before)", scenario, record, {"layout": "window", "mask_parked_slots": False})
     row("control period 20 ms", replace(scenario, control_period_s=0.02, ideal_step_s=0.02), record, {"layout": "window"})
     short = scenario.with_overrides(duration_s=min(1.0, scenario.duration_s))
-    row("full layout (every module in MuJoCo), first 1 s only", short, record, {"layout": "full"})
+    row("full layout, every module in MuJoCo (before; first 1 s only)", short, record, {"layout": "full"})
     return rows
 
 
@@ -179,13 +186,14 @@ def format_report(r: dict) -> str:
         f"scenario {r['scenario']}: {r['floor_m'][0]:g} x {r['floor_m'][1]:g} m, {r['modules']} modules, {r['motors']} motors, {r['packages']} packages, "
         f"{r['duration_s']:g} s, recording {'on' if r['recording'] else 'off'}, layout {r['layout']}",
         f"model build: cold {r['build']['cold_s']:.2f} s, cached {r['build']['cached_s']:.3f} s",
-        f"mujoco: {m['ms_per_physics_step']['median']:.3f} ms/step median, {m['ms_per_physics_step']['p95']:.3f} p95, real-time factor {m['real_time_factor']:.2f}",
+        f"mujoco: {m['ms_per_physics_step']['median']:.3f} ms/step median, {m['ms_per_physics_step']['p95']:.3f} p95, "
+        f"real-time factor {m['real_time_factor']:.2f} (loop only {m['loop_real_time_factor']:.2f})",
         f"ideal:  real-time factor {i['real_time_factor']:.1f}  ({r['ratio_ideal_over_mujoco_speed']:.1f}x the twin's speed)",
         "python stages, ms per control step (median): " + ", ".join(f"{k} {v['median']:.3f}" for k, v in m["python_stage_ms_per_control_step"].items()),
         "mujoco stages, ms per physics step (mean): " + ", ".join(f"{k} {v:.3f}" for k, v in r["mujoco_stage_ms_per_step"].items() if v > 0),
     ]
     for row in r.get("levers", []):
-        lines.append(f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/step, RTF {row['real_time_factor']:.2f}")
+        lines.append(f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, {row['ms_per_control_step_median']:.2f} ms/control step, loop RTF {row['loop_real_time_factor']:.2f}")
     return "\n".join(lines)
 
 

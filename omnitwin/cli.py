@@ -101,19 +101,27 @@ def _install_stop_handlers() -> list[bool]:
     return flag
 
 
-def run_one(path: str, engine: str, out_dir: Path, seed: int | None, duration: float | None, record: bool, record_hz: float, quiet: bool = False) -> dict:
+def run_one(
+    path: str, engine: str, out_dir: Path, seed: int | None, duration: float | None, record: bool, record_hz: float, quiet: bool = False, params: str | None = None
+) -> dict:
     from omnitwin.io import write_json_atomic
     from omnitwin.runner import run_scenario
 
+    from dataclasses import replace
+
     scenario = load_scenario(path).with_overrides(seed=seed, duration_s=duration)
+    stem = f"{scenario.name}.{engine}"
+    if params is not None and params != scenario.parameter_set:
+        scenario = replace(scenario, parameter_set=params)
+        stem += f".{params}"  # never overwrite the scenario's own-set files
     recorders = []
     if record:
         from omnitwin.recording import RerunRecorder
 
-        recorders.append(RerunRecorder(out_dir / f"{scenario.name}.{engine}.rrd", record_hz))
+        recorders.append(RerunRecorder(out_dir / f"{stem}.rrd", record_hz))
     stop = _install_stop_handlers()
     result = run_scenario(scenario, engine, tuple(recorders), progress=None if quiet else Progress(f"{scenario.name}/{engine}"), stop_requested=lambda: stop[0])
-    metrics_path = out_dir / f"{scenario.name}.{engine}.metrics.json"
+    metrics_path = out_dir / f"{stem}.metrics.json"
     write_json_atomic(metrics_path, result.metrics)
     if not quiet:
         print(_summary(result.metrics))
@@ -126,7 +134,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     load_scenario(args.scenario)  # bad input fails before anything is created
     out_dir = ensure_writable_dir(args.out)
-    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz)
+    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
     if metrics.get("aborted"):
         print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
         return 1 if metrics.get("diverged") else 130
@@ -189,6 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--duration", type=_positive_float("--duration"))
     run.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
     run.add_argument("--record-hz", type=_positive_float("--record-hz"), default=50.0)
+    run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
     run.set_defaults(func=cmd_run)
     check = sub.add_parser("check", help="run scenarios and compare their metrics with the [expect] bounds")
     check.add_argument("scenarios", nargs="*")

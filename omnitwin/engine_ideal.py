@@ -30,6 +30,7 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
+from controllers.allocation import nearest_owner
 from omnitwin.faults import WheelFaults
 from omnitwin.floor import Floor
 from omnitwin.params import ConveyorParams
@@ -118,13 +119,7 @@ class IdealPlant:
     def _assign_wheels(self) -> list[np.ndarray]:
         sets = self.floor.wheels_under(self.pose, self.size_xy)
         # a wheel under two overlapping footprints rolls with the package whose centre is nearer
-        owner = np.full(self.floor.n_wheels, -1)
-        best = np.full(self.floor.n_wheels, np.inf)
-        for p, idx in enumerate(sets):
-            dist = np.hypot(*(self.floor.wheel_xy[idx] - self.pose[p, :2]).T)
-            take = dist < best[idx]
-            owner[idx[take]] = p
-            best[idx[take]] = dist[take]
+        owner = nearest_owner(sets, self.floor.wheel_xy, self.pose[:, :2], self.floor.n_wheels)
         return [idx[owner[idx] == p] for p, idx in enumerate(sets)]
 
     def _advance(self, voltages: np.ndarray) -> None:

@@ -47,6 +47,7 @@ APPLICATION_ID = "omnitwin"
 TIMELINE_TIME = "sim_time"  # duration [s]
 TIMELINE_STEP = "step"  # control step index
 WHEEL_TYPES = 3
+TRAIL_WINDOW_S = 60.0  # the travelled path shows the last minute (the whole path of a paper run)
 PATH_WINDOW = 8  # polyline segments either side of the nearest vertices, for the path error
 
 # Package bottoms rest on the wheels' rolling envelope: mjcf.AXLE_HEIGHT_M + r_W
@@ -406,7 +407,8 @@ class RerunRecorder:
         self._wheel_xy = s.floor.wheel_xy
         self._wheel_type = s.floor.wheel_type
         self._rows = _Rows()
-        self._trail_xy: list[list[np.ndarray]] = [[] for _ in self._names]  # all recorded true xy, per package
+        self._trail_xy: list[list[np.ndarray]] = [[] for _ in self._names]  # recorded true xy, per package
+        self._trail_dropped = 0  # points dropped from the front of every _trail_xy list
         self._last_slot: int | None = None
         self._last_trail_slot: int | None = None
         self._last_trail_step: int | None = None
@@ -684,9 +686,11 @@ class RerunRecorder:
         return out
 
     def _send_trails(self, rows: _Rows) -> None:
-        # A trail row is the whole path up to its frame, thinned to about 10 points a second
-        # plus the newest point: a growing strip costs O(T^2) bytes, so it is sent at trail_hz.
+        # A trail row is the path of the last TRAIL_WINDOW_S up to its frame, thinned to about
+        # 10 points a second plus the newest point: a growing strip costs O(T^2) bytes, so it is
+        # sent at trail_hz, and the window keeps a long run's file and memory growing linearly.
         stride = max(1, round(self.record_hz / 10.0))
+        window = max(1, int(round(TRAIL_WINDOW_S * self.record_hz)))
         steps = [s for s, _, _ in rows.trail]
         times = [t for _, t, _ in rows.trail]
         z = self._bottom_z + 0.004
@@ -694,11 +698,17 @@ class RerunRecorder:
             xy = np.asarray(self._trail_xy[i]).reshape(-1, 2)
             strips = []
             for _, _, count in rows.trail:
-                keep = np.arange(0, count, stride)
+                keep = np.arange(max(0, count - window), count, stride)
                 if count and keep[-1] != count - 1:
                     keep = np.append(keep, count - 1)
-                strips.append(np.column_stack([xy[keep], np.full(len(keep), z)]))
+                strips.append(np.column_stack([xy[keep - self._trail_dropped], np.full(len(keep), z)]))
             self._rec.send_columns(f"{self.paths.package(name)}/travelled", _indexes(steps, times), rr.LineStrips3D.columns(strips=strips))
+        if rows.trail:  # points older than every future window are not needed again
+            drop = max(0, rows.trail[-1][2] - window - self._trail_dropped)
+            if drop:
+                for points in self._trail_xy:
+                    del points[:drop]
+                self._trail_dropped += drop
 
     # -- run level ---------------------------------------------------------------------------------
     def _text(self, step: int, t_s: float, text: str, level: str) -> None:

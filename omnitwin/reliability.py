@@ -85,13 +85,29 @@ def markdown(rows: list[dict], engine: str, params_name: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def noise_seed_sweep(engine: str, stds_m: tuple[float, ...] = (0.1**0.5, 0.1), seeds: int = 10) -> str:
+    """Collisions of two_packages_noise for each noise reading (std 0.316 m = variance 0.1 m^2,
+    or std 0.1 m) over seeds 0..seeds-1, as markdown."""
+    base = load_scenario(ROOT / "scenarios" / "paper" / "two_packages_noise.toml")
+    lines = [f"two_packages_noise on {engine}, {base.parameter_set} parameters, seeds 0-{seeds - 1}:", "", "| noise std [m] | collisions per seed | min clearance [m] |", "|---|---|---|"]
+    for std in stds_m:
+        runs = [run_scenario(replace(base, seed=k, sensing=replace(base.sensing, noise_std_m=std)), engine).metrics for k in range(seeds)]
+        clear = [m["min_clearance_m"] for m in runs]
+        lines.append(f"| {std:.3f} | {[m['collisions'] for m in runs]} | {min(clear):.3f} to {max(clear):.3f} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--engine", choices=("ideal", "mujoco"), default="mujoco")
     parser.add_argument("--params", choices=("paper", "physical"), default="physical")
     parser.add_argument("--out")
+    parser.add_argument("--noise-seeds", action="store_true", help="instead: collisions of the noise scenario over seeds, both noise readings")
     args = parser.parse_args(argv)
-    text = markdown(run_sweeps(args.engine, args.params), args.engine, args.params)
+    if args.noise_seeds:
+        text = noise_seed_sweep(args.engine)
+    else:
+        text = markdown(run_sweeps(args.engine, args.params), args.engine, args.params)
     print(text, end="")
     if args.out:
         from omnitwin.io import write_atomic

@@ -238,19 +238,20 @@ class _Log:
     """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
 
     def __init__(self, steps: int, n: int) -> None:
+        # np.full writes every page now: the resident set is taken at the start, not during the run
         self.a = {
-            "t": np.zeros(steps),
-            "true": np.zeros((steps, n, 3)),
-            "meas": np.zeros((steps, n, 3)),
-            "ref": np.zeros((steps, n, 2)),
-            "err": np.zeros((steps, n, 2)),
-            "sig": np.zeros((steps, n, 2)),
-            "cmd": np.zeros((steps, n, 2)),
-            "adj": np.zeros((steps, n, 2)),
-            "gain": np.zeros((steps, n)),
-            "defl": np.zeros((steps, n)),
-            "vel": np.zeros((steps, n, 2)),
-            "under": np.zeros((steps, n), dtype=np.int64),
+            "t": np.full(steps, 0.0),
+            "true": np.full((steps, n, 3), 0.0),
+            "meas": np.full((steps, n, 3), 0.0),
+            "ref": np.full((steps, n, 2), 0.0),
+            "err": np.full((steps, n, 2), 0.0),
+            "sig": np.full((steps, n, 2), 0.0),
+            "cmd": np.full((steps, n, 2), 0.0),
+            "adj": np.full((steps, n, 2), 0.0),
+            "gain": np.full((steps, n), 0.0),
+            "defl": np.full((steps, n), 0.0),
+            "vel": np.full((steps, n, 2), 0.0),
+            "under": np.full((steps, n), 0, dtype=np.int64),
         }
         self.steps = steps
         self.diagnostics: dict[str, np.ndarray] = {}
@@ -275,7 +276,7 @@ class _Log:
             if store is None or store.shape[1:] != value.shape:
                 if store is not None:  # a variable-size signal (e.g. contact points): not kept in the run log
                     continue
-                store = self.diagnostics[name] = np.zeros((self.steps, *value.shape), dtype=value.dtype)
+                store = self.diagnostics[name] = np.full((self.steps, *value.shape), 0, dtype=value.dtype)
             store[k] = value
 
     def trimmed(self, count: int) -> dict:

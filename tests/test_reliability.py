@@ -182,3 +182,38 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     assert metrics["aborted"].startswith("interrupted at t =") and 0 < metrics["sim_time_s"] < 600
     assert not list(out.glob(".*.tmp")) and not list(out.glob(".*tmp*"))
     subprocess.run([_rerun_cli(), "rrd", "verify", str(rrd)], check=True, capture_output=True)
+
+
+@pytest.mark.slow
+def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypatch, capsys):
+    """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
+    from omnitwin.engine_mujoco import MujocoPlant
+
+    original = MujocoPlant.step
+    calls = {"n": 0}
+
+    def poisoned_step(self, voltages, duration_s):
+        calls["n"] += 1
+        if calls["n"] == 30:  # after 0.3 s
+            self.data.qvel[self._idx.pkg_dof[0]] = math.nan
+        original(self, voltages, duration_s)
+
+    monkeypatch.setattr(MujocoPlant, "step", poisoned_step)
+    code = main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--engine", "mujoco", "--out", str(tmp_path), "--no-record", "--duration", "1"])
+    assert code == 1
+    metrics = json.loads((tmp_path / "fstc_case2.mujoco.metrics.json").read_text())
+    assert metrics["diverged"] is True and metrics["warnings"] >= 1
+    assert "t = 0.300 s" in metrics["aborted"] and "mjWARN_BADQVEL" in metrics["aborted"]
+    assert "diverged at t = 0.300 s" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_twin_is_bit_identical_for_one_seed_and_differs_for_another():
+    s = load_scenario(ROOT / "scenarios/paper/two_packages_noise.toml").with_overrides(duration_s=1.0)
+    a, b = run_scenario(s, "mujoco"), run_scenario(s, "mujoco")
+    c = run_scenario(s.with_overrides(seed=3), "mujoco")
+    np.testing.assert_array_equal(a.true_xyyaw, b.true_xyyaw)
+    np.testing.assert_array_equal(a.command_xy, b.command_xy)
+    strip = lambda m: {k: v for k, v in m.items() if k not in ("wall_time_s", "real_time_factor")}  # noqa: E731
+    assert strip(a.metrics) == strip(b.metrics)
+    assert not np.array_equal(a.true_xyyaw, c.true_xyyaw)
