@@ -31,17 +31,11 @@ DEFAULT_SCENARIO = ROOT / "scenarios" / "paper" / "four_packages.toml"
 
 
 def machine_info() -> dict:
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
     import mujoco
 
-    return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "platform": platform.platform(), "cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "mujoco": mujoco.__version__}
+    from omnitwin.compare import machine_info as platform_info
+
+    return {"date": datetime.datetime.now().isoformat(timespec="seconds"), **platform_info(), "mujoco": mujoco.__version__}
 
 
 def lane_packages_scenario(base: Scenario, n: int) -> Scenario:
@@ -56,7 +50,9 @@ def lane_packages_scenario(base: Scenario, n: int) -> Scenario:
     for i, y in enumerate(lanes):
         traj = lane_trajectory((0.6, float(y)), (floor.width_m - 0.6, float(y)), 0.4)
         packages.append(PackageSpec(BoxBody(f"P{i + 1}", 0.8, 0.4, 0.2, 2.0, (0.6, float(y), 0.0)), "fstc", traj, True, False))
-    return replace(base, name=f"lanes_{n}", packages=tuple(packages), obstacles=())
+    if n > 1 and (lanes[1] - lanes[0]) < 0.5:
+        raise ValueError(f"{n} lanes on a {floor.height_m:g} m floor are closer than 0.5 m: the boxes would overlap")
+    return replace(base, name=f"lanes_{n}", packages=tuple(packages), obstacles=(), expect={}, feed=None, faults=type(base.faults)())
 
 
 def _percentiles(values: list[float]) -> dict:
@@ -158,7 +154,7 @@ def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers:
 
 
 def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
-    """Each lever alone against the baseline (window layout, 1 ms physics, 10 ms control, recording)."""
+    """Each lever alone against the baseline (the scenario's own physics step and control period)."""
     rows = []
 
     def row(name: str, s: Scenario, rec: bool, options: dict) -> None:
@@ -169,7 +165,8 @@ def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
                      "real_time_factor": r["real_time_factor"], "collisions": r["collisions"], "warnings": r["warnings"]})
 
     step_ms = 1e3 * scenario.physics_step_s
-    row(f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, 10 ms control, recording {'on' if record else 'off'}", scenario, record, {"layout": "window"})
+    control_ms = 1e3 * scenario.control_period_s
+    row(f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, {control_ms:g} ms control, recording {'on' if record else 'off'}", scenario, record, {"layout": "window"})
     row("recording off", scenario, False, {"layout": "window"})
     row("physics step 1 ms (before)", replace(scenario, physics_step_s=0.001), record, {"layout": "window"})
     row("parked slots left in the broad phase (before)", scenario, record, {"layout": "window", "mask_parked_slots": False})
@@ -212,8 +209,8 @@ def _count_arg(text: str) -> int:
         n = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"--packages must be an integer, got {text!r}") from None
-    if not 1 <= n <= 64:
-        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 64, got {n}")
+    if not 1 <= n <= 16:  # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
+        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 16, got {n}")
     return n
 
 

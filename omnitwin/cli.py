@@ -1,4 +1,4 @@
-"""The `omnitwin` command: run, check, build-model (and compare, bench where built)."""
+"""The `omnitwin` command: run, compare, check, suggest-expect, bench."""
 
 from __future__ import annotations
 
@@ -90,15 +90,22 @@ def _summary(metrics: dict) -> str:
     return "\n".join(lines)
 
 
-def _install_stop_handlers() -> list[bool]:
-    flag = [False]
+class _StopOnSignal:
+    """Ctrl-C / SIGTERM end the run at the next control step; the old handlers come back after."""
 
-    def handler(signum, frame):  # noqa: ARG001
-        flag[0] = True
+    def __init__(self) -> None:
+        self.requested = False
 
-    signal.signal(signal.SIGTERM, handler)
-    signal.signal(signal.SIGINT, handler)
-    return flag
+    def __enter__(self) -> "_StopOnSignal":
+        def handler(signum, frame):  # noqa: ARG001
+            self.requested = True
+
+        self._old = {sig: signal.signal(sig, handler) for sig in (signal.SIGTERM, signal.SIGINT)}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
 
 
 def run_one(
@@ -119,8 +126,8 @@ def run_one(
         from omnitwin.recording import RerunRecorder
 
         recorders.append(RerunRecorder(out_dir / f"{stem}.rrd", record_hz))
-    stop = _install_stop_handlers()
-    result = run_scenario(scenario, engine, tuple(recorders), progress=None if quiet else Progress(f"{scenario.name}/{engine}"), stop_requested=lambda: stop[0])
+    with _StopOnSignal() as stop:
+        result = run_scenario(scenario, engine, tuple(recorders), progress=None if quiet else Progress(f"{scenario.name}/{engine}"), stop_requested=lambda: stop.requested)
     metrics_path = out_dir / f"{stem}.metrics.json"
     write_json_atomic(metrics_path, result.metrics)
     if not quiet:
@@ -132,7 +139,10 @@ def run_one(
 def cmd_run(args: argparse.Namespace) -> int:
     from omnitwin.io import ensure_writable_dir
 
-    load_scenario(args.scenario)  # bad input fails before anything is created
+    scenario = load_scenario(args.scenario)  # bad input fails before anything is created
+    duration = args.duration if args.duration is not None else scenario.duration_s
+    if duration < scenario.control_period_s:
+        raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
     out_dir = ensure_writable_dir(args.out)
     metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
     if metrics.get("aborted"):
@@ -162,6 +172,10 @@ def cmd_check(args: argparse.Namespace) -> int:
                 result = run_scenario(scenario, engine, params=parameter_set(pset))
                 rows.extend(evaluate(scenario, engine, result.metrics, pset))
     print(format_table(rows))
+    if not rows:
+        print("omnitwin: error: no [expect] bounds matched: nothing was checked", file=sys.stderr)
+        write_json_atomic(out_dir / "check.json", {"passed": False, "rows": [], "reason": "no expectations matched"})
+        return 1
     failed = [r for r in rows if not r.passed]
     write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows]})
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
@@ -180,8 +194,13 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     metrics = run_scenario(scenario, args.engine, params=parameter_set(pset)).metrics
     block = suggest_expectations(scenario, args.engine, metrics, pset, datetime.date.today().isoformat())
     if args.append:
-        with open(args.scenario, "a") as f:
-            f.write("\n" + block)
+        from omnitwin.check import expectation_table
+        from omnitwin.io import write_atomic
+
+        if expectation_table(scenario, args.engine, pset) is not None:
+            raise UsageError(f"{args.scenario}: expect.{args.engine} for the {pset} set exists already; remove it to regenerate")
+        text = Path(args.scenario).read_text()
+        write_atomic(args.scenario, (text.rstrip("\n") + "\n\n" + block).encode())
     print(block, end="")
     return 0
 

@@ -1074,7 +1074,7 @@ def _parse_engines(text: str) -> tuple[str, str]:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from omnitwin.cli import UsageError, _install_stop_handlers
+    from omnitwin.cli import UsageError, _StopOnSignal
     from omnitwin.io import ensure_writable_dir, write_atomic
     from omnitwin.params import PARAMETER_SETS
 
@@ -1092,24 +1092,24 @@ def cmd_compare(args: argparse.Namespace) -> int:
         if s.control_period_s > s.duration_s:
             raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")
     out_dir = ensure_writable_dir(args.out)
-    stop = _install_stop_handlers()
-    quiet = not sys.stderr.isatty()
-    if not args.all:
-        comparison, files = compare_scenario(scenarios[0], out_dir, args.params, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop[0])
-        print(verdict_sentence(comparison))
-        print(f"wrote {files.json}, {files.markdown}, " + ", ".join(str(p) for p in files.figures.values()) + (f", {files.rrd}" if files.rrd else ""))
-        return 130 if stop[0] else 0
-    sets = [args.params] if args.params else list(PARAMETER_SETS)
-    rows = []
-    for pset in sets:
-        sub = ensure_writable_dir(out_dir / pset)
-        for s in scenarios:
-            if stop[0]:
-                break
-            comparison, files = compare_scenario(s, sub, pset, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop[0])
-            rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
-            print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
-    summary = out_dir / "summary.md"
-    write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
-    print(f"wrote {summary}")
-    return 130 if stop[0] else 0
+    with _StopOnSignal() as stop:
+        quiet = not sys.stderr.isatty()
+        if not args.all:
+            comparison, files = compare_scenario(scenarios[0], out_dir, args.params, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop.requested)
+            print(verdict_sentence(comparison))
+            print(f"wrote {files.json}, {files.markdown}, " + ", ".join(str(p) for p in files.figures.values()) + (f", {files.rrd}" if files.rrd else ""))
+            return 130 if stop.requested else 0
+        sets = [args.params] if args.params else list(PARAMETER_SETS)
+        rows = []
+        for pset in sets:
+            sub = ensure_writable_dir(out_dir / pset)
+            for s in scenarios:
+                if stop.requested:
+                    break
+                comparison, files = compare_scenario(s, sub, pset, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop.requested)
+                rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
+                print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
+        summary = out_dir / "summary.md"
+        write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
+        print(f"wrote {summary}")
+        return 130 if stop.requested else 0

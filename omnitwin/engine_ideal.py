@@ -82,6 +82,7 @@ class IdealPlant:
         self.wheels_under_package: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * n
         self.faults = faults or WheelFaults.none(floor.n_wheels)
         self._live = ~(self.faults.dead | self.faults.seized)
+        self._coast_decay = math.exp(-step_s * params.wheel.axle_damping_nm_s_per_rad / params.wheel.inertia_kg_m2)
 
     # -- the linear system of one package and the wheels rolling on it --------------------------
     def _package_system(self, rolling: tuple[int, int, int], live: tuple[int, int, int], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
@@ -128,12 +129,16 @@ class IdealPlant:
         under = np.zeros(self.floor.n_wheels, dtype=bool)
         for idx in sets:
             under[idx] = True
-        # free wheels: exact 2x2 update, vectorised
-        free = ~under
+        # free, driven wheels: exact 2x2 update of eq. 3-4, vectorised
+        free = ~under & self._live
         state = np.stack([self.omega[free], self.current[free]])
         new = self._free_phi @ state + self._free_gamma @ voltages[free][None]
         self.omega[free], self.current[free] = new[0], new[1]
-        self._apply_fault_state()
+        if self.faults.any:
+            # open circuit: a dead free wheel coasts under zeta alone (exact); a seized hub stands
+            dead_free = ~under & self.faults.dead
+            self.omega[dead_free] *= self._coast_decay
+            self.omega[self.faults.seized] = 0.0
         types = self.floor.wheel_type
         r_w = self.params.wheel.radius_m
         gravity = 9.81
@@ -162,18 +167,8 @@ class IdealPlant:
             deviation = self._deviation_decay * deviation + (1.0 - self._deviation_decay) * target
             self.current[live] = (x[4:7] / n_j)[t_live] + deviation
             self.omega[rolling] = self.floor.wheel_drive_xy[rolling] @ self.velocity[p] / r_w
-        self._apply_fault_state()
         self.wheels_under_package = sets
         self.time_s += self.step_s
-
-    def _apply_fault_state(self) -> None:
-        dead, seized = self.faults.dead, self.faults.seized
-        if np.any(dead | seized):
-            self.current[dead | seized] = 0.0
-            self.omega[seized] = 0.0
-            # a dead free wheel coasts down under zeta alone: exact decay over one step
-            free_dead = dead & ~np.isin(np.arange(self.floor.n_wheels), np.concatenate(self.wheels_under_package) if self.wheels_under_package else [])
-            self.omega[free_dead] *= math.exp(-self.step_s * self.params.wheel.axle_damping_nm_s_per_rad / self.params.wheel.inertia_kg_m2)
 
     # -- Plant protocol ---------------------------------------------------------------------------
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
@@ -200,5 +195,3 @@ class IdealPlant:
     def diagnostics(self) -> dict[str, np.ndarray]:
         return {"wheels_under_count": np.array([len(s) for s in self.wheels_under_package])}
 
-    def warnings(self) -> int:
-        return 0

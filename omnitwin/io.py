@@ -43,7 +43,10 @@ def write_json_atomic(path: str | Path, obj: Any) -> None:
 def ensure_writable_dir(path: str | Path) -> Path:
     """Create the directory and prove we can write there, before any simulation starts."""
     path = Path(path)
-    path.mkdir(parents=True, exist_ok=True)
-    probe = tempfile.NamedTemporaryFile(dir=path, prefix=".omnitwin-probe-", delete=True)
-    probe.close()
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = tempfile.NamedTemporaryFile(dir=path, prefix=".omnitwin-probe-", delete=True)
+        probe.close()
+    except OSError as exc:
+        raise NotADirectoryError(f"{path}: output directory is not writable ({exc.strerror or exc})") from None
     return path

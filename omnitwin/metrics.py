@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from omnitwin.trajectory import distance_to_polyline
+from omnitwin.trajectory import distance_to_polyline, segments_distance
 
 RUN_METRICS = (
     "sim_time_s",
@@ -53,7 +53,7 @@ def rectangle_corners(poses_xyyaw: np.ndarray, size_xy: np.ndarray) -> np.ndarra
     return np.stack([x, y], axis=-1)
 
 
-def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Separating-axis test, vectorised over leading dims: (T, 4, 2) x2 -> (T,) bool."""
     result = np.ones(a.shape[0], dtype=bool)
     for poly in (a, b):
@@ -67,12 +67,6 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return result
 
 
-def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    ab = b - a
-    t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-18), 0.0, 1.0)
-    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
-
-
 def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Boundary-to-boundary distance of two rectangles over time, 0 where they overlap: (T,)."""
     dist = np.full(a.shape[0], np.inf)
@@ -81,8 +75,8 @@ def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
             p = p_poly[:, k][:, None, :]
             seg_a = q_poly
             seg_b = np.roll(q_poly, -1, axis=1)
-            dist = np.minimum(dist, _point_segment_distance(p, seg_a, seg_b).min(axis=1))
-    return np.where(_overlap(a, b), 0.0, dist)
+            dist = np.minimum(dist, segments_distance(p, seg_a, seg_b).min(axis=1))
+    return np.where(rectangles_overlap(a, b), 0.0, dist)
 
 
 def count_intervals(flags: np.ndarray) -> int:

@@ -151,6 +151,7 @@ def run_scenario(
         log = _Log(n_steps + 1, n)
         feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         memory_mb = []
+        steps_per_minute = int(round(60.0 / period))
         aborted = None
         recorded = 0
         clock = StageClock(stage_times_s)
@@ -176,7 +177,7 @@ def run_scenario(
             for r in recorders:
                 r.log_step(frame)
             clock.lap("recording")
-            if k % int(round(60.0 / period)) == 0:
+            if feed is not None and k % steps_per_minute == 0:
                 memory_mb.append(_resident_memory_mb())
             cause = _divergence(plant, true, control)
             if cause is not None:
@@ -186,11 +187,16 @@ def run_scenario(
                 if k != n_steps:
                     aborted = f"interrupted at t = {t:.3f} s"
                 break
-            plant.step(control.wheel_voltages_v, period)
+            try:
+                plant.step(control.wheel_voltages_v, period)
+            except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
+                aborted = f"diverged at t = {t:.3f} s: {exc}"
+                break
             clock.lap("physics")
             if progress is not None:
                 progress(t + period, scenario.duration_s)
-        memory_mb.append(_resident_memory_mb())
+        if feed is not None:
+            memory_mb.append(_resident_memory_mb())
         arr = log.trimmed(recorded)
         sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
         obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)

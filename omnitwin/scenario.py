@@ -19,6 +19,7 @@ from controllers.fstc import FstcParams
 from omnitwin.faults import WheelFaults, modules_along
 from omnitwin.feed import FeedSpec, lane_trajectory, parking_pose
 from omnitwin.floor import Floor
+from omnitwin.metrics import rectangle_corners, rectangles_overlap
 from omnitwin.params import PARAMETER_SETS, DriveLimits
 from omnitwin.plant import BoxBody
 from omnitwin.trajectory import NAMED_CURVES, BezierTrajectory
@@ -136,7 +137,7 @@ LIMIT_KEYS = {"max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2"
 PACKAGE_KEYS = {"name", "size_m", "mass_kg", "start", "trajectory", "trajectory_duration_s", "controller", "fica", "feedforward"}
 OBSTACLE_KEYS = {"name", "size_m", "pose"}
 PID_KEYS = {"closed_loop_time_constant_s"}
-FSTC_KEYS = {f.name for f in fields(FstcParams)} - {"input_sets", "output_singletons_v"}
+FSTC_KEYS = {f.name for f in fields(FstcParams)} - {"input_sets", "output_singletons_v", "z_band_m"}
 
 
 class _Reader:
@@ -210,24 +211,6 @@ class _Reader:
         if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
             raise self.fail(key, "expected an array of tables ([[" + key + "]])")
         return value
-
-
-def _footprint_corners(x: float, y: float, yaw: float, length: float, width: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    local = 0.5 * np.array([[length, width], [-length, width], [-length, -width], [length, -width]])
-    return local @ np.array([[c, s], [-s, c]]) + (x, y)
-
-
-def _rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:
-    """Separating-axis test of two convex quadrilaterals given by their (4, 2) corners."""
-    for poly in (a, b):
-        for i in range(4):
-            edge = poly[(i + 1) % 4] - poly[i]
-            axis = np.array([-edge[1], edge[0]])
-            pa, pb = a @ axis, b @ axis
-            if pa.max() <= pb.min() or pb.max() <= pa.min():
-                return False
-    return True
 
 
 def _box(reader: _Reader, entry: dict, prefix: str, pose_key: str, default_name: str) -> BoxBody:
@@ -322,7 +305,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
 
     fstc_t = r.table(data, "fstc")
     r.check_keys(fstc_t, FSTC_KEYS, "fstc.")
-    fstc_kwargs = {k: r.number(fstc_t, k, "fstc.", minimum=0.0) for k in fstc_t}
+    fstc_kwargs = {k: r.number(fstc_t, k, "fstc.", minimum=0.0, strict=k != "derivative_filter_s") for k in fstc_t}
     fstc = FstcParams(**fstc_kwargs)
     pid_t = r.table(data, "pid")
     r.check_keys(pid_t, PID_KEYS, "pid.")
@@ -388,10 +371,10 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
             raise r.fail(f"{label}.{key}", f"centre ({x:g}, {y:g}) is off the {floor.width_m:g} x {floor.height_m:g} m floor")
         if body.length_m > max(floor.width_m, floor.height_m):
             raise r.fail(f"{label}.size_m", f"box {body.length_m:g} m long is larger than the floor")
-    corners = [_footprint_corners(*b.start_xyyaw, b.length_m, b.width_m) for _, b, _ in bodies]
+    corners = [rectangle_corners(np.array([b.start_xyyaw]), b.size_xy) for _, b, _ in bodies]
     for i in range(len(bodies)):
         for j in range(i + 1, len(bodies)):
-            if _rectangles_overlap(corners[i], corners[j]):
+            if rectangles_overlap(corners[i], corners[j])[0]:
                 raise r.fail(f"{bodies[j][0]}.{bodies[j][2]}", f"footprint overlaps {bodies[i][1].name!r} at the start")
 
     if feed is not None:
@@ -486,8 +469,6 @@ def _parse_feed(r: _Reader, t: dict, floor: Floor) -> FeedSpec:
         exit_tolerance_m=r.number(t, "exit_tolerance_m", "feed.", 0.3, minimum=0.0),
         controller=controller,
     )
-    for a, b in spec.lanes:
-        lane_trajectory(a, b, spec.speed_m_per_s)  # validates
     return spec
 
 

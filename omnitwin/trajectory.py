@@ -77,16 +77,17 @@ def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.n
     p = np.atleast_2d(np.asarray(points_xy, dtype=float))
     line = np.asarray(polyline_xy, dtype=float)
     if len(line) < 64:
-        return _segments_distance(p[:, None, :], line[:-1][None], line[1:][None]).min(axis=1)
+        return segments_distance(p[:, None, :], line[:-1][None], line[1:][None]).min(axis=1)
     _, nearest = cKDTree(line).query(p, k=4)
     best = np.full(len(p), np.inf)
     for column in nearest.T:
         for lo in (np.maximum(column - 1, 0), np.minimum(column, len(line) - 2)):
-            best = np.minimum(best, _segments_distance(p, line[lo], line[lo + 1]))
+            best = np.minimum(best, segments_distance(p, line[lo], line[lo + 1]))
     return best
 
 
-def _segments_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def segments_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance [m] from points p to segments a-b, broadcast over leading dimensions."""
     ab = b - a
     t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-18), 0.0, 1.0)
     return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)

@@ -11,7 +11,7 @@ from controllers.fstc import FstcParams, fstc_output
 from controllers.fuzzy import triangular_membership
 from omnitwin.params import ModuleGeometry
 
-skfuzzy = pytest.importorskip("skfuzzy")
+import skfuzzy  # noqa: E402  (test dependency: the independent oracle)
 PI = math.pi
 
 

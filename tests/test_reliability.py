@@ -63,27 +63,38 @@ def test_drive_limits_clamp_and_slew():
     assert out[-1] == pytest.approx([2.0, -2.0])  # 1.2 m/s / 0.6 = 2 V cap, below the 24 V saturation
 
 
-def test_dead_wheels_carry_no_current_and_seized_wheels_never_turn():
-    s = load_scenario(ROOT / "scenarios/faults/dead_wheel_per_module.toml").with_overrides(duration_s=6.0)
-    faults = s.wheel_faults()
-    assert 20 < np.count_nonzero(faults.dead) < s.floor.n_modules  # one per module along two paths
-    plant_holder = {}
-    import omnitwin.runner as runner
+def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
+    from omnitwin.faults import WheelFaults
+    from omnitwin.floor import Floor
+    from omnitwin.params import PHYSICAL
+    from omnitwin.plant import BoxBody
 
-    original = runner.make_plant
+    floor = Floor(3.0, 2.0)
+    body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
+    under = floor.wheels_under(np.array([body.start_xyyaw]), body.size_xy[None])[0]
+    dead = np.zeros(floor.n_wheels, dtype=bool)
+    dead[under[floor.wheel_type[under] == 1]] = True  # every wheel under the box that drives along -y
+    volts = np.zeros(floor.n_wheels)
+    volts[under] = floor.wheel_drive_xy[under] @ np.array([0.0, 0.3])
+    speeds = []
+    for faults in (WheelFaults.none(floor.n_wheels), WheelFaults(dead, np.zeros_like(dead))):
+        plant = IdealPlant(floor, PHYSICAL, [body], 0.01, faults=faults)
+        for _ in range(30):
+            plant.step(volts, 0.01)
+        speeds.append(plant.package_velocities()[0, 1])
+    # +y is driven by the type-1 wheels (d = (0, -1)) at -0.3 V and by types 0 and 2 at +0.15 V:
+    # with the type-1 motors dead, only the others drive, so the box is clearly slower
+    assert 0 < speeds[1] < 0.8 * speeds[0]
+    assert np.all(plant.wheel_currents_a()[dead] == 0.0)
 
-    def spy(*a, **kw):
-        plant_holder["p"] = original(*a, **kw)
-        return plant_holder["p"]
-
-    runner.make_plant = spy
-    try:
-        m = run_scenario(s).metrics
-    finally:
-        runner.make_plant = original
-    plant = plant_holder["p"]
-    assert np.all(plant.wheel_currents_a()[faults.dead] == 0.0)
-    assert m["collisions"] == 0
+    # a dead free wheel spinning at 20 rad/s coasts down under zeta alone: exp(-zeta t / I_W)
+    free_dead = np.zeros(floor.n_wheels, dtype=bool)
+    free_dead[0] = True
+    plant = IdealPlant(floor, PHYSICAL, [], 0.001, faults=WheelFaults(free_dead, np.zeros_like(free_dead)))
+    plant.omega[0] = 20.0
+    plant.step(np.full(floor.n_wheels, 1.0), 0.0002)  # a 1 V command must not reach an open circuit
+    w = PHYSICAL.wheel
+    assert plant.wheel_speeds_rad_s()[0] == pytest.approx(20.0 * math.exp(-0.001 * w.axle_damping_nm_s_per_rad / w.inertia_kg_m2), rel=1e-12)
 
     s2 = load_scenario(ROOT / "scenarios/faults/seized_wheels.toml")
     seized = s2.wheel_faults().seized
@@ -133,19 +144,28 @@ def test_soak_first_minute_is_stable_and_delivers(engine):
     m = run_scenario(s, engine).metrics
     feed = m["feed"]
     assert not m["diverged"] and m["warnings"] == 0 and m["collisions"] == 0
-    # two lanes, a release every 3 s, 14.7 s transit: ~16 delivered in the first minute
-    assert feed["released"] == 21 and feed["delivered"] >= 14 and feed["failed"] == 0
+    # two lanes, a release every 3 s from t = 0: 21 released in 60 s; a lane is 8.8 m at 0.6 m/s
+    # (14.7 s), so the packages released before t = 45.3 s (16 of them) have arrived
+    assert feed["released"] == 21 and feed["delivered"] == 16 and feed["failed"] == 0
     assert feed["throughput_per_hour"] == pytest.approx(feed["delivered"] * 60)
 
 
 def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatch, capsys):
     original = IdealPlant.package_poses
+    original_step = IdealPlant.step
+    steps = {"n": 0}
+
+    def counting_step(self, voltages, duration_s):
+        steps["n"] += 1
+        original_step(self, voltages, duration_s)
 
     def poisoned(self):
         poses = original(self)
-        if self.time_s > 0.5:
+        if steps["n"] >= 50:  # from the 51st control step on, t = 0.50 s
             poses[0, 0] = math.nan
         return poses
+
+    monkeypatch.setattr(IdealPlant, "step", counting_step)
 
     monkeypatch.setattr(IdealPlant, "package_poses", poisoned)
     code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--engine", "ideal", "--out", str(tmp_path), "--no-record"])
@@ -158,7 +178,10 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
 
 def _rerun_cli() -> str:
     exe = Path(sys.executable).with_name("rerun")
-    return str(exe) if exe.exists() else shutil.which("rerun")
+    found = str(exe) if exe.exists() else shutil.which("rerun")
+    if found is None:
+        pytest.fail("the rerun CLI (installed with rerun-sdk) is missing")
+    return found
 
 
 def test_sigterm_mid_run_leaves_valid_files(tmp_path):
@@ -171,10 +194,17 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
     )
     rrd = out / "continuous_feed.ideal.rrd"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not any(out.glob(".continuous_feed.ideal.rrd*")):
+    deadline = time.monotonic() + 120
+    # wait until the recording grows past its static part (the first flush: the run is under way)
+    first_size = None
+    while True:
+        assert time.monotonic() < deadline and proc.poll() is None, "the run did not start recording"
+        sizes = [f.stat().st_size for f in out.glob(".continuous_feed.ideal.rrd*")]
+        if sizes and first_size is None:
+            first_size = sizes[0]
+        elif sizes and sizes[0] > first_size + 500_000:  # half a megabyte of time series: steps are being logged
+            break
         time.sleep(0.2)
-    time.sleep(3.0)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err.decode()
@@ -189,6 +219,8 @@ def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypat
     """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
     from omnitwin.engine_mujoco import MujocoPlant
 
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
+
     original = MujocoPlant.step
     calls = {"n": 0}
 
@@ -199,9 +231,9 @@ def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypat
         original(self, voltages, duration_s)
 
     monkeypatch.setattr(MujocoPlant, "step", poisoned_step)
-    code = main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--engine", "mujoco", "--out", str(tmp_path), "--no-record", "--duration", "1"])
+    code = main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--engine", "mujoco", "--out", str(tmp_path / "out"), "--no-record", "--duration", "1"])
     assert code == 1
-    metrics = json.loads((tmp_path / "fstc_case2.mujoco.metrics.json").read_text())
+    metrics = json.loads((tmp_path / "out" / "fstc_case2.mujoco.metrics.json").read_text())
     assert metrics["diverged"] is True and metrics["warnings"] >= 1
     assert "t = 0.300 s" in metrics["aborted"] and "mjWARN_BADQVEL" in metrics["aborted"]
     assert "diverged at t = 0.300 s" in capsys.readouterr().err
