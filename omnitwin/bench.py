@@ -16,7 +16,6 @@ import argparse
 import datetime
 import math
 import os
-import platform
 import tempfile
 import time
 from dataclasses import replace

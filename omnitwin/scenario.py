@@ -17,7 +17,7 @@ import numpy as np
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
 from omnitwin.faults import WheelFaults, modules_along
-from omnitwin.feed import FeedSpec, lane_trajectory, parking_pose
+from omnitwin.feed import FeedSpec, parking_pose
 from omnitwin.floor import Floor
 from omnitwin.metrics import rectangle_corners, rectangles_overlap
 from omnitwin.params import PARAMETER_SETS, DriveLimits
