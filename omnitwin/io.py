@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -36,8 +37,23 @@ def write_atomic(path: str | Path, data: bytes) -> None:
         raise
 
 
+def _finite_or_none(obj: Any) -> Any:
+    """JSON has no NaN or inf: an undefined number is written as null."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite_or_none(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite_or_none(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _finite_or_none(obj.tolist())
+    if isinstance(obj, np.generic):
+        return _finite_or_none(obj.item())
+    return obj
+
+
 def write_json_atomic(path: str | Path, obj: Any) -> None:
-    write_atomic(path, (json.dumps(obj, indent=2, default=_default, allow_nan=False) + "\n").encode())
+    write_atomic(path, (json.dumps(_finite_or_none(obj), indent=2, default=_default, allow_nan=False) + "\n").encode())
 
 
 def ensure_writable_dir(path: str | Path) -> Path:

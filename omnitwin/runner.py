@@ -331,7 +331,8 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         yaw = np.unwrap(result.true_xyyaw[:, i, 2])
         m["yaw_drift_rad"] = float(np.max(np.abs(yaw - yaw[0])))
         slip = result.diagnostics.get("slip_m_per_s")
-        m["max_slip_m_per_s"] = float(np.max(slip[:, i])) if slip is not None and slip.size else None
+        # slip is undefined (NaN) while no wheel is under the package (parked, or off the floor)
+        m["max_slip_m_per_s"] = float(np.nanmax(slip[:, i])) if slip is not None and slip.size and np.any(np.isfinite(slip[:, i])) else None
         no_wheels = result.diagnostics.get("wheels_under_count")
         m["time_without_wheels_s"] = float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
         packages.append(m)

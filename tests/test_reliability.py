@@ -249,3 +249,15 @@ def test_the_twin_is_bit_identical_for_one_seed_and_differs_for_another():
     strip = lambda m: {k: v for k, v in m.items() if k not in ("wall_time_s", "real_time_factor")}  # noqa: E731
     assert strip(a.metrics) == strip(b.metrics)
     assert not np.array_equal(a.true_xyyaw, c.true_xyyaw)
+
+
+@pytest.mark.slow
+def test_metrics_file_is_written_when_a_value_is_undefined(tmp_path):
+    """Parked feed slots have no wheel under them, so the twin's slip is undefined (NaN) for them:
+    the metrics file must still be written, with null there (JSON has no NaN)."""
+    code = main(["run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--engine", "mujoco", "--duration", "2", "--no-record", "--out", str(tmp_path)])
+    assert code == 0
+    metrics = json.loads((tmp_path / "continuous_feed.mujoco.metrics.json").read_text())
+    slips = {p["name"]: p["max_slip_m_per_s"] for p in metrics["packages"]}
+    assert slips["F12"] is None  # never released in 2 s
+    assert slips["F1"] is not None and slips["F1"] >= 0  # released at t = 0
