@@ -91,10 +91,15 @@ def test_missing_file_and_directory(tmp_path):
         load_scenario(tmp_path)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads any file")
-def test_unreadable_file(tmp_path):
+def test_unreadable_file(tmp_path, monkeypatch):
     p = _write(tmp_path, BASE)
-    p.chmod(0)
+    if os.geteuid() != 0:
+        p.chmod(0)
+    else:  # root reads any file: make the read fail the way a permission error does
+        def denied(self):
+            raise PermissionError(13, "Permission denied", str(self))
+
+        monkeypatch.setattr(Path, "read_bytes", denied)
     with pytest.raises(ScenarioError, match="not readable"):
         load_scenario(p)
 
