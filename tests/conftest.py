@@ -1,3 +1,5 @@
+import shutil
+import sys
 from pathlib import Path
 
 import pytest
@@ -10,3 +12,12 @@ PAPER_SCENARIOS = sorted((ROOT / "scenarios" / "paper").glob("*.toml"))
 def _isolated_cache(tmp_path_factory, monkeypatch):
     # compiled-model cache per test session, never the user's own
     monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "model-cache"))
+
+
+def rerun_cli() -> str:
+    """The `rerun` executable installed with rerun-sdk (a declared dependency: missing is a failure)."""
+    beside = Path(sys.executable).with_name("rerun")
+    found = str(beside) if beside.exists() else shutil.which("rerun")
+    if found is None:
+        pytest.fail("the rerun CLI (installed with rerun-sdk) is missing")
+    return found

@@ -1,9 +1,7 @@
 """Rerun recordings: read back with rerun.chunk.RrdReader (no viewer) and checked with `rerun rrd verify`."""
 
 import os
-import shutil
 import subprocess
-import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -16,21 +14,15 @@ from omnitwin.runner import run_scenario
 from omnitwin.scenario import load_scenario
 from omnitwin.trajectory import distance_to_polyline
 
+from .conftest import rerun_cli
+
 ROOT = Path(__file__).resolve().parents[1]
 TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
 OBSTACLE = ROOT / "scenarios" / "paper" / "static_obstacle.toml"
 
 
-def _rerun_cli() -> str:
-    beside = Path(sys.executable).with_name("rerun")
-    found = str(beside) if beside.exists() else shutil.which("rerun")
-    if found is None:
-        pytest.skip("the rerun CLI (installed with rerun-sdk) is not on PATH")
-    return found
-
-
 def verify(path: Path) -> None:
-    out = subprocess.run([_rerun_cli(), "rrd", "verify", str(path)], check=False, capture_output=True, text=True, timeout=120)
+    out = subprocess.run([rerun_cli(), "rrd", "verify", str(path)], check=False, capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, f"rerun rrd verify {path} failed:\n{out.stdout}\n{out.stderr}"
 
 

@@ -2,12 +2,10 @@
 
 import json
 import math
-import shutil
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,7 +19,7 @@ from omnitwin.runner import run_scenario
 from omnitwin.scenario import SensingSpec, load_scenario
 from omnitwin.sensing import Camera
 
-from .conftest import ROOT
+from .conftest import ROOT, rerun_cli
 
 
 
@@ -176,14 +174,6 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
     assert "diverged at t = 0.50" in capsys.readouterr().err
 
 
-def _rerun_cli() -> str:
-    exe = Path(sys.executable).with_name("rerun")
-    found = str(exe) if exe.exists() else shutil.which("rerun")
-    if found is None:
-        pytest.fail("the rerun CLI (installed with rerun-sdk) is missing")
-    return found
-
-
 def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     out = tmp_path / "out"
     old = out / "continuous_feed.ideal.metrics.json"
@@ -211,7 +201,7 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     metrics = json.loads(old.read_text())
     assert metrics["aborted"].startswith("interrupted at t =") and 0 < metrics["sim_time_s"] < 600
     assert not list(out.glob(".*.tmp")) and not list(out.glob(".*tmp*"))
-    subprocess.run([_rerun_cli(), "rrd", "verify", str(rrd)], check=True, capture_output=True)
+    subprocess.run([rerun_cli(), "rrd", "verify", str(rrd)], check=True, capture_output=True)
 
 
 @pytest.mark.slow
