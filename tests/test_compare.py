@@ -132,6 +132,9 @@ def test_no_slip_engine_shows_no_slip_and_both_traction_estimates_agree(short_ob
         assert np.nanmax(series.slip_m_per_s[with_wheels, 0]) < 1e-9
         settled = result.t_s > 1.0  # after the start-up transient
         ratio = np.median(series.traction_wheel_side_n[settled, 0]) / np.median(series.traction_n[settled, 0])
+        # rel 0.15: the wheel-side force differentiates omega numerically, and a wheel the package
+        # captures jumps to the no-slip speed in one step (the ideal hand-over), so the two estimates
+        # of the same force differ by those transients; a wrong sign or missing term is off by far more
         assert ratio == pytest.approx(1.0, rel=0.15)
 
 
