@@ -1,5 +1,5 @@
 import sys
 
-from omnitwin.cli import main
+from omnitwin.cli.main import main
 
 sys.exit(main())

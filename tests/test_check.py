@@ -6,13 +6,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from omnitwin.check import evaluate
-from omnitwin.cli import main
-from omnitwin.runner import run_scenario
-from omnitwin.scenario import load_scenario
+from omnitwin.analysis.check import evaluate
+from omnitwin.cli.main import main
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
-
 
 # every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
 CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name != "soak")

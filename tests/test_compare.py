@@ -4,7 +4,6 @@ MuJoCo-free: the "mujoco" side is replaced by the ideal engine (itself, or with 
 parameter set), which is what makes exact expectations possible (distance 0, slip 0).
 """
 
-import argparse
 import json
 import struct
 import zlib
@@ -14,12 +13,11 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from omnitwin import cli
-from omnitwin.compare import (
+from omnitwin.cli.main import main
+from omnitwin.analysis.compare import (
     PNG_SIGNATURE,
     Canvas,
     ContactCapture,
-    add_compare_parser,
     compare_results,
     compare_scenario,
     encode_png,
@@ -27,9 +25,9 @@ from omnitwin.compare import (
     nice_ticks,
     summary_markdown,
 )
-from omnitwin.params import PAPER, PHYSICAL
-from omnitwin.runner import run_scenario
-from omnitwin.scenario import load_scenario
+from omnitwin.model.params import PAPER, PHYSICAL
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 OBSTACLE = ROOT / "scenarios" / "paper" / "static_obstacle.toml"
@@ -211,20 +209,7 @@ def test_summary_lists_machine_and_every_package(written):
 
 # --- CLI ------------------------------------------------------------------------------------------
 def _main(argv: list[str]) -> int:
-    """cli.main with the compare subcommand, whether or not cli.build_parser registers it yet."""
-    parser = cli.build_parser()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    if "compare" not in sub.choices:
-        add_compare_parser(sub)
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except cli.ScenarioError as exc:
-        print(exc)
-        return cli.EXIT_BAD_INPUT
-    except cli.UsageError as exc:
-        print(exc)
-        return cli.EXIT_BAD_INPUT
+    return main(argv)
 
 
 def test_cli_writes_the_files(tmp_path, capsys):

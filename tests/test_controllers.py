@@ -4,14 +4,14 @@ import math
 
 import numpy as np
 import pytest
+import skfuzzy  # noqa: E402  (test dependency: the independent oracle)
 
 from controllers.allocation import allocate_wheel_voltages
-from controllers.fica import FicaParams, TABLE1_GAIN, collision_candidate, fica_adjust, fica_inference
+from controllers.fica import TABLE1_GAIN, FicaParams, collision_candidate, fica_adjust, fica_inference
 from controllers.fstc import FstcParams, fstc_output
 from controllers.fuzzy import triangular_membership
-from omnitwin.params import ModuleGeometry
+from omnitwin.model.params import ModuleGeometry
 
-import skfuzzy  # noqa: E402  (test dependency: the independent oracle)
 PI = math.pi
 
 

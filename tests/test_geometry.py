@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from omnitwin.floor import Floor
-from omnitwin.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams, PackageParams
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams, PackageParams
 
 S3 = math.sqrt(3) / 2
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from omnitwin.engine_ideal import IdealPlant
-from omnitwin.floor import Floor
-from omnitwin.params import PAPER, PHYSICAL
-from omnitwin.plant import BoxBody
+from omnitwin.engines.ideal import IdealPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL
 
 M, W = PAPER.motor, PAPER.wheel
 

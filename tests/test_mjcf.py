@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from omnitwin import mjcf
-from omnitwin.engine_mujoco import MujocoPlant
-from omnitwin.floor import Floor
-from omnitwin.params import PAPER, PHYSICAL
-from omnitwin.plant import BoxBody
+from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 ONE_MODULE = Floor(*mjcf.REFERENCE_FLOORS["one_module"])
@@ -28,7 +28,7 @@ def test_reference_floors_have_the_documented_module_counts():
 
 @pytest.mark.parametrize("name", sorted(mjcf.REFERENCE_FLOORS))
 def test_committed_models_match_the_generator(name, tmp_path):
-    """models/<name> is what `python -m omnitwin.mjcf` writes (regenerate and commit if this fails)."""
+    """models/<name> is what `python -m omnitwin.engines.mujoco.build` writes (regenerate and commit if this fails)."""
     mjcf.regenerate_reference_models(tmp_path)
     for generated in sorted((tmp_path / name).rglob("*")):
         if generated.is_file():

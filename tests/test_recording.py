@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from omnitwin.recording import RerunRecorder, RrdFile, default_blueprint, entity_paths, recording_id
-from omnitwin.runner import run_scenario
-from omnitwin.scenario import load_scenario
-from omnitwin.trajectory import distance_to_polyline
+from omnitwin.io.recording import RerunRecorder, RrdFile, default_blueprint, entity_paths, recording_id
+from omnitwin.model.trajectory import distance_to_polyline
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.runner import run_scenario
 
 from .conftest import rerun_cli
 

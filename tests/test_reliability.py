@@ -10,17 +10,16 @@ import time
 import numpy as np
 import pytest
 
-from omnitwin.cli import main
-from omnitwin.engine_ideal import IdealPlant
-from omnitwin.faults import Drive
-from omnitwin.params import DriveLimits
-from omnitwin.params import PAPER
-from omnitwin.runner import run_scenario
-from omnitwin.scenario import SensingSpec, load_scenario
-from omnitwin.sensing import Camera
+from omnitwin.cli.main import main
+from omnitwin.engines.ideal import IdealPlant
+from omnitwin.model.params import PAPER, DriveLimits
+from omnitwin.scenario.load import SensingSpec, load_scenario
+from omnitwin.sim.drive import Drive
+from omnitwin.sim.faults import wheel_faults
+from omnitwin.sim.runner import run_scenario
+from omnitwin.sim.sensing import Camera
 
 from .conftest import ROOT, rerun_cli
-
 
 
 def _camera(**kw) -> Camera:
@@ -62,10 +61,10 @@ def test_drive_limits_clamp_and_slew():
 
 
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
-    from omnitwin.faults import WheelFaults
-    from omnitwin.floor import Floor
-    from omnitwin.params import PHYSICAL
-    from omnitwin.plant import BoxBody
+    from omnitwin.engines.faults import WheelFaults
+    from omnitwin.engines.plant import BoxBody
+    from omnitwin.model.floor import Floor
+    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -95,8 +94,8 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
     assert plant.wheel_speeds_rad_s()[0] == pytest.approx(20.0 * math.exp(-0.001 * w.axle_damping_nm_s_per_rad / w.inertia_kg_m2), rel=1e-12)
 
     s2 = load_scenario(ROOT / "scenarios/faults/seized_wheels.toml")
-    seized = s2.wheel_faults().seized
-    p = IdealPlant(s2.floor, PAPER, [pk.body for pk in s2.packages], 0.01, faults=s2.wheel_faults())
+    seized = wheel_faults(s2).seized
+    p = IdealPlant(s2.floor, PAPER, [pk.body for pk in s2.packages], 0.01, faults=wheel_faults(s2))
     for _ in range(50):
         p.step(np.full(s2.floor.n_wheels, 2.0), 0.01)
     assert np.all(p.wheel_speeds_rad_s()[seized] == 0.0)
@@ -106,10 +105,10 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
 
 
 def test_a_seized_wheel_brakes_a_package_sliding_over_it():
-    from omnitwin.faults import WheelFaults
-    from omnitwin.floor import Floor
-    from omnitwin.params import PHYSICAL
-    from omnitwin.plant import BoxBody
+    from omnitwin.engines.faults import WheelFaults
+    from omnitwin.engines.plant import BoxBody
+    from omnitwin.model.floor import Floor
+    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -207,7 +206,7 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
 @pytest.mark.slow
 def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypatch, capsys):
     """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
-    from omnitwin.engine_mujoco import MujocoPlant
+    from omnitwin.engines.mujoco.plant import MujocoPlant
 
     monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
 

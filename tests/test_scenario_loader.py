@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from omnitwin.cli import main
-from omnitwin.scenario import ScenarioError, load_scenario
+from omnitwin.cli.main import main
+from omnitwin.scenario.load import ScenarioError, load_scenario
 
 from .conftest import PAPER_SCENARIOS, ROOT
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from omnitwin.trajectory import PAPER_B1, PAPER_B2, BezierTrajectory, distance_to_polyline
+from omnitwin.model.trajectory import PAPER_B1, PAPER_B2, BezierTrajectory, distance_to_polyline
 
 
 def test_b1_endpoints_and_length():

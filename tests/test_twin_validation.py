@@ -14,11 +14,11 @@ import math
 import numpy as np
 import pytest
 
-from omnitwin import mjcf
-from omnitwin.engine_mujoco import MujocoPlant
-from omnitwin.floor import Floor
-from omnitwin.params import PHYSICAL, ConveyorParams
-from omnitwin.plant import BoxBody
+from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PHYSICAL, ConveyorParams
 
 CLUSTER = Floor(1.8, 1.6)  # 5 x 6 modules around (0.9, 0.78)
 START = (0.9, 0.78, 0.0)
@@ -168,7 +168,7 @@ def test_masking_parked_slots_never_misses_a_contact():
 
 def test_window_pool_size_covers_a_rotated_package():
     _, used = _drive_across("window", steps=60, yaw=math.pi / 4)
-    from omnitwin.engine_mujoco import window_slots_needed
+    from omnitwin.engines.mujoco.plant import window_slots_needed
 
     assert used <= window_slots_needed(Floor(3.0, 1.0), [PACKAGE])
 
@@ -189,7 +189,7 @@ def test_runs_are_deterministic():
 # --- faults, feeds -------------------------------------------------------------------------------
 @pytest.mark.parametrize("layout", ["full", "window"])
 def test_dead_and_seized_wheels(layout):
-    from omnitwin.faults import WheelFaults
+    from omnitwin.engines.faults import WheelFaults
 
     floor = Floor(1.8, 1.6)
     dead = np.zeros(floor.n_wheels, bool)

@@ -11,25 +11,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from omnitwin.params import DriveLimits
-
-
-@dataclass(frozen=True)
-class WheelFaults:
-    dead: np.ndarray  # (n_wheels,) bool
-    seized: np.ndarray  # (n_wheels,) bool
-
-    @classmethod
-    def none(cls, n_wheels: int) -> "WheelFaults":
-        return cls(np.zeros(n_wheels, dtype=bool), np.zeros(n_wheels, dtype=bool))
-
-    @property
-    def any(self) -> bool:
-        return bool(np.any(self.dead) or np.any(self.seized))
+from omnitwin.model.params import DriveLimits
 
 
 def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
@@ -61,8 +45,3 @@ class Drive:
         return out
 
 
-def modules_along(floor, polyline_xy: np.ndarray, half_width_m: float) -> np.ndarray:
-    """Indices of the modules whose centre lies within half_width_m of a path."""
-    from omnitwin.trajectory import distance_to_polyline
-
-    return np.flatnonzero(distance_to_polyline(floor.module_centres_xy, polyline_xy) <= half_width_m)

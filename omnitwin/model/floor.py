@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from omnitwin.params import ModuleGeometry
+from omnitwin.model.params import ModuleGeometry
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
-"""The MuJoCo digital twin: a :class:`omnitwin.plant.Plant` with real roller contacts.
+"""The MuJoCo digital twin: a :class:`omnitwin.engines.plant.Plant` with real roller contacts.
 
 All MuJoCo names and indices stay in this module: :class:`_SlotIndex` maps the names made by
-:mod:`omnitwin.mjcf` to index arrays once, and every per-step operation is a vectorised numpy
+:mod:`omnitwin.engines.mujoco.build` to index arrays once, and every per-step operation is a vectorised numpy
 gather or scatter over those arrays.
 
 Two layouts of the same physics (``layout``):
@@ -22,7 +22,7 @@ Physics that is not plain MuJoCo:
 
 * Motor (eq. 4, Kt != Kb): MuJoCo's ``dcmotor`` has one constant K = sqrt(Kt Kb) for torque and
   back-EMF. Feeding it V' = s V with s = sqrt(Kt / Kb) makes its current i' = s i and its torque
-  K i' = Kt i, so eq. 4 holds exactly (see :func:`omnitwin.mjcf.motor_constants`). ``step`` takes
+  K i' = Kt i, so eq. 4 holds exactly (see :func:`omnitwin.engines.mujoco.build.motor_constants`). ``step`` takes
   the paper's voltages V and scales them; ``wheel_currents_a`` returns the paper's current i.
 * Package viscous friction mu (eq. 1): the world-frame horizontal force -mu (vx, vy) at the
   package centre. A free joint's first three dofs are the world-frame linear velocity of the
@@ -45,11 +45,11 @@ import mujoco
 import numpy as np
 from scipy.linalg import expm
 
-from omnitwin import mjcf
-from omnitwin.faults import WheelFaults
-from omnitwin.floor import Floor
-from omnitwin.params import ConveyorParams
-from omnitwin.plant import BoxBody
+from omnitwin.engines.faults import WheelFaults
+from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import ConveyorParams
 
 FULL_LAYOUT_MAX_MODULES = 100
 # Window reach beyond a package footprint [m]: a roller touches a package up to ~0.03 m from its

@@ -7,26 +7,11 @@ same controller objects drive both through the same calls.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class BoxBody:
-    """A box on the floor: a package (moves) or a static obstacle (fixed to the world)."""
-
-    name: str
-    length_m: float
-    width_m: float
-    height_m: float
-    mass_kg: float
-    start_xyyaw: tuple[float, float, float]  # [m, m, rad]
-
-    @property
-    def size_xy(self) -> np.ndarray:
-        return np.array([self.length_m, self.width_m])
+from omnitwin.model.geometry import BoxBody  # noqa: F401  (re-exported: the bodies a plant simulates)
 
 
 class Plant(Protocol):

@@ -15,28 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controllers.conveyor import ControllerConfig
-from omnitwin.trajectory import BezierTrajectory
-
-PARK_ORIGIN_XY = (-50.0, -50.0)  # off every floor: no wheel lies under a parked package
-PARK_SPACING_M = 3.0
-
-
-def parking_pose(slot: int) -> tuple[float, float, float]:
-    return (PARK_ORIGIN_XY[0] - PARK_SPACING_M * slot, PARK_ORIGIN_XY[1], 0.0)
-
-
-@dataclass(frozen=True)
-class FeedSpec:
-    pool: int
-    interval_s: float
-    lanes: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
-    speed_m_per_s: float
-    size_m: tuple[float, float, float] = (0.8, 0.4, 0.2)
-    mass_kg: float = 2.0
-    exit_grace_s: float = 5.0
-    entry_clearance_m: float = 1.2
-    exit_tolerance_m: float = 0.3
-    controller: str = "fstc"
+from omnitwin.model.geometry import parking_pose  # noqa: F401
+from omnitwin.model.trajectory import BezierTrajectory
+from omnitwin.scenario.schema import FeedSpec
 
 
 class ShiftedReference:

@@ -1,6 +1,6 @@
 """Rerun recordings (.rrd) of a run. Every ``rerun`` call of the project lives in this module.
 
-A :class:`RerunRecorder` implements the Recorder protocol of :mod:`omnitwin.runner`. It writes
+A :class:`RerunRecorder` implements the Recorder protocol of :mod:`omnitwin.sim.runner`. It writes
 to its own ``rr.RecordingStream`` (never the global one) whose file sink points at a hidden
 temporary file in the destination folder; :meth:`RerunRecorder.end` (or :meth:`close`) flushes,
 closes the sink (which writes the RRD footer) and renames the file into place, so a reader never
@@ -37,11 +37,11 @@ import rerun as rr
 import rerun.blueprint as rrb
 from scipy.spatial import cKDTree
 
-from omnitwin.trajectory import distance_to_polyline
+from omnitwin.model.trajectory import distance_to_polyline
 
 if TYPE_CHECKING:
-    from omnitwin.runner import RunContext, RunResult, StepFrame
-    from omnitwin.scenario import Scenario
+    from omnitwin.scenario.schema import Scenario
+    from omnitwin.sim.runner import RunContext, RunResult, StepFrame
 
 APPLICATION_ID = "omnitwin"
 TIMELINE_TIME = "sim_time"  # duration [s]
@@ -51,7 +51,7 @@ TRAIL_WINDOW_S = 60.0  # the travelled path shows the last minute (the whole pat
 PATH_WINDOW = 8  # polyline segments either side of the nearest vertices, for the path error
 
 # Package bottoms rest on the wheels' rolling envelope: mjcf.AXLE_HEIGHT_M + r_W
-# (mjcf.envelope_top_z_m). Not imported from omnitwin.mjcf, which would load mujoco into ideal
+# (mjcf.envelope_top_z_m). Not imported from omnitwin.engines.mujoco.build, which would load mujoco into ideal
 # runs; the 3D view of the ideal engine only needs it approximately.
 AXLE_HEIGHT_M = 0.05
 

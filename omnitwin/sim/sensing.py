@@ -17,7 +17,7 @@ from collections import deque
 
 import numpy as np
 
-from omnitwin.scenario import SensingSpec
+from omnitwin.scenario.schema import SensingSpec
 
 
 class Camera:

@@ -7,7 +7,6 @@ from math import comb
 
 import numpy as np
 
-
 _BINOMIALS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
 

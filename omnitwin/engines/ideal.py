@@ -31,10 +31,10 @@ import numpy as np
 from scipy.linalg import expm
 
 from controllers.allocation import nearest_owner
-from omnitwin.faults import WheelFaults
-from omnitwin.floor import Floor
-from omnitwin.params import ConveyorParams
-from omnitwin.plant import BoxBody
+from omnitwin.engines.faults import WheelFaults
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import ConveyorParams
 
 
 def zero_order_hold(a: np.ndarray, b: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field, fields
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
@@ -16,95 +16,21 @@ import numpy as np
 
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
-from omnitwin.faults import WheelFaults, modules_along
-from omnitwin.feed import FeedSpec, parking_pose
-from omnitwin.floor import Floor
-from omnitwin.metrics import rectangle_corners, rectangles_overlap
-from omnitwin.params import PARAMETER_SETS, DriveLimits
-from omnitwin.plant import BoxBody
-from omnitwin.trajectory import NAMED_CURVES, BezierTrajectory
-
-ENGINES = ("ideal", "mujoco")
-
-
-class ScenarioError(ValueError):
-    def __init__(self, path: str | Path, key: str, reason: str) -> None:
-        self.path, self.key, self.reason = str(path), key, reason
-        super().__init__(f"{path}: {key}: {reason}")
-
-
-@dataclass(frozen=True)
-class PackageSpec:
-    body: BoxBody
-    controller: str
-    trajectory: BezierTrajectory | None
-    fica: bool
-    feedforward: bool
-    fed: bool = False  # a slot of the continuous feed: parked until released (omnitwin/feed.py)
-
-
-DROPOUT_POLICIES = ("hold", "predict")
-
-
-@dataclass(frozen=True)
-class SensingSpec:
-    noise_std_m: float = 0.0  # Gaussian, per axis, on the measured x and y
-    rate_hz: float = 0.0  # camera frame rate; 0 = a fresh frame every control step
-    latency_s: float = 0.0  # age of the frame the controller gets
-    dropouts_s: tuple[tuple[float, float], ...] = ()  # (start, duration): no new frame meanwhile
-    dropout_policy: str = "hold"  # "hold" the last frame, or "predict" at its constant velocity
-
-
-@dataclass(frozen=True)
-class FaultSpec:
-    dead_wheels: tuple[int, ...] = ()
-    seized_wheels: tuple[int, ...] = ()
-    dead_wheel_per_module_along: tuple[str, ...] = ()  # package names: one dead wheel in each module under their path
-
-
-@dataclass(frozen=True)
-class Scenario:
-    path: Path
-    name: str
-    description: str
-    duration_s: float
-    seed: int
-    parameter_set: str
-    control_period_s: float
-    physics_step_s: float
-    ideal_step_s: float
-    convergence_tolerance_m: float
-    settle_time_s: float
-    floor: Floor
-    sensing: SensingSpec
-    packages: tuple[PackageSpec, ...]
-    obstacles: tuple[BoxBody, ...]
-    fstc: FstcParams
-    pid_closed_loop_time_constant_s: float
-    faults: FaultSpec = FaultSpec()
-    limits: DriveLimits = DriveLimits()
-    feed: FeedSpec | None = None
-    expect: dict[str, Any] = field(default_factory=dict)
-
-    def wheel_faults(self) -> WheelFaults:
-        """Fault masks over the floor's wheels. A dead wheel "per module along a path" is wheel
-        j = module % 3 of every module whose centre lies within half the package diagonal of the path."""
-        n = self.floor.n_wheels
-        dead = np.zeros(n, dtype=bool)
-        seized = np.zeros(n, dtype=bool)
-        dead[list(self.faults.dead_wheels)] = True
-        seized[list(self.faults.seized_wheels)] = True
-        for pname in self.faults.dead_wheel_per_module_along:
-            spec = next(p for p in self.packages if p.body.name == pname)
-            modules = modules_along(self.floor, spec.trajectory.polyline(400), 0.5 * float(np.hypot(spec.body.length_m, spec.body.width_m)))
-            dead[3 * modules + modules % 3] = True
-        return WheelFaults(dead, seized)
-
-    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
-        from dataclasses import replace
-
-        return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
-
+from omnitwin.model.floor import Floor
+from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
+from omnitwin.model.params import PARAMETER_SETS, DriveLimits
+from omnitwin.model.trajectory import NAMED_CURVES, BezierTrajectory
+from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS
+from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's public types)
+    DROPOUT_POLICIES,
+    ENGINES,
+    FaultSpec,
+    FeedSpec,
+    PackageSpec,
+    Scenario,
+    ScenarioError,
+    SensingSpec,
+)
 
 # --- schema ---------------------------------------------------------------------------------------
 TOP_KEYS = {
@@ -494,7 +420,6 @@ def _validate_expect(r: _Reader, expect: dict, package_names: set[str]) -> None:
 
 
 def _validate_expect_table(r: _Reader, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:
-    from omnitwin.metrics import PACKAGE_METRICS, RUN_METRICS
 
     for key, bound in table.items():
         if key == "params" and allow_params:

@@ -15,13 +15,16 @@ import numpy as np
 
 from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
 from controllers.pid import PidParams
-from omnitwin.faults import Drive, combine_limits
-from omnitwin.feed import FeedState
-from omnitwin.metrics import clearance_series, count_intervals, package_metrics
-from omnitwin.params import ConveyorParams, parameter_set
-from omnitwin.plant import Plant
-from omnitwin.scenario import Scenario
-from omnitwin.sensing import Camera
+from omnitwin.engines.ideal import IdealPlant
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import Plant
+from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.drive import Drive, combine_limits
+from omnitwin.sim.faults import wheel_faults
+from omnitwin.sim.feed import FeedState
+from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics
+from omnitwin.sim.sensing import Camera
 
 
 class RunAborted(RuntimeError):
@@ -113,13 +116,11 @@ def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options:
     """The engine's plant. options go to the MuJoCo plant (layout, use_cache: benchmark levers)."""
     bodies = [p.body for p in scenario.packages]
     if engine == "ideal":
-        from omnitwin.engine_ideal import IdealPlant
 
-        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=scenario.wheel_faults())
+        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=wheel_faults(scenario))
     if engine == "mujoco":
-        from omnitwin.engine_mujoco import MujocoPlant
 
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=scenario.wheel_faults(), **(options or {}))
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=wheel_faults(scenario), **(options or {}))
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
 

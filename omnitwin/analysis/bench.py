@@ -12,9 +12,7 @@ Levers (`--levers`): each changed alone against the baseline, in one process, on
 
 from __future__ import annotations
 
-import argparse
 import datetime
-import math
 import os
 import tempfile
 import time
@@ -23,25 +21,27 @@ from pathlib import Path
 
 import numpy as np
 
-from omnitwin.scenario import Scenario, load_scenario
+from omnitwin.analysis.compare import machine_info as platform_info
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.io.recording import RerunRecorder
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.load import PackageSpec, Scenario
+from omnitwin.sim.feed import lane_trajectory
+from omnitwin.sim.runner import build_controller, make_plant, run_scenario
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SCENARIO = ROOT / "scenarios" / "paper" / "four_packages.toml"
 
 
 def machine_info() -> dict:
     import mujoco
 
-    from omnitwin.compare import machine_info as platform_info
-
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), **platform_info(), "mujoco": mujoco.__version__}
 
 
 def lane_packages_scenario(base: Scenario, n: int) -> Scenario:
     """n packages on straight west-east lanes spread over the floor's height, FSTC + FICA."""
-    from omnitwin.feed import lane_trajectory
-    from omnitwin.plant import BoxBody
-    from omnitwin.scenario import PackageSpec
 
     floor = base.floor
     lanes = np.linspace(0.6, floor.height_m - 0.6, n) if n > 1 else np.array([floor.height_m / 2])
@@ -61,7 +61,6 @@ def _percentiles(values: list[float]) -> dict:
 
 def build_times(scenario: Scenario, params, plant_options: dict) -> dict:
     """Cold build (fresh cache dir) and cached load of the twin's model, in seconds."""
-    from omnitwin.engine_mujoco import MujocoPlant
 
     bodies = [p.body for p in scenario.packages]
     old = os.environ.get("OMNITWIN_CACHE_DIR")
@@ -83,14 +82,11 @@ def build_times(scenario: Scenario, params, plant_options: dict) -> dict:
 
 
 def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_options: dict | None = None) -> dict:
-    from omnitwin.runner import run_scenario
 
     stages: dict[str, list[float]] = {}
     recorders = ()
     tmp = tempfile.TemporaryDirectory()
     if record:
-        from omnitwin.recording import RerunRecorder
-
         recorders = (RerunRecorder(Path(tmp.name) / "bench.rrd", 50.0),)
     t0 = time.perf_counter()
     result = run_scenario(scenario, engine, recorders, params=params, stage_times_s=stages, plant_options=plant_options)
@@ -117,8 +113,6 @@ def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: i
     """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on)."""
     import mujoco
 
-    from omnitwin.runner import build_controller, make_plant
-
     plant = make_plant(scenario, "mujoco", params, plant_options)
     controller = build_controller(scenario, params)
     mujoco.set_mjcb_time(time.perf_counter)
@@ -135,13 +129,20 @@ def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: i
 
 
 def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers: bool = False) -> dict:
-    from omnitwin.params import parameter_set
 
     params = parameter_set(scenario.parameter_set)
     options = {"layout": layout}
-    report = {"machine": machine_info(), "scenario": scenario.name, "floor_m": [scenario.floor.width_m, scenario.floor.height_m],
-              "modules": scenario.floor.n_modules, "motors": scenario.floor.n_wheels, "packages": len(scenario.packages),
-              "duration_s": scenario.duration_s, "recording": record, "layout": layout}
+    report = {
+        "machine": machine_info(),
+        "scenario": scenario.name,
+        "floor_m": [scenario.floor.width_m, scenario.floor.height_m],
+        "modules": scenario.floor.n_modules,
+        "motors": scenario.floor.n_wheels,
+        "packages": len(scenario.packages),
+        "duration_s": scenario.duration_s,
+        "recording": record,
+        "layout": layout,
+    }
     report["build"] = build_times(scenario, params, options)
     report["mujoco"] = timed_run(scenario, "mujoco", params, record, options)
     report["ideal"] = timed_run(scenario, "ideal", params, record)
@@ -159,13 +160,27 @@ def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
     def row(name: str, s: Scenario, rec: bool, options: dict) -> None:
         r = timed_run(s, "mujoco", params, rec, options)
         stages = r["python_stage_ms_per_control_step"]
-        rows.append({"lever": name, "ms_per_physics_step_median": r["ms_per_physics_step"]["median"], "ms_per_physics_step_p95": r["ms_per_physics_step"]["p95"],
-                     "ms_per_control_step_median": sum(v["median"] for v in stages.values()), "loop_real_time_factor": r["loop_real_time_factor"],
-                     "real_time_factor": r["real_time_factor"], "collisions": r["collisions"], "warnings": r["warnings"]})
+        rows.append(
+            {
+                "lever": name,
+                "ms_per_physics_step_median": r["ms_per_physics_step"]["median"],
+                "ms_per_physics_step_p95": r["ms_per_physics_step"]["p95"],
+                "ms_per_control_step_median": sum(v["median"] for v in stages.values()),
+                "loop_real_time_factor": r["loop_real_time_factor"],
+                "real_time_factor": r["real_time_factor"],
+                "collisions": r["collisions"],
+                "warnings": r["warnings"],
+            }
+        )
 
     step_ms = 1e3 * scenario.physics_step_s
     control_ms = 1e3 * scenario.control_period_s
-    row(f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, {control_ms:g} ms control, recording {'on' if record else 'off'}", scenario, record, {"layout": "window"})
+    row(
+        f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, {control_ms:g} ms control, recording {'on' if record else 'off'}",
+        scenario,
+        record,
+        {"layout": "window"},
+    )
     row("recording off", scenario, False, {"layout": "window"})
     row("physics step 1 ms (before)", replace(scenario, physics_step_s=0.001), record, {"layout": "window"})
     row("parked slots left in the broad phase (before)", scenario, record, {"layout": "window", "mask_parked_slots": False})
@@ -189,60 +204,7 @@ def format_report(r: dict) -> str:
         "mujoco stages, ms per physics step (mean): " + ", ".join(f"{k} {v:.3f}" for k, v in r["mujoco_stage_ms_per_step"].items() if v > 0),
     ]
     for row in r.get("levers", []):
-        lines.append(f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, {row['ms_per_control_step_median']:.2f} ms/control step, loop RTF {row['loop_real_time_factor']:.2f}")
+        lines.append(
+            f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, {row['ms_per_control_step_median']:.2f} ms/control step, loop RTF {row['loop_real_time_factor']:.2f}"
+        )
     return "\n".join(lines)
-
-
-def _floor_arg(text: str) -> tuple[float, float]:
-    try:
-        w, h = (float(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--floor must look like 10x10, got {text!r}") from None
-    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
-        raise argparse.ArgumentTypeError(f"--floor sides must be finite and > 0, got {text!r}")
-    return w, h
-
-
-def _count_arg(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--packages must be an integer, got {text!r}") from None
-    if not 1 <= n <= 16:  # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
-        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 16, got {n}")
-    return n
-
-
-def add_bench_parser(sub) -> None:
-    from omnitwin.cli import _positive_float
-
-    p = sub.add_parser("bench", help="measure the twin's speed (and the ideal engine's) on the four-package scenario")
-    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
-    p.add_argument("--floor", type=_floor_arg, help="WxH in metres; packages then run on straight lanes")
-    p.add_argument("--packages", type=_count_arg, help="N packages on straight lanes instead of the scenario's")
-    p.add_argument("--duration", type=_positive_float("--duration"))
-    p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
-    p.add_argument("--no-record", action="store_true")
-    p.add_argument("--levers", action="store_true", help="also measure each speed lever alone")
-    p.add_argument("--json", help="write the figures to this file")
-    p.set_defaults(func=cmd_bench)
-
-
-def cmd_bench(args: argparse.Namespace) -> int:
-    from omnitwin.floor import Floor
-    from omnitwin.io import write_json_atomic
-
-    scenario = load_scenario(args.scenario)
-    if args.floor is not None:
-        scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))
-    if args.packages is not None or args.floor is not None:
-        scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
-    if args.duration is not None:
-        scenario = scenario.with_overrides(duration_s=args.duration)
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-    report = bench(scenario, record=not args.no_record, layout=args.layout, levers=args.levers)
-    print(format_report(report))
-    if args.json:
-        write_json_atomic(args.json, report)
-    return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from omnitwin.scenario import Scenario
+from omnitwin.scenario.schema import Scenario
 
 
 @dataclass(frozen=True)
@@ -19,7 +19,15 @@ class CheckRow:
     passed: bool
 
     def as_dict(self) -> dict:
-        return {"scenario": self.scenario, "engine": self.engine, "parameter_set": self.parameter_set, "metric": self.metric, "bound": self.bound, "measured": self.measured, "passed": self.passed}
+        return {
+            "scenario": self.scenario,
+            "engine": self.engine,
+            "parameter_set": self.parameter_set,
+            "metric": self.metric,
+            "bound": self.bound,
+            "measured": self.measured,
+            "passed": self.passed,
+        }
 
 
 def _holds(value: float | None, bound: dict) -> bool:

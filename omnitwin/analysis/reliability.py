@@ -1,6 +1,6 @@
 """Fault break points on the twin: how large a fault FSTC + FICA survive.
 
-`python -m omnitwin.reliability [--engine mujoco] [--params physical] [--out FILE.md]` runs the
+`python -m omnitwin.analysis.reliability [--engine mujoco] [--params physical] [--out FILE.md]` runs the
 two-package crossing (scenarios/paper/two_packages.toml) under growing faults and prints a
 markdown table. A case *survives* when no box collides and every package ends within
 DELIVERY_TOLERANCE_M of its trajectory's end point at t = 20 s. The break point is the largest
@@ -14,11 +14,13 @@ import datetime
 from dataclasses import replace
 from pathlib import Path
 
-from omnitwin.params import parameter_set
-from omnitwin.runner import run_scenario
-from omnitwin.scenario import FaultSpec, Scenario, load_scenario
+from omnitwin.io.atomic import write_atomic
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.load import FaultSpec, Scenario, load_scenario
+from omnitwin.sim.faults import wheel_faults
+from omnitwin.sim.runner import run_scenario
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "scenarios" / "paper" / "two_packages.toml"
 DELIVERY_TOLERANCE_M = 0.3
 
@@ -41,7 +43,7 @@ def latency_case(base: Scenario, latency_s: float) -> Scenario:
 def dead_wheel_case(base: Scenario, per_module: int) -> Scenario:
     """per_module dead wheels (1 to 3) in every module along both paths."""
     scenario = replace(base, faults=FaultSpec(dead_wheel_per_module_along=("P1", "P2")))
-    faults = scenario.wheel_faults()
+    faults = wheel_faults(scenario)
     if per_module > 1:
         dead = faults.dead.copy()
         modules = sorted(set(int(k) // 3 for k in dead.nonzero()[0]))
@@ -75,8 +77,12 @@ def run_sweeps(engine: str, params_name: str) -> list[dict]:
 
 
 def markdown(rows: list[dict], engine: str, params_name: str) -> str:
-    lines = [f"Fault sweeps on two_packages, {engine} engine, {params_name} parameters, {datetime.date.today().isoformat()}:", "",
-             "| fault | size | survives | measured |", "|---|---|---|---|"]
+    lines = [
+        f"Fault sweeps on two_packages, {engine} engine, {params_name} parameters, {datetime.date.today().isoformat()}:",
+        "",
+        "| fault | size | survives | measured |",
+        "|---|---|---|---|",
+    ]
     for r in rows:
         if r["value"] == "break point":
             lines.append(f"| **{r['fault']}** | **break point** | **{r['survives']}** | largest size that still delivers without collision |")
@@ -89,7 +95,12 @@ def noise_seed_sweep(engine: str, stds_m: tuple[float, ...] = (0.1**0.5, 0.1), s
     """Collisions of two_packages_noise for each noise reading (std 0.316 m = variance 0.1 m^2,
     or std 0.1 m) over seeds 0..seeds-1, as markdown."""
     base = load_scenario(ROOT / "scenarios" / "paper" / "two_packages_noise.toml")
-    lines = [f"two_packages_noise on {engine}, {base.parameter_set} parameters, seeds 0-{seeds - 1}:", "", "| noise std [m] | collisions per seed | min clearance [m] |", "|---|---|---|"]
+    lines = [
+        f"two_packages_noise on {engine}, {base.parameter_set} parameters, seeds 0-{seeds - 1}:",
+        "",
+        "| noise std [m] | collisions per seed | min clearance [m] |",
+        "|---|---|---|",
+    ]
     for std in stds_m:
         runs = [run_scenario(replace(base, seed=k, sensing=replace(base.sensing, noise_std_m=std)), engine).metrics for k in range(seeds)]
         clear = [m["min_clearance_m"] for m in runs]
@@ -110,8 +121,6 @@ def main(argv: list[str] | None = None) -> int:
         text = markdown(run_sweeps(args.engine, args.params), args.engine, args.params)
     print(text, end="")
     if args.out:
-        from omnitwin.io import write_atomic
-
         write_atomic(args.out, text.encode())
     return 0
 

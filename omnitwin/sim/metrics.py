@@ -6,30 +6,9 @@ import math
 
 import numpy as np
 
-from omnitwin.trajectory import distance_to_polyline, segments_distance
-
-RUN_METRICS = (
-    "sim_time_s",
-    "wall_time_s",
-    "real_time_factor",
-    "min_clearance_m",
-    "collisions",
-    "warnings",
-    "diverged",
-)
-PACKAGE_METRICS = (
-    "convergence_time_s",
-    "max_error_after_convergence_m",
-    "rms_error_m",
-    "rms_error_after_settle_m",
-    "final_error_m",
-    "path_rms_error_m",
-    "final_path_error_m",
-    "max_path_error_after_settle_m",
-    "yaw_drift_rad",
-    "max_slip_m_per_s",
-    "time_without_wheels_s",
-)
+from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
+from omnitwin.model.trajectory import distance_to_polyline
+from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS  # noqa: E402,F401
 
 
 def convergence_time(t_s: np.ndarray, error_m: np.ndarray, tolerance_m: float) -> float | None:
@@ -41,42 +20,6 @@ def convergence_time(t_s: np.ndarray, error_m: np.ndarray, tolerance_m: float) -
     if last == len(t_s) - 1:
         return None
     return float(t_s[last + 1])
-
-
-def rectangle_corners(poses_xyyaw: np.ndarray, size_xy: np.ndarray) -> np.ndarray:
-    """(..., 3) poses and (2,) size -> (..., 4, 2) corners, counter-clockwise."""
-    half = 0.5 * np.asarray(size_xy, dtype=float)
-    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float) * half
-    c, s = np.cos(poses_xyyaw[..., 2]), np.sin(poses_xyyaw[..., 2])
-    x = c[..., None] * local[:, 0] - s[..., None] * local[:, 1] + poses_xyyaw[..., 0, None]
-    y = s[..., None] * local[:, 0] + c[..., None] * local[:, 1] + poses_xyyaw[..., 1, None]
-    return np.stack([x, y], axis=-1)
-
-
-def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Separating-axis test, vectorised over leading dims: (T, 4, 2) x2 -> (T,) bool."""
-    result = np.ones(a.shape[0], dtype=bool)
-    for poly in (a, b):
-        for i in range(2):  # rectangles: two edge directions each
-            edge = poly[:, i + 1] - poly[:, i]
-            axis = np.stack([-edge[:, 1], edge[:, 0]], axis=-1)
-            pa = np.einsum("tkd,td->tk", a, axis)
-            pb = np.einsum("tkd,td->tk", b, axis)
-            separated = (pa.max(axis=1) <= pb.min(axis=1)) | (pb.max(axis=1) <= pa.min(axis=1))
-            result &= ~separated
-    return result
-
-
-def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Boundary-to-boundary distance of two rectangles over time, 0 where they overlap: (T,)."""
-    dist = np.full(a.shape[0], np.inf)
-    for p_poly, q_poly in ((a, b), (b, a)):
-        for k in range(4):
-            p = p_poly[:, k][:, None, :]
-            seg_a = q_poly
-            seg_b = np.roll(q_poly, -1, axis=1)
-            dist = np.minimum(dist, segments_distance(p, seg_a, seg_b).min(axis=1))
-    return np.where(rectangles_overlap(a, b), 0.0, dist)
 
 
 def count_intervals(flags: np.ndarray) -> int:

@@ -41,9 +41,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from omnitwin.floor import Floor
-from omnitwin.params import ConveyorParams, as_dict
-from omnitwin.plant import BoxBody
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PHYSICAL, ConveyorParams, as_dict
 
 # Bump whenever the generated model changes for the same inputs (invalidates the .mjb cache).
 GENERATOR_VERSION = "1"
@@ -644,7 +644,6 @@ REFERENCE_FLOORS: dict[str, tuple[float, float]] = {"one_module": (0.1, 0.1), "f
 
 def regenerate_reference_models(models_dir: str | os.PathLike, params: ConveyorParams | None = None) -> list[Path]:
     """Rewrite models/<name>/scene.xml (+ assets) for every REFERENCE_FLOORS entry (PHYSICAL params)."""
-    from omnitwin.params import PHYSICAL
 
     params = PHYSICAL if params is None else params
     return [write_model(Floor(w, h), params, Path(models_dir) / name) for name, (w, h) in REFERENCE_FLOORS.items()]
@@ -653,6 +652,6 @@ def regenerate_reference_models(models_dir: str | os.PathLike, params: ConveyorP
 if __name__ == "__main__":
     import sys
 
-    target = sys.argv[1] if len(sys.argv) > 1 else str(Path(__file__).resolve().parent.parent / "models")
+    target = sys.argv[1] if len(sys.argv) > 1 else str(Path(__file__).resolve().parents[3] / "models")
     for p in regenerate_reference_models(target):
         print(p)

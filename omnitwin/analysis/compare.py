@@ -35,13 +35,11 @@ struct): matplotlib is not a dependency.
 
 from __future__ import annotations
 
-import argparse
 import datetime as _dt
 import math
 import os
 import platform
 import struct
-import sys
 import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -50,7 +48,12 @@ from typing import Any
 
 import numpy as np
 
-from omnitwin.scenario import Scenario, ScenarioError, load_scenario
+from omnitwin.io.atomic import write_atomic, write_json_atomic
+from omnitwin.io.recording import RerunRecorder, RrdFile, default_blueprint, recording_id
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.metrics import rectangle_corners
+from omnitwin.sim.runner import run_scenario
 
 GRAVITY_M_PER_S2 = 9.81
 DEFAULT_ENGINES = ("ideal", "mujoco")
@@ -83,20 +86,63 @@ def encode_png(rgb: np.ndarray) -> bytes:
 
 # 3x5 bitmap font, rows top to bottom; lower case is drawn as upper case.
 _GLYPHS = {
-    "0": "111101101101111", "1": "010110010010111", "2": "111001111100111", "3": "111001111001111",
-    "4": "101101111001001", "5": "111100111001111", "6": "111100111101111", "7": "111001001001001",
-    "8": "111101111101111", "9": "111101111001111", "A": "010101111101101", "B": "110101110101110",
-    "C": "011100100100011", "D": "110101101101110", "E": "111100110100111", "F": "111100110100100",
-    "G": "011100101101011", "H": "101101111101101", "I": "111010010010111", "J": "001001001101010",
-    "K": "101101110101101", "L": "100100100100111", "M": "101111111101101", "N": "110101101101101",
-    "O": "010101101101010", "P": "110101110100100", "Q": "010101101110011", "R": "110101110101101",
-    "S": "011100010001110", "T": "111010010010010", "U": "101101101101111", "V": "101101101101010",
-    "W": "101101111111101", "X": "101101010101101", "Y": "101101010010010", "Z": "111001010100111",
-    ".": "000000000000010", "-": "000000111000000", ":": "000010000010000", "/": "001001010100100",
-    "(": "010100100100010", ")": "010001001001010", "[": "110100100100110", "]": "011001001001011",
-    "=": "000111000111000", ",": "000000000010100", "+": "000010111010000", "_": "000000000000111",
-    "%": "101001010100101", "|": "010010010010010", ">": "100010001010100", "<": "001010100010001",
-    "*": "000101010101000", " ": "000000000000000", ";": "000010000010100", "?": "111001010000010", "'": "010010000000000",
+    "0": "111101101101111",
+    "1": "010110010010111",
+    "2": "111001111100111",
+    "3": "111001111001111",
+    "4": "101101111001001",
+    "5": "111100111001111",
+    "6": "111100111101111",
+    "7": "111001001001001",
+    "8": "111101111101111",
+    "9": "111101111001111",
+    "A": "010101111101101",
+    "B": "110101110101110",
+    "C": "011100100100011",
+    "D": "110101101101110",
+    "E": "111100110100111",
+    "F": "111100110100100",
+    "G": "011100101101011",
+    "H": "101101111101101",
+    "I": "111010010010111",
+    "J": "001001001101010",
+    "K": "101101110101101",
+    "L": "100100100100111",
+    "M": "101111111101101",
+    "N": "110101101101101",
+    "O": "010101101101010",
+    "P": "110101110100100",
+    "Q": "010101101110011",
+    "R": "110101110101101",
+    "S": "011100010001110",
+    "T": "111010010010010",
+    "U": "101101101101111",
+    "V": "101101101101010",
+    "W": "101101111111101",
+    "X": "101101010101101",
+    "Y": "101101010010010",
+    "Z": "111001010100111",
+    ".": "000000000000010",
+    "-": "000000111000000",
+    ":": "000010000010000",
+    "/": "001001010100100",
+    "(": "010100100100010",
+    ")": "010001001001010",
+    "[": "110100100100110",
+    "]": "011001001001011",
+    "=": "000111000111000",
+    ",": "000000000010100",
+    "+": "000010111010000",
+    "_": "000000000000111",
+    "%": "101001010100101",
+    "|": "010010010010010",
+    ">": "100010001010100",
+    "<": "001010100010001",
+    "*": "000101010101000",
+    " ": "000000000000000",
+    ";": "000010000010100",
+    "?": "111001010000010",
+    "'": "010010000000000",
 }
 _GLYPH_BITS = {c: np.array([int(b) for b in bits], dtype=bool).reshape(5, 3) for c, bits in _GLYPHS.items()}
 
@@ -683,7 +729,6 @@ FIGURES = ("paths", "error", "slip")
 
 def figure_paths(result_a: Any, result_b: Any, labels: tuple[str, str]) -> Canvas:
     """XY paths of both runs over the planned trajectories, obstacles filled."""
-    from omnitwin.metrics import rectangle_corners
 
     s: Scenario = result_a.context.scenario
     canvas = Canvas(900, 820)
@@ -711,14 +756,19 @@ def figure_paths(result_a: Any, result_b: Any, labels: tuple[str, str]) -> Canva
             end = rectangle_corners(result.true_xyyaw[-1, i], np.array([spec.body.length_m, spec.body.width_m]))
             ax.line(np.append(end[:, 0], end[0, 0]), np.append(end[:, 1], end[0, 1]), colour, 2)
     avoid = [result_a.true_xyyaw[..., :2], result_b.true_xyyaw[..., :2]] + [pl for pl in plans if pl is not None]
-    ax.legend([(labels[0], ENGINE_COLOURS[0]), (labels[1], ENGINE_COLOURS[1]), ("plan", PLAN_COLOUR)] + ([("obstacle", OBSTACLE_COLOUR)] if s.obstacles else []), avoid)
+    ax.legend(
+        [(labels[0], ENGINE_COLOURS[0]), (labels[1], ENGINE_COLOURS[1]), ("plan", PLAN_COLOUR)] + ([("obstacle", OBSTACLE_COLOUR)] if s.obstacles else []),
+        avoid,
+    )
     canvas.text(100, 790, "squares: start; outlines: final footprint; dashed: planned path")
     return canvas
 
 
 def _panel_boxes(n_rows: int, n_cols: int, width: int, row_height: int, top: int = 50) -> list[list[tuple[int, int, int, int]]]:
     col_w = width // n_cols
-    return [[(c * col_w + 100, top + r * row_height, (c + 1) * col_w - 30, top + r * row_height + row_height - 90) for c in range(n_cols)] for r in range(n_rows)]
+    return [
+        [(c * col_w + 100, top + r * row_height, (c + 1) * col_w - 30, top + r * row_height + row_height - 90) for c in range(n_cols)] for r in range(n_rows)
+    ]
 
 
 def figure_error(result_a: Any, result_b: Any, sa: EngineSeries, sb: EngineSeries, labels: tuple[str, str]) -> Canvas:
@@ -737,7 +787,10 @@ def figure_error(result_a: Any, result_b: Any, sa: EngineSeries, sb: EngineSerie
         ax.line(np.array(t_range), np.full(2, s.convergence_tolerance_m), LIMIT_COLOUR, 1, dash_px=6)
         ax.line(sa.t_s, sa.error_m[:, i], ENGINE_COLOURS[0], 2)
         ax.line(sb.t_s, sb.error_m[:, i], ENGINE_COLOURS[1], 2)
-        ax.legend(legend + [(f"tolerance {s.convergence_tolerance_m:g} m", LIMIT_COLOUR)], [np.column_stack([sa.t_s, sa.error_m[:, i]]), np.column_stack([sb.t_s, sb.error_m[:, i]])])
+        ax.legend(
+            legend + [(f"tolerance {s.convergence_tolerance_m:g} m", LIMIT_COLOUR)],
+            [np.column_stack([sa.t_s, sa.error_m[:, i]]), np.column_stack([sb.t_s, sb.error_m[:, i]])],
+        )
     if has_clearance:
         ca, cb = np.asarray(result_a.clearance_m, float), np.asarray(result_b.clearance_m, float)
         ax = Axes(canvas, boxes[-1][0], t_range, _finite_range(ca, cb, floor_zero=True))
@@ -817,7 +870,9 @@ def verdict_sentence(comparison: dict) -> str:
     if not lost:
         return f"Yes: every conclusion of the {la} model ({', '.join(sorted({c['claim'] for c in made}))}) survives on {lb}."
     kept = [c for c in made if c["survives"]]
-    text = f"No: on {lb}, " + "; ".join(f"{c['subject']} no longer {c['claim'][:-1]}s" if c["subject"] != "run" else "the run no longer avoids collisions" for c in lost)
+    text = f"No: on {lb}, " + "; ".join(
+        f"{c['subject']} no longer {c['claim'][:-1]}s" if c["subject"] != "run" else "the run no longer avoids collisions" for c in lost
+    )
     if kept:
         text += "; still holding: " + ", ".join(f"{c['subject']} {c['claim']}" for c in kept)
     return text + "."
@@ -879,7 +934,9 @@ def report_markdown(comparison: dict, figures: dict[str, str], scenario: Scenari
         lines.append(f"| {pkg['name']} | distance between the two runs [m] | rms {_f(pkg['distance_rms_m'])} | max {_f(pkg['distance_max_m'])} |")
         for title, key, digits in rows:
             lines.append(f"| {pkg['name']} | {title} | {_f(a.get(key), digits)} | {_f(b.get(key), digits)} |")
-        lines.append(f"| {pkg['name']} | time above the friction limit | {_pct(a['traction_fraction_above_limit'])} | {_pct(b['traction_fraction_above_limit'])} |")
+        lines.append(
+            f"| {pkg['name']} | time above the friction limit | {_pct(a['traction_fraction_above_limit'])} | {_pct(b['traction_fraction_above_limit'])} |"
+        )
         if "traction_wheel_side_fraction_above_limit" in a:
             lines.append(
                 f"| {pkg['name']} | same, force from wheel currents (eq. 3) | {_pct(a.get('traction_wheel_side_fraction_above_limit'))} | {_pct(b.get('traction_wheel_side_fraction_above_limit'))} |"
@@ -937,7 +994,7 @@ def compare_scenario(
     record: bool = True,
     record_hz: float = 50.0,
     params: tuple[Any, Any] | None = None,
-    progress: bool = False,
+    progress: Any = None,
     stop_requested: Any = None,
 ) -> tuple[dict, ComparisonFiles]:
     """Run the scenario on both engines (same seed, same controllers) and write every output file.
@@ -946,9 +1003,6 @@ def compare_scenario(
     (ConveyorParams, ConveyorParams) per run instead (tests: a different set stands in for
     MuJoCo). Returns the comparison dict and the paths written.
     """
-    from omnitwin.io import write_atomic, write_json_atomic
-    from omnitwin.params import parameter_set
-    from omnitwin.runner import run_scenario
 
     if params is None:
         p = parameter_set(params_name or scenario.parameter_set)
@@ -960,21 +1014,20 @@ def compare_scenario(
     recorders_a: list[Any] = []
     recorders_b: list[Any] = []
     if record:
-        from omnitwin.recording import RerunRecorder, RrdFile, default_blueprint, recording_id
-
         prefixes = tuple(f"/{x}" for x in labels)
-        rrd = RrdFile(out_dir / f"{stem}.rrd", recording_id(scenario.name, "+".join(labels), scenario.seed), default_blueprint(scenario, prefixes), f"{scenario.name}: {labels[0]} vs {labels[1]}, seed {scenario.seed}")
+        rrd = RrdFile(
+            out_dir / f"{stem}.rrd",
+            recording_id(scenario.name, "+".join(labels), scenario.seed),
+            default_blueprint(scenario, prefixes),
+            f"{scenario.name}: {labels[0]} vs {labels[1]}, seed {scenario.seed}",
+        )
         recorders_a.append(RerunRecorder(rrd.path, record_hz, prefixes[0], file=rrd))
         recorders_b.append(RerunRecorder(rrd.path, record_hz, prefixes[1], file=rrd))
     try:
         cap_a, cap_b = ContactCapture(), ContactCapture()
         results = []
         for engine, p, cap, recs, label in ((engine_a, params[0], cap_a, recorders_a, labels[0]), (engine_b, params[1], cap_b, recorders_b, labels[1])):
-            prog = None
-            if progress:
-                from omnitwin.cli import Progress
-
-                prog = Progress(f"{scenario.name}/{label}")
+            prog = progress(f"{scenario.name}/{label}") if progress is not None else None
             results.append(run_scenario(scenario, engine, (cap, *recs), progress=prog, params=p, stop_requested=stop_requested))
         if rrd is not None:
             rrd.close()
@@ -1021,7 +1074,11 @@ def summary_markdown(rows: Sequence[tuple[str, dict, str]], date: str, machine: 
         la, lb = c["labels"]
         runs = c["runs"]
         made = [v for v in c["verdict"] if v["survives"] is not None]
-        survive = "-" if not made else ("yes" if all(v["survives"] for v in made) else "no: " + ", ".join(f"{v['subject']} {v['claim']}" for v in made if not v["survives"]))
+        survive = (
+            "-"
+            if not made
+            else ("yes" if all(v["survives"] for v in made) else "no: " + ", ".join(f"{v['subject']} {v['claim']}" for v in made if not v["survives"]))
+        )
         for pkg in c["packages"]:
             a, b = pkg[la], pkg[lb]
             lines.append(
@@ -1034,82 +1091,3 @@ def summary_markdown(rows: Sequence[tuple[str, dict, str]], date: str, machine: 
 
 def paper_scenarios(root: Path) -> list[Path]:
     return sorted((root / "scenarios" / "paper").glob("*.toml"))
-
-
-# ================================================================================================
-# CLI
-# ================================================================================================
-def add_compare_parser(subparsers: Any) -> argparse.ArgumentParser:
-    """Register ``omnitwin compare`` on the CLI's subparsers (omnitwin.cli.build_parser)."""
-    from omnitwin.cli import _positive_float, _seed
-    from omnitwin.params import PARAMETER_SETS
-
-    p = subparsers.add_parser("compare", help="run a scenario on the ideal and the MuJoCo engine and report where they differ")
-    p.add_argument("scenario", nargs="?", help="scenario file (or --all)")
-    p.add_argument("--all", action="store_true", help="every scenario in scenarios/paper/ with every parameter set; writes summary.md")
-    p.add_argument("--out", default="runs")
-    p.add_argument("--seed", type=_seed)
-    p.add_argument("--duration", type=_positive_float("--duration"))
-    p.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set for both engines (default: the scenario's; with --all: both sets)")
-    p.add_argument("--engines", default=",".join(DEFAULT_ENGINES), help="the two engines to compare, reference first (default: ideal,mujoco)")
-    p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
-    p.add_argument("--record-hz", type=_positive_float("--record-hz"), default=50.0)
-    p.set_defaults(func=cmd_compare)
-    return p
-
-
-def _parse_engines(text: str) -> tuple[str, str]:
-    from omnitwin.cli import UsageError
-    from omnitwin.scenario import ENGINES
-
-    parts = tuple(x.strip() for x in text.split(","))
-    if len(parts) != 2 or any(x not in ENGINES for x in parts):
-        raise UsageError(f"--engines takes two engine names separated by a comma (valid: {', '.join(ENGINES)}), got {text!r}")
-    if "mujoco" in parts:
-        import importlib.util
-
-        if importlib.util.find_spec("omnitwin.engine_mujoco") is None:
-            raise UsageError("the mujoco engine (omnitwin/engine_mujoco.py) is not installed in this checkout")
-    return parts  # type: ignore[return-value]
-
-
-def cmd_compare(args: argparse.Namespace) -> int:
-    from omnitwin.cli import UsageError, _StopOnSignal
-    from omnitwin.io import ensure_writable_dir, write_atomic
-    from omnitwin.params import PARAMETER_SETS
-
-    if args.all == (args.scenario is not None):
-        raise UsageError("give a scenario file or --all (not both)")
-    engines = _parse_engines(args.engines)
-    if args.all:
-        paths = paper_scenarios(Path.cwd())
-        if not paths:
-            raise UsageError(f"--all: no scenario files under {Path.cwd() / 'scenarios' / 'paper'}")
-    else:
-        paths = [Path(args.scenario)]
-    scenarios = [load_scenario(p).with_overrides(seed=args.seed, duration_s=args.duration) for p in paths]  # bad input fails before any output
-    for s in scenarios:
-        if s.control_period_s > s.duration_s:
-            raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")
-    out_dir = ensure_writable_dir(args.out)
-    with _StopOnSignal() as stop:
-        quiet = not sys.stderr.isatty()
-        if not args.all:
-            comparison, files = compare_scenario(scenarios[0], out_dir, args.params, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop.requested)
-            print(verdict_sentence(comparison))
-            print(f"wrote {files.json}, {files.markdown}, " + ", ".join(str(p) for p in files.figures.values()) + (f", {files.rrd}" if files.rrd else ""))
-            return 130 if stop.requested else 0
-        sets = [args.params] if args.params else list(PARAMETER_SETS)
-        rows = []
-        for pset in sets:
-            sub = ensure_writable_dir(out_dir / pset)
-            for s in scenarios:
-                if stop.requested:
-                    break
-                comparison, files = compare_scenario(s, sub, pset, engines, not args.no_record, args.record_hz, progress=not quiet, stop_requested=lambda: stop.requested)
-                rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
-                print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
-        summary = out_dir / "summary.md"
-        write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
-        print(f"wrote {summary}")
-        return 130 if stop.requested else 0

@@ -1,0 +1,64 @@
+"""`omnitwin bench`: speed figures of both engines (omnitwin/analysis/bench.py), never asserted."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import replace
+from pathlib import Path
+
+from omnitwin.analysis.bench import DEFAULT_SCENARIO, bench, format_report, lane_packages_scenario
+from omnitwin.cli.args import positive_float
+from omnitwin.io.atomic import write_json_atomic
+from omnitwin.model.floor import Floor
+from omnitwin.scenario.load import load_scenario
+
+
+def _floor_arg(text: str) -> tuple[float, float]:
+    try:
+        w, h = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--floor must look like 10x10, got {text!r}") from None
+    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
+        raise argparse.ArgumentTypeError(f"--floor sides must be finite and > 0, got {text!r}")
+    return w, h
+
+
+def _count_arg(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--packages must be an integer, got {text!r}") from None
+    if not 1 <= n <= 16:  # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
+        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 16, got {n}")
+    return n
+
+
+def add_bench_parser(sub) -> None:
+    p = sub.add_parser("bench", help="measure the twin's speed (and the ideal engine's) on the four-package scenario")
+    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
+    p.add_argument("--floor", type=_floor_arg, help="WxH in metres; packages then run on straight lanes")
+    p.add_argument("--packages", type=_count_arg, help="N packages on straight lanes instead of the scenario's")
+    p.add_argument("--duration", type=positive_float("--duration"))
+    p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
+    p.add_argument("--no-record", action="store_true")
+    p.add_argument("--levers", action="store_true", help="also measure each speed lever alone")
+    p.add_argument("--json", help="write the figures to this file")
+    p.set_defaults(func=cmd_bench)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    scenario = load_scenario(args.scenario)
+    if args.floor is not None:
+        scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))
+    if args.packages is not None or args.floor is not None:
+        scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
+    if args.duration is not None:
+        scenario = scenario.with_overrides(duration_s=args.duration)
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    report = bench(scenario, record=not args.no_record, layout=args.layout, levers=args.levers)
+    print(format_report(report))
+    if args.json:
+        write_json_atomic(args.json, report)
+    return 0

@@ -1,0 +1,81 @@
+"""`omnitwin compare`: the ideal engine against the twin on the same runs (docs/compare.md)."""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import sys
+from pathlib import Path
+from typing import Any
+
+from omnitwin.analysis.compare import DEFAULT_ENGINES, compare_scenario, machine_info, paper_scenarios, summary_markdown, verdict_sentence
+from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
+from omnitwin.cli.progress import Progress
+from omnitwin.cli.signals import StopOnSignal
+from omnitwin.io.atomic import ensure_writable_dir, write_atomic
+from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
+
+
+def add_compare_parser(subparsers: Any) -> argparse.ArgumentParser:
+    p = subparsers.add_parser("compare", help="run a scenario on the ideal and the MuJoCo engine and report where they differ")
+    p.add_argument("scenario", nargs="?", help="scenario file (or --all)")
+    p.add_argument("--all", action="store_true", help="every scenario in scenarios/paper/ with every parameter set; writes summary.md")
+    p.add_argument("--out", default="runs")
+    p.add_argument("--seed", type=seed)
+    p.add_argument("--duration", type=positive_float("--duration"))
+    p.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set for both engines (default: the scenario's; with --all: both sets)")
+    p.add_argument("--engines", default=",".join(DEFAULT_ENGINES), help="the two engines to compare, reference first (default: ideal,mujoco)")
+    p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
+    p.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
+    p.set_defaults(func=cmd_compare)
+    return p
+
+
+def _parse_engines(text: str) -> tuple[str, str]:
+    parts = tuple(x.strip() for x in text.split(","))
+    if len(parts) != 2 or any(x not in ENGINES for x in parts):
+        raise UsageError(f"--engines takes two engine names separated by a comma (valid: {', '.join(ENGINES)}), got {text!r}")
+    return parts  # type: ignore[return-value]
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    if args.all == (args.scenario is not None):
+        raise UsageError("give a scenario file or --all (not both)")
+    engines = _parse_engines(args.engines)
+    if args.all:
+        paths = paper_scenarios(Path.cwd())
+        if not paths:
+            raise UsageError(f"--all: no scenario files under {Path.cwd() / 'scenarios' / 'paper'}")
+    else:
+        paths = [Path(args.scenario)]
+    scenarios = [load_scenario(p).with_overrides(seed=args.seed, duration_s=args.duration) for p in paths]  # bad input fails before any output
+    for s in scenarios:
+        if s.control_period_s > s.duration_s:
+            raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")
+    out_dir = ensure_writable_dir(args.out)
+    progress = None if not sys.stderr.isatty() else Progress
+    with StopOnSignal() as stop:
+        if not args.all:
+            comparison, files = compare_scenario(
+                scenarios[0], out_dir, args.params, engines, not args.no_record, args.record_hz, progress=progress, stop_requested=lambda: stop.requested
+            )
+            print(verdict_sentence(comparison))
+            print(f"wrote {files.json}, {files.markdown}, " + ", ".join(str(p) for p in files.figures.values()) + (f", {files.rrd}" if files.rrd else ""))
+            return EXIT_INTERRUPTED if stop.requested else 0
+        sets = [args.params] if args.params else list(PARAMETER_SETS)
+        rows = []
+        for pset in sets:
+            sub = ensure_writable_dir(out_dir / pset)
+            for s in scenarios:
+                if stop.requested:
+                    break
+                comparison, files = compare_scenario(
+                    s, sub, pset, engines, not args.no_record, args.record_hz, progress=progress, stop_requested=lambda: stop.requested
+                )
+                rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
+                print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
+        summary = out_dir / "summary.md"
+        write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
+        print(f"wrote {summary}")
+        return EXIT_INTERRUPTED if stop.requested else 0

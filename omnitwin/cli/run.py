@@ -1,0 +1,95 @@
+"""`omnitwin run`: one scenario on one engine; metrics JSON and a Rerun recording."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, positive_float, seed
+from omnitwin.cli.progress import Progress
+from omnitwin.cli.signals import StopOnSignal
+from omnitwin.io.atomic import ensure_writable_dir, write_json_atomic
+from omnitwin.io.recording import RerunRecorder
+from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.load import ENGINES, load_scenario
+from omnitwin.sim.runner import run_scenario
+
+
+def summary(metrics: dict) -> str:
+    lines = [
+        f"{metrics['scenario']} on {metrics['engine']} ({metrics['parameter_set']} parameters, seed {metrics['seed']}): "
+        f"{metrics['sim_time_s']:.2f} s simulated in {metrics['wall_time_s']:.2f} s "
+        f"({metrics['real_time_factor']:.1f}x real time)",
+        f"min clearance {metrics['min_clearance_m'] if metrics['min_clearance_m'] is None else round(metrics['min_clearance_m'], 3)} m, "
+        f"collisions {metrics['collisions']}, warnings {metrics['warnings']}" + (f", {metrics['aborted']}" if metrics.get("aborted") else ""),
+        f"{'package':<8}{'ctrl':<6}{'conv [s]':>10}{'rms err [m]':>13}{'final err [m]':>15}{'path rms [m]':>14}{'final path [m]':>16}",
+    ]
+
+    def f(v: float | None) -> str:
+        return "-" if v is None else f"{v:.3f}"
+
+    for p in metrics["packages"]:
+        lines.append(
+            f"{p['name']:<8}{p['controller']:<6}{f(p['convergence_time_s']):>10}{f(p['rms_error_m']):>13}"
+            f"{f(p['final_error_m']):>15}{f(p['path_rms_error_m']):>14}{f(p['final_path_error_m']):>16}"
+        )
+    return "\n".join(lines)
+
+
+def run_one(
+    path: str,
+    engine: str,
+    out_dir: Path,
+    seed: int | None,
+    duration: float | None,
+    record: bool,
+    record_hz: float,
+    quiet: bool = False,
+    params: str | None = None,
+) -> dict:
+    scenario = load_scenario(path).with_overrides(seed=seed, duration_s=duration)
+    stem = f"{scenario.name}.{engine}"
+    if params is not None and params != scenario.parameter_set:
+        scenario = replace(scenario, parameter_set=params)
+        stem += f".{params}"  # never overwrite the scenario's own-set files
+    recorders = []
+    if record:
+        recorders.append(RerunRecorder(out_dir / f"{stem}.rrd", record_hz))
+    with StopOnSignal() as stop:
+        result = run_scenario(
+            scenario, engine, tuple(recorders), progress=None if quiet else Progress(f"{scenario.name}/{engine}"), stop_requested=lambda: stop.requested
+        )
+    metrics_path = out_dir / f"{stem}.metrics.json"
+    write_json_atomic(metrics_path, result.metrics)
+    if not quiet:
+        print(summary(result.metrics))
+        print(f"wrote {metrics_path}" + "".join(f", {r.path}" for r in recorders))
+    return result.metrics
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    scenario = load_scenario(args.scenario)  # bad input fails before anything is created
+    duration = args.duration if args.duration is not None else scenario.duration_s
+    if duration < scenario.control_period_s:
+        raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
+    out_dir = ensure_writable_dir(args.out)
+    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
+    if metrics.get("aborted"):
+        print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
+        return EXIT_FAILED if metrics.get("diverged") else EXIT_INTERRUPTED
+    return 0
+
+
+def add_run_parser(sub) -> None:
+    run = sub.add_parser("run", help="run one scenario, write metrics and a Rerun recording")
+    run.add_argument("scenario")
+    run.add_argument("--engine", choices=ENGINES, default="mujoco")
+    run.add_argument("--out", default="runs")
+    run.add_argument("--seed", type=seed)
+    run.add_argument("--duration", type=positive_float("--duration"))
+    run.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
+    run.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
+    run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
+    run.set_defaults(func=cmd_run)

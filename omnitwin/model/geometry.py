@@ -1,0 +1,83 @@
+"""Plane geometry shared by every layer: boxes, their footprints and the wheels they own."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from omnitwin.model.trajectory import segments_distance
+
+PARK_ORIGIN_XY = (-50.0, -50.0)  # off every floor: no wheel lies under a parked package
+PARK_SPACING_M = 3.0
+
+
+def parking_pose(slot: int) -> tuple[float, float, float]:
+    return (PARK_ORIGIN_XY[0] - PARK_SPACING_M * slot, PARK_ORIGIN_XY[1], 0.0)
+
+
+@dataclass(frozen=True)
+class BoxBody:
+    """A box on the floor: a package (moves) or a static obstacle (fixed to the world)."""
+
+    name: str
+    length_m: float
+    width_m: float
+    height_m: float
+    mass_kg: float
+    start_xyyaw: tuple[float, float, float]  # [m, m, rad]
+
+    @property
+    def size_xy(self) -> np.ndarray:
+        return np.array([self.length_m, self.width_m])
+
+
+def rectangle_corners(poses_xyyaw: np.ndarray, size_xy: np.ndarray) -> np.ndarray:
+    """(..., 3) poses and (2,) size -> (..., 4, 2) corners, counter-clockwise."""
+    half = 0.5 * np.asarray(size_xy, dtype=float)
+    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float) * half
+    c, s = np.cos(poses_xyyaw[..., 2]), np.sin(poses_xyyaw[..., 2])
+    x = c[..., None] * local[:, 0] - s[..., None] * local[:, 1] + poses_xyyaw[..., 0, None]
+    y = s[..., None] * local[:, 0] + c[..., None] * local[:, 1] + poses_xyyaw[..., 1, None]
+    return np.stack([x, y], axis=-1)
+
+
+def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Separating-axis test, vectorised over leading dims: (T, 4, 2) x2 -> (T,) bool."""
+    result = np.ones(a.shape[0], dtype=bool)
+    for poly in (a, b):
+        for i in range(2):  # rectangles: two edge directions each
+            edge = poly[:, i + 1] - poly[:, i]
+            axis = np.stack([-edge[:, 1], edge[:, 0]], axis=-1)
+            pa = np.einsum("tkd,td->tk", a, axis)
+            pb = np.einsum("tkd,td->tk", b, axis)
+            separated = (pa.max(axis=1) <= pb.min(axis=1)) | (pb.max(axis=1) <= pa.min(axis=1))
+            result &= ~separated
+    return result
+
+
+def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Boundary-to-boundary distance of two rectangles over time, 0 where they overlap: (T,)."""
+    dist = np.full(a.shape[0], np.inf)
+    for p_poly, q_poly in ((a, b), (b, a)):
+        for k in range(4):
+            p = p_poly[:, k][:, None, :]
+            seg_a = q_poly
+            seg_b = np.roll(q_poly, -1, axis=1)
+            dist = np.minimum(dist, segments_distance(p, seg_a, seg_b).min(axis=1))
+    return np.where(rectangles_overlap(a, b), 0.0, dist)
+
+
+def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
+    """(n_wheels,) index of the package each wheel belongs to (-1: none); a wheel in two sets
+    goes to the package whose centre is nearer."""
+    owner = np.full(n_wheels, -1, dtype=np.int64)
+    best = np.full(n_wheels, np.inf)
+    for p, idx in enumerate(wheel_sets):
+        if len(idx) == 0:
+            continue
+        dist = np.hypot(*(wheel_xy[idx] - centres_xy[p]).T)
+        take = dist < best[idx]
+        owner[idx[take]] = p
+        best[idx[take]] = dist[take]
+    return owner

@@ -1,0 +1,95 @@
+"""What a scenario file describes, as frozen dataclasses: the loader (load.py) builds them, the
+run loop (omnitwin/sim) carries them out. No runtime logic lives here."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from controllers.fstc import FstcParams
+from omnitwin.model.floor import Floor
+from omnitwin.model.geometry import BoxBody
+from omnitwin.model.params import DriveLimits
+from omnitwin.model.trajectory import BezierTrajectory
+
+ENGINES = ("ideal", "mujoco")
+
+
+class ScenarioError(ValueError):
+    def __init__(self, path: str | Path, key: str, reason: str) -> None:
+        self.path, self.key, self.reason = str(path), key, reason
+        super().__init__(f"{path}: {key}: {reason}")
+
+
+@dataclass(frozen=True)
+class PackageSpec:
+    body: BoxBody
+    controller: str
+    trajectory: BezierTrajectory | None
+    fica: bool
+    feedforward: bool
+    fed: bool = False  # a slot of the continuous feed: parked until released (omnitwin/feed.py)
+
+
+DROPOUT_POLICIES = ("hold", "predict")
+
+
+@dataclass(frozen=True)
+class SensingSpec:
+    noise_std_m: float = 0.0  # Gaussian, per axis, on the measured x and y
+    rate_hz: float = 0.0  # camera frame rate; 0 = a fresh frame every control step
+    latency_s: float = 0.0  # age of the frame the controller gets
+    dropouts_s: tuple[tuple[float, float], ...] = ()  # (start, duration): no new frame meanwhile
+    dropout_policy: str = "hold"  # "hold" the last frame, or "predict" at its constant velocity
+
+
+@dataclass(frozen=True)
+class FaultSpec:
+    dead_wheels: tuple[int, ...] = ()
+    seized_wheels: tuple[int, ...] = ()
+    dead_wheel_per_module_along: tuple[str, ...] = ()  # package names: one dead wheel in each module under their path
+
+
+@dataclass(frozen=True)
+class FeedSpec:
+    pool: int
+    interval_s: float
+    lanes: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
+    speed_m_per_s: float
+    size_m: tuple[float, float, float] = (0.8, 0.4, 0.2)
+    mass_kg: float = 2.0
+    exit_grace_s: float = 5.0
+    entry_clearance_m: float = 1.2
+    exit_tolerance_m: float = 0.3
+    controller: str = "fstc"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    path: Path
+    name: str
+    description: str
+    duration_s: float
+    seed: int
+    parameter_set: str
+    control_period_s: float
+    physics_step_s: float
+    ideal_step_s: float
+    convergence_tolerance_m: float
+    settle_time_s: float
+    floor: Floor
+    sensing: SensingSpec
+    packages: tuple[PackageSpec, ...]
+    obstacles: tuple[BoxBody, ...]
+    fstc: FstcParams
+    pid_closed_loop_time_constant_s: float
+    faults: FaultSpec = FaultSpec()
+    limits: DriveLimits = DriveLimits()
+    feed: FeedSpec | None = None
+    expect: dict[str, Any] = field(default_factory=dict)
+
+    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
+        return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
+
+

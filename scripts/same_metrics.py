@@ -1,0 +1,59 @@
+"""Show that a change leaves every paper scenario's metrics bit-identical on this machine.
+
+    python scripts/same_metrics.py write BEFORE.json     # on the code before the change
+    python scripts/same_metrics.py compare BEFORE.json   # on the code after it: exit 1 on any difference
+
+Runs member 0 (the scenario exactly as written) of every file in scenarios/paper/ on both
+engines with the file's own parameter set, and compares every metric except the wall-clock ones
+(wall time, real-time factor) with ==, float for float. Floats are compared through repr, so
+1e-17 differences count.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+try:  # the layout after the restructure
+    from omnitwin.scenario.load import load_scenario
+    from omnitwin.sim.runner import run_scenario
+except ImportError:  # the flat layout before it
+    from omnitwin.runner import run_scenario  # type: ignore[no-redef]
+
+    from omnitwin.scenario import load_scenario  # type: ignore[no-redef]
+
+ROOT = Path(__file__).resolve().parents[1]
+WALL_CLOCK_KEYS = {"wall_time_s", "real_time_factor"}
+
+
+def measure(engines: tuple[str, ...] = ("ideal", "mujoco")) -> dict:
+    out = {}
+    for path in sorted((ROOT / "scenarios" / "paper").glob("*.toml")):
+        scenario = load_scenario(path)
+        for engine in engines:
+            metrics = run_scenario(scenario, engine).metrics
+            out[f"{scenario.name}.{engine}"] = {k: v for k, v in metrics.items() if k not in WALL_CLOCK_KEYS}
+            print(f"measured {scenario.name} on {engine}", file=sys.stderr)
+    return json.loads(json.dumps(out, default=repr))
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2 or argv[0] not in ("write", "compare"):
+        print(__doc__, file=sys.stderr)
+        return 2
+    mode, file = argv
+    now = measure()
+    if mode == "write":
+        Path(file).write_text(json.dumps(now, indent=1, sort_keys=True))
+        return 0
+    before = json.loads(Path(file).read_text())
+    differ = [k for k in sorted(set(before) | set(now)) if before.get(k) != now.get(k)]
+    for k in differ:
+        print(f"DIFFERS: {k}")
+    print(f"{len(now) - len(differ)} of {len(now)} runs bit-identical")
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
