@@ -1,5 +1,14 @@
 """The metrics an [expect] table may bound: the run loop's metrics file has exactly these keys."""
 
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.schema import ENGINES, ScenarioError
+
 RUN_METRICS = (
     "sim_time_s",
     "wall_time_s",
@@ -22,3 +31,57 @@ PACKAGE_METRICS = (
     "max_slip_m_per_s",
     "time_without_wheels_s",
 )
+
+# fail(key, reason) -> the error to raise (it names the file)
+Fail = Callable[[str, str], ScenarioError]
+
+
+def _validate_bound(fail: Fail, bound: Any, key: str) -> None:
+    if not isinstance(bound, dict) or not bound or set(bound) - {"min", "max"}:
+        raise fail(key, "expected a bound { min = .., max = .. } (either or both)")
+    for side, v in bound.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
+            raise fail(f"{key}.{side}", f"expected a finite number, got {v!r}")
+    if "min" in bound and "max" in bound and bound["min"] > bound["max"]:
+        raise fail(key, f"min {bound['min']} is above max {bound['max']}")
+
+
+def validate_expect(expect: dict, package_names: set[str], fail: Fail) -> None:
+    """[expect.<engine>] bounds hold for the file's parameter set; [expect.<engine>.params.<set>]
+    holds bounds for the same scenario run with another parameter set (same layout inside)."""
+    for engine, table in expect.items():
+        if engine not in ENGINES:
+            raise fail(f"expect.{engine}", f"unknown engine; valid: {', '.join(ENGINES)}")
+        if not isinstance(table, dict):
+            raise fail(f"expect.{engine}", "expected a table")
+        _validate_expect_table(fail, table, package_names, f"expect.{engine}", allow_params=True)
+
+
+def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:
+
+    for key, bound in table.items():
+        if key == "params" and allow_params:
+            if not isinstance(bound, dict):
+                raise fail(f"{prefix}.params", "expected a table of parameter-set names")
+            for pset, ptable in bound.items():
+                if pset not in PARAMETER_SETS:
+                    raise fail(f"{prefix}.params.{pset}", f"unknown parameter set; valid: {', '.join(PARAMETER_SETS)}")
+                if not isinstance(ptable, dict):
+                    raise fail(f"{prefix}.params.{pset}", "expected a table of bounds")
+                _validate_expect_table(fail, ptable, package_names, f"{prefix}.params.{pset}", allow_params=False)
+        elif key == "packages":
+            if not isinstance(bound, dict):
+                raise fail(f"{prefix}.packages", "expected a table of package names")
+            for pname, ptable in bound.items():
+                if pname not in package_names:
+                    raise fail(f"{prefix}.packages.{pname}", f"no such package; packages: {', '.join(sorted(package_names))}")
+                if not isinstance(ptable, dict):
+                    raise fail(f"{prefix}.packages.{pname}", "expected a table of bounds")
+                for metric, b in ptable.items():
+                    if metric not in PACKAGE_METRICS:
+                        raise fail(f"{prefix}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
+                    _validate_bound(fail, b, f"{prefix}.packages.{pname}.{metric}")
+        else:
+            if key not in RUN_METRICS:
+                raise fail(f"{prefix}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
+            _validate_bound(fail, bound, f"{prefix}.{key}")

@@ -10,7 +10,6 @@ import math
 import tomllib
 from dataclasses import fields
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -20,7 +19,7 @@ from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
 from omnitwin.model.params import PARAMETER_SETS, DriveLimits
 from omnitwin.model.trajectory import NAMED_CURVES, BezierTrajectory
-from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS
+from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's public types)
     DROPOUT_POLICIES,
     ENGINES,
@@ -332,7 +331,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     faults = FaultSpec(wheel_lists["dead_wheels"], wheel_lists["seized_wheels"], tuple(along))
 
     expect = r.table(data, "expect")
-    _validate_expect(r, expect, {p.body.name for p in packages})
+    validate_expect(expect, {p.body.name for p in packages}, r.fail)
     return Scenario(
         path=path,
         name=name,
@@ -396,54 +395,3 @@ def _parse_feed(r: _Reader, t: dict, floor: Floor) -> FeedSpec:
         controller=controller,
     )
     return spec
-
-
-def _validate_bound(r: _Reader, bound: Any, key: str) -> None:
-    if not isinstance(bound, dict) or not bound or set(bound) - {"min", "max"}:
-        raise r.fail(key, "expected a bound { min = .., max = .. } (either or both)")
-    for side, v in bound.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-            raise r.fail(f"{key}.{side}", f"expected a finite number, got {v!r}")
-    if "min" in bound and "max" in bound and bound["min"] > bound["max"]:
-        raise r.fail(key, f"min {bound['min']} is above max {bound['max']}")
-
-
-def _validate_expect(r: _Reader, expect: dict, package_names: set[str]) -> None:
-    """[expect.<engine>] bounds hold for the file's parameter set; [expect.<engine>.params.<set>]
-    holds bounds for the same scenario run with another parameter set (same layout inside)."""
-    for engine, table in expect.items():
-        if engine not in ENGINES:
-            raise r.fail(f"expect.{engine}", f"unknown engine; valid: {', '.join(ENGINES)}")
-        if not isinstance(table, dict):
-            raise r.fail(f"expect.{engine}", "expected a table")
-        _validate_expect_table(r, table, package_names, f"expect.{engine}", allow_params=True)
-
-
-def _validate_expect_table(r: _Reader, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:
-
-    for key, bound in table.items():
-        if key == "params" and allow_params:
-            if not isinstance(bound, dict):
-                raise r.fail(f"{prefix}.params", "expected a table of parameter-set names")
-            for pset, ptable in bound.items():
-                if pset not in PARAMETER_SETS:
-                    raise r.fail(f"{prefix}.params.{pset}", f"unknown parameter set; valid: {', '.join(PARAMETER_SETS)}")
-                if not isinstance(ptable, dict):
-                    raise r.fail(f"{prefix}.params.{pset}", "expected a table of bounds")
-                _validate_expect_table(r, ptable, package_names, f"{prefix}.params.{pset}", allow_params=False)
-        elif key == "packages":
-            if not isinstance(bound, dict):
-                raise r.fail(f"{prefix}.packages", "expected a table of package names")
-            for pname, ptable in bound.items():
-                if pname not in package_names:
-                    raise r.fail(f"{prefix}.packages.{pname}", f"no such package; packages: {', '.join(sorted(package_names))}")
-                if not isinstance(ptable, dict):
-                    raise r.fail(f"{prefix}.packages.{pname}", "expected a table of bounds")
-                for metric, b in ptable.items():
-                    if metric not in PACKAGE_METRICS:
-                        raise r.fail(f"{prefix}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
-                    _validate_bound(r, b, f"{prefix}.packages.{pname}.{metric}")
-        else:
-            if key not in RUN_METRICS:
-                raise r.fail(f"{prefix}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
-            _validate_bound(r, bound, f"{prefix}.{key}")

@@ -49,6 +49,7 @@ from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.mujoco import build as mjcf
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
+from omnitwin.model.kinematics import no_slip_twist
 from omnitwin.model.params import ConveyorParams
 
 FULL_LAYOUT_MAX_MODULES = 100
@@ -343,11 +344,7 @@ class MujocoPlant:
             under[i] = len(wheels)
             if len(wheels) == 0:
                 continue
-            rel = self.floor.wheel_xy[wheels] - poses[i, :2]
-            dk = self.floor.wheel_drive_xy[wheels]
-            # d_k . (v + w_z x rel) = r_W omega_k  ->  rows [d_x, d_y, d . (-rel_y, rel_x)]
-            a = np.column_stack([dk, dk[:, 0] * -rel[:, 1] + dk[:, 1] * rel[:, 0]])
-            twist = np.linalg.lstsq(a, self._r_w * omega[wheels], rcond=None)[0]
+            twist = no_slip_twist(self.floor.wheel_xy[wheels], self.floor.wheel_drive_xy[wheels], poses[i, :2], self._r_w * omega[wheels])
             noslip[i] = twist[:2]
             slip[i] = float(np.hypot(*(vel[i] - twist[:2])))
         return {
