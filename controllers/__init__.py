@@ -10,11 +10,14 @@ from controllers.fstc import FstcParams
 from controllers.pid import PidParams
 
 __all__ = [
-    "ConveyorController",
-    "ControllerConfig",
     "ControlOutput",
+    "ControllerConfig",
+    "ControllerSettings",
+    "ConveyorController",
     "FicaParams",
+    "FloorQuery",
     "FstcParams",
+    "Obstacles",
     "PidParams",
     "allocate_wheel_voltages",
     "fica_adjust",

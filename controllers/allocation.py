@@ -1,7 +1,9 @@
-"""Allocation of eq. 16: the wheels under each package get V = D u_c in their module frame.
+"""Allocation of eq. 16: the wheels a package owns get V = D u_c in their module frame.
 
-Wheels under no package get 0 V. A wheel under two measured footprints (possible only with
-measurement noise, or boxes in contact) goes to the package whose measured centre is nearer.
+Which package owns a wheel is the floor's question (a wheel under two measured footprints goes to
+the package whose measured centre is nearer: ``Floor.wheel_owners``); the controller is handed it
+through :class:`controllers.conveyor.FloorQuery`. Voltage limits are not applied here: the drive
+(omnitwin/sim/drive.py) alone limits what reaches the motors.
 """
 
 from __future__ import annotations
@@ -9,39 +11,13 @@ from __future__ import annotations
 import numpy as np
 
 
-def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
-    """(n_wheels,) index of the package each wheel belongs to (-1: none); a wheel in two sets
-    goes to the package whose centre is nearer."""
-    owner = np.full(n_wheels, -1, dtype=np.int64)
-    best = np.full(n_wheels, np.inf)
-    for p, idx in enumerate(wheel_sets):
-        if len(idx) == 0:
-            continue
-        dist = np.hypot(*(wheel_xy[idx] - centres_xy[p]).T)
-        take = dist < best[idx]
-        owner[idx[take]] = p
-        best[idx[take]] = dist[take]
-    return owner
+def allocate_wheel_voltages(command_xy: np.ndarray, owner: np.ndarray, wheel_drive_xy: np.ndarray) -> np.ndarray:
+    """(n_wheels,) commanded voltages [V]: row j of D times the owner's u_c, 0 V for unowned wheels.
 
-
-def allocate_wheel_voltages(
-    command_xy: np.ndarray,
-    wheel_sets: list[np.ndarray],
-    wheel_drive_xy: np.ndarray,
-    wheel_xy: np.ndarray,
-    centres_xy: np.ndarray,
-    max_voltage_v: float = 0.0,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Return (n_wheels,) voltages and (n_wheels,) owner index (-1 for none).
-
-    command_xy (n, 2) u_c per package [V]; wheel_sets: n index arrays of the wheels under each
-    measured footprint; wheel_drive_xy (n_wheels, 2) rows of D; max_voltage_v > 0 clips.
+    command_xy (n, 2) u_c per package [V]; owner (n_wheels,) package index or -1;
+    wheel_drive_xy (n_wheels, 2) rows of D.
     """
-    n_wheels = len(wheel_drive_xy)
-    owner = nearest_owner(wheel_sets, wheel_xy, centres_xy, n_wheels)
-    voltages = np.zeros(n_wheels)
+    voltages = np.zeros(len(wheel_drive_xy))
     active = owner >= 0
     voltages[active] = np.sum(wheel_drive_xy[active] * command_xy[owner[active]], axis=1)
-    if max_voltage_v > 0:
-        np.clip(voltages, -max_voltage_v, max_voltage_v, out=voltages)
-    return voltages, owner
+    return voltages

@@ -1,13 +1,16 @@
 """The whole floor's controller: tracking (FSTC or PID), FICA, then allocation (eq. 16).
 
-One update per control step: (time, measured poses) -> one voltage per motor. It never sees
-velocities, forces or MuJoCo; the footprint query is injected as a function.
+One update per control step: (time, measured poses) -> one commanded voltage per motor. It
+never sees velocities, forces or MuJoCo; the floor's footprint queries are injected
+(:class:`FloorQuery`, which ``omnitwin.model.floor.Floor`` satisfies). What the motors actually
+get is decided after it, by the drive (omnitwin/sim/drive.py).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Protocol
 
 import numpy as np
 
@@ -15,9 +18,12 @@ from controllers.allocation import allocate_wheel_voltages
 from controllers.differentiator import FilteredDifferentiator
 from controllers.fica import FicaParams, fica_adjust, fica_inference, nearest_neighbour_inputs
 from controllers.fstc import FstcParams, fstc_output, sliding_surface
-from controllers.pid import PidParams
+from controllers.pid import PidParams, pid_command
 
 TRACKING_KINDS = ("fstc", "pid", "none")
+# Where a package that is not on the floor is placed for FICA's neighbour search, and the
+# distance FICA sees with no neighbour at all: out of every membership set's reach [m].
+FAR_AWAY_M = 1e9
 
 
 class Reference:  # structural type: anything with position(t) and velocity(t)
@@ -42,9 +48,9 @@ class ControllerConfig:
             raise ValueError(f"a {self.tracking} package needs a trajectory")
 
 
-@dataclass
+@dataclass(frozen=True)
 class ControlOutput:
-    wheel_voltages_v: np.ndarray  # (n_wheels,)
+    wheel_voltages_v: np.ndarray  # (n_wheels,) commanded; the drive decides what is applied
     wheel_owner: np.ndarray  # (n_wheels,), package index or -1
     reference_xy: np.ndarray  # (n, 2) B(t)
     error_xy: np.ndarray  # (n, 2) e = B(t) - measured
@@ -56,42 +62,59 @@ class ControlOutput:
     wheel_sets: list[np.ndarray] = field(default_factory=list)
 
 
+class FloorQuery(Protocol):
+    """What the controller may ask of the floor (``omnitwin.model.floor.Floor`` is one)."""
+
+    wheel_xy: np.ndarray  # (n_wheels, 2) wheel positions [m]
+    wheel_drive_xy: np.ndarray  # (n_wheels, 2) rows of D
+
+    def wheels_under(self, pose_xyyaw: np.ndarray, size_xy: np.ndarray) -> list[np.ndarray]: ...
+    def wheel_owners(self, wheel_sets: list[np.ndarray], centres_xy: np.ndarray) -> np.ndarray: ...
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """Gains and rates shared by every package's control law."""
+
+    control_period_s: float
+    rim_speed_per_volt_m_per_s: float  # k_v: for the velocity feed-forward B'(t) / k_v
+    fstc: FstcParams = FstcParams()
+    pid: PidParams | None = None
+    fica: FicaParams = FicaParams()
+    fstc_overrides: Mapping[int, FstcParams] = field(default_factory=dict)  # package index -> its own FSTC
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """Static obstacles FICA avoids: centres (m, 2) [m] and widths (m,) [m]."""
+
+    centres_xy: np.ndarray
+    width_m: np.ndarray
+
+    @classmethod
+    def none(cls) -> Obstacles:
+        return cls(np.zeros((0, 2)), np.zeros(0))
+
+
 class ConveyorController:
-    def __init__(
-        self,
-        packages: Sequence[ControllerConfig],
-        control_period_s: float,
-        wheels_under: Callable[[np.ndarray, np.ndarray], list[np.ndarray]],
-        wheel_xy: np.ndarray,
-        wheel_drive_xy: np.ndarray,
-        speed_gain_m_per_s_per_v: float,
-        fstc: FstcParams = FstcParams(),
-        pid: PidParams | None = None,
-        fica: FicaParams = FicaParams(),
-        obstacles_xy: np.ndarray | None = None,
-        obstacle_width_m: np.ndarray | None = None,
-        max_voltage_v: float = 0.0,
-        fstc_overrides: dict[int, FstcParams] | None = None,
-    ) -> None:
+    def __init__(self, packages: Sequence[ControllerConfig], floor: FloorQuery, settings: ControllerSettings, obstacles: Obstacles | None = None) -> None:
         self.packages = list(packages)
-        self.period_s = control_period_s
-        self.wheels_under = wheels_under
-        self.wheel_xy = wheel_xy
-        self.wheel_drive_xy = wheel_drive_xy
-        self.speed_gain = speed_gain_m_per_s_per_v
-        self.fstc_per_package = [(fstc_overrides or {}).get(i, fstc) for i in range(len(self.packages))]
-        self.pid = pid
-        self.fica = fica
-        self.obstacles_xy = np.zeros((0, 2)) if obstacles_xy is None else np.asarray(obstacles_xy, float)
-        self.obstacle_width_m = np.zeros(0) if obstacle_width_m is None else np.asarray(obstacle_width_m, float)
-        self.max_voltage_v = max_voltage_v
+        self.floor = floor
+        self.settings = settings
+        self.period_s = settings.control_period_s
+        self.fstc_per_package = [settings.fstc_overrides.get(i, settings.fstc) for i in range(len(self.packages))]
+        self.pid = settings.pid
+        self.fica = settings.fica
+        obstacles = obstacles or Obstacles.none()
+        self.obstacles_xy = np.asarray(obstacles.centres_xy, float).reshape(-1, 2)
+        self.obstacle_width_m = np.asarray(obstacles.width_m, float).reshape(-1)
         n = len(self.packages)
         self.active = np.ones(n, dtype=bool)
         self.size_xy = np.array([p.size_xy for p in self.packages], dtype=float).reshape(n, 2)
         self._diffs = [self._differentiator(i) for i in range(n)]
         self._integral = np.zeros((n, 2))
         self._refresh()
-        if np.any(self.kind == "pid") and pid is None:
+        if np.any(self.kind == "pid") and self.pid is None:
             raise ValueError("a pid package needs PidParams")
 
     def _differentiator(self, i: int) -> FilteredDifferentiator:
@@ -129,6 +152,19 @@ class ConveyorController:
         reference = np.array([p.reference.position(t_s) if p.reference is not None and self.active[i] else xy[i] for i, p in enumerate(self.packages)]).reshape(n, 2)
         error = reference - xy
         error_rate = np.stack([d.update(error[i]) for i, d in enumerate(self._diffs)]) if n else np.zeros((0, 2))
+        sigma, command = self._tracking(t_s, error, error_rate)
+        gain, deflection = self._fica(xy, reference)
+        adjusted = fica_adjust(gain, deflection, command)
+        controlled = self.kind != "none"
+        wheel_sets_all = self.floor.wheels_under(measured_xyyaw, self.size_xy) if n else []
+        wheel_sets = [w if controlled[i] else np.empty(0, dtype=np.int64) for i, w in enumerate(wheel_sets_all)]
+        owner = self.floor.wheel_owners(wheel_sets, xy)
+        voltages = allocate_wheel_voltages(adjusted, owner, self.floor.wheel_drive_xy)
+        return ControlOutput(voltages, owner, reference, error, sigma, command, adjusted, gain, deflection, wheel_sets)
+
+    def _tracking(self, t_s: float, error: np.ndarray, error_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(sigma, u*) per package: FSTC or PID, plus the optional velocity feed-forward."""
+        n = len(self.packages)
         sigma = np.zeros((n, 2))
         command = np.zeros((n, 2))
         for params, rows in self._fstc_groups:  # one vectorised call per distinct parameter set
@@ -136,27 +172,20 @@ class ConveyorController:
             command[rows] = fstc_output(params, sigma[rows])
         pid_rows = self.kind == "pid"
         if np.any(pid_rows):
-            p = self.pid
-            raw = p.kp_v_per_m * error[pid_rows] + p.ki_v_per_m_s * self._integral[pid_rows] + p.kd_v_s_per_m * error_rate[pid_rows]
-            saturated = np.abs(raw) >= p.output_limit_v
-            self._integral[pid_rows] += np.where(saturated, 0.0, error[pid_rows] * self.period_s)
-            command[pid_rows] = np.clip(raw, -p.output_limit_v, p.output_limit_v)
+            command[pid_rows], self._integral[pid_rows] = pid_command(self.pid, error[pid_rows], error_rate[pid_rows], self._integral[pid_rows], self.period_s)
         if np.any(self.feedforward):
             for i in np.flatnonzero(self.feedforward & (self.kind != "none")):
-                command[i] += self.packages[i].reference.velocity(t_s) / self.speed_gain
-        gain = np.ones(n)
-        deflection = np.zeros(n)
-        if np.any(self.fica_on) and n:
-            # packages that are not on the floor are placed out of every neighbour's reach
-            others_xy = np.concatenate([np.where(self.active[:, None], xy, 1e9), self.obstacles_xy])
-            others_w = np.concatenate([self.size_xy[:, 1], self.obstacle_width_m])
-            d_cc, theta_cc, _ = nearest_neighbour_inputs(xy, reference, others_xy, others_w, exclude_self=True)
-            g, th = fica_inference(self.fica, np.where(np.isfinite(d_cc), d_cc, 1e9), theta_cc)
-            gain = np.where(self.fica_on, g, 1.0)
-            deflection = np.where(self.fica_on, th, 0.0)
-        adjusted = fica_adjust(gain, deflection, command)
-        controlled = self.kind != "none"
-        wheel_sets_all = self.wheels_under(measured_xyyaw, self.size_xy) if n else []
-        wheel_sets = [w if controlled[i] else np.empty(0, dtype=np.int64) for i, w in enumerate(wheel_sets_all)]
-        voltages, owner = allocate_wheel_voltages(adjusted, wheel_sets, self.wheel_drive_xy, self.wheel_xy, xy, self.max_voltage_v)
-        return ControlOutput(voltages, owner, reference, error, sigma, command, adjusted, gain, deflection, wheel_sets)
+                command[i] += self.packages[i].reference.velocity(t_s) / self.settings.rim_speed_per_volt_m_per_s
+        return sigma, command
+
+    def _fica(self, xy: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(g_sg, theta_da) per package against its nearest neighbour; (1, 0) where FICA is off."""
+        n = len(self.packages)
+        if not (np.any(self.fica_on) and n):
+            return np.ones(n), np.zeros(n)
+        # packages that are not on the floor are placed out of every neighbour's reach
+        others_xy = np.concatenate([np.where(self.active[:, None], xy, FAR_AWAY_M), self.obstacles_xy])
+        others_w = np.concatenate([self.size_xy[:, 1], self.obstacle_width_m])
+        d_cc, theta_cc, _ = nearest_neighbour_inputs(xy, reference, others_xy, others_w, exclude_self=True)
+        g, th = fica_inference(self.fica, np.where(np.isfinite(d_cc), d_cc, FAR_AWAY_M), theta_cc)
+        return np.where(self.fica_on, g, 1.0), np.where(self.fica_on, th, 0.0)

@@ -21,8 +21,6 @@ import numpy as np
 
 from controllers.fuzzy import singleton_centre_of_gravity, triangular_membership
 
-SET_NAMES = ("NL", "NM", "NS", "Z", "PS", "PM", "PL")
-
 
 @dataclass(frozen=True)
 class FstcParams:
@@ -41,7 +39,6 @@ class FstcParams:
     )
     output_singletons_v: tuple[float, ...] = (-10.0, -8.0, -3.0, 0.0, 3.0, 8.0, 10.0)
     derivative_filter_s: float = 0.05  # time constant of the e_dot low-pass
-    z_band_m: float = 0.05  # documented property of the sets above (tested)
 
     def __post_init__(self) -> None:
         if len(self.input_sets) != 7 or len(self.output_singletons_v) != 7:

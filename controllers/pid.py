@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class PidParams:
@@ -36,8 +38,19 @@ class PidParams:
         lag_s: float,
         control_period_s: float,
         closed_loop_time_constant_s: float = 0.25,
-    ) -> "PidParams":
+    ) -> PidParams:
         delay = 0.5 * control_period_s
         kp = 1.0 / (speed_gain_m_per_s_per_v * (closed_loop_time_constant_s + delay))
         ti = 4.0 * (closed_loop_time_constant_s + delay)
         return cls(kp_v_per_m=kp, ki_v_per_m_s=kp / ti, kd_v_s_per_m=kp * lag_s)
+
+
+def pid_command(params: PidParams, error_xy: np.ndarray, error_rate_xy: np.ndarray, integral_xy: np.ndarray, period_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """One PID update per axis: ((n, 2) command u* [V], (n, 2) new integral of e [m s]).
+
+    The output saturates at +-output_limit_v; while it does, the integral is frozen
+    (conditional integration)."""
+    raw = params.kp_v_per_m * error_xy + params.ki_v_per_m_s * integral_xy + params.kd_v_s_per_m * error_rate_xy
+    saturated = np.abs(raw) >= params.output_limit_v
+    integral = integral_xy + np.where(saturated, 0.0, error_xy * period_s)
+    return np.clip(raw, -params.output_limit_v, params.output_limit_v), integral

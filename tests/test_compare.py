@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from omnitwin.cli.main import main
 from omnitwin.analysis.compare import (
     PNG_SIGNATURE,
     Canvas,
@@ -25,6 +24,7 @@ from omnitwin.analysis.compare import (
     nice_ticks,
     summary_markdown,
 )
+from omnitwin.cli.main import main
 from omnitwin.model.params import PAPER, PHYSICAL
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario

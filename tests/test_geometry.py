@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from omnitwin.model.floor import Floor
-from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams, PackageParams
+from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams
 
 S3 = math.sqrt(3) / 2
 
@@ -48,11 +48,6 @@ def test_parameter_sets_keep_table2_motor():
 def test_motor_params_are_validated(field, bad):
     with pytest.raises(ValueError, match=field):
         MotorParams(**{field: bad})
-
-
-def test_package_params_reject_non_positive_mass():
-    with pytest.raises(ValueError, match="mass_kg"):
-        PackageParams(mass_kg=0.0)
 
 
 def test_floor_tiling_pitch_and_count():

@@ -30,7 +30,6 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
-from controllers.allocation import nearest_owner
 from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -120,7 +119,7 @@ class IdealPlant:
     def _assign_wheels(self) -> list[np.ndarray]:
         sets = self.floor.wheels_under(self.pose, self.size_xy)
         # a wheel under two overlapping footprints rolls with the package whose centre is nearer
-        owner = nearest_owner(sets, self.floor.wheel_xy, self.pose[:, :2], self.floor.n_wheels)
+        owner = self.floor.wheel_owners(sets, self.pose[:, :2])
         return [idx[owner[idx] == p] for p, idx in enumerate(sets)]
 
     def _advance(self, voltages: np.ndarray) -> None:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from omnitwin.model.geometry import nearest_owner
 from omnitwin.model.params import ModuleGeometry
 
 
@@ -125,3 +126,8 @@ class Floor:
             inside = (np.abs(local_x) <= half[0]) & (np.abs(local_y) <= half[1])
             out.append(np.sort(cand[inside]))
         return out
+
+    def wheel_owners(self, wheel_sets: list[np.ndarray], centres_xy: np.ndarray) -> np.ndarray:
+        """(n_wheels,) package index owning each wheel (-1: none): the rule of
+        :func:`omnitwin.model.geometry.nearest_owner` over this floor's wheels."""
+        return nearest_owner(wheel_sets, self.wheel_xy, centres_xy, self.n_wheels)

@@ -16,6 +16,8 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
+GRAVITY_M_PER_S2 = 9.81  # standard gravity, rounded as the paper's friction figures use it
+
 
 def _require_positive(obj: object, *names: str) -> None:
     for name in names:
@@ -39,15 +41,9 @@ class MotorParams:
     inductance_h: float = 1e-3
     back_emf_v_s_per_rad: float = 0.045  # Kb
     torque_constant_nm_per_a: float = 0.07  # Kt; != Kb in the paper, kept as given
-    max_voltage_v: float = 0.0  # 0 = no saturation (the paper has none)
 
     def __post_init__(self) -> None:
         _require_positive(self, "resistance_ohm", "inductance_h", "back_emf_v_s_per_rad", "torque_constant_nm_per_a")
-        _require_non_negative(self, "max_voltage_v")
-
-    @property
-    def electrical_time_constant_s(self) -> float:
-        return self.inductance_h / self.resistance_ohm
 
 
 @dataclass(frozen=True)
@@ -116,21 +112,6 @@ class ModuleGeometry:
 
 
 @dataclass(frozen=True)
-class PackageParams:
-    """A package: a rigid box. Defaults follow READING.md (0.8 x 0.4 footprint, 0.2 m high, 2 kg)."""
-
-    length_m: float = 0.8
-    width_m: float = 0.4
-    height_m: float = 0.2
-    mass_kg: float = 2.0
-
-    def __post_init__(self) -> None:
-        _require_positive(self, "length_m", "width_m", "height_m", "mass_kg")
-        if self.width_m > self.length_m:
-            raise ValueError("PackageParams.width_m must not exceed length_m (width is the short side)")
-
-
-@dataclass(frozen=True)
 class FrictionParams:
     """Where the package's resistance to motion comes from."""
 
@@ -144,7 +125,8 @@ class FrictionParams:
 
 @dataclass(frozen=True)
 class DriveLimits:
-    """Limits of the motor drives, on each terminal voltage after the controller (omnitwin/faults.py)."""
+    """Limits of the motor drives, on each terminal voltage after the controller: the drive's
+    firmware, applied in one place (omnitwin/sim/drive.py). 0 means no limit."""
 
     max_voltage_v: float = 0.0  # 0 = none
     max_rim_speed_m_per_s: float = 0.0
@@ -171,6 +153,14 @@ class ConveyorParams:
         """Steady free-wheel speed per volt: V = (R zeta / Kt + Kb) omega."""
         m, w = self.motor, self.wheel
         return 1.0 / (m.resistance_ohm * w.axle_damping_nm_s_per_rad / m.torque_constant_nm_per_a + m.back_emf_v_s_per_rad)
+
+    @property
+    def rim_speed_per_volt_m_per_s(self) -> float:
+        """k_v: steady no-load rim speed per terminal volt, r_W / (Kb + R zeta / Kt) [m/s per V].
+
+        With no slip it is also the package speed per volt of eq. 16's command (0.609 m/s per V
+        with Table 2). The one name of this constant in the project."""
+        return self.wheel.radius_m * self.no_load_speed_rad_s_per_v()
 
 
 PAPER = ConveyorParams(name="paper")

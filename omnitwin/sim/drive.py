@@ -1,18 +1,24 @@
-"""Faults and drive limits a real conveyor has, as scenario keys ([faults], [limits]).
+"""The motor drives: the one place where commanded voltages become applied voltages.
 
-* Dead motor: no torque and no current (open circuit); the wheel still turns passively.
-* Seized wheel: the hub cannot turn.
-* Camera dropout: no new frame for a while (omnitwin/sensing.py; policy "hold" or "predict").
-* Drive limits, applied to each motor's terminal voltage after the controller (the motor
-  drive's firmware, not the control law): voltage saturation; a rim speed limit, as a clamp at
-  the no-load voltage of that rim speed; a rim acceleration limit, as a slew-rate limit on the
-  voltage of a_max / k_v volts per second (k_v = no-load rim speed per volt).
+A real drive's firmware sits between the control law and the motor. Here it applies, once per
+control step and in this order:
+
+* faults: a dead or a seized motor gets 0 V (a dead motor is open-circuit: the plants also carry
+  no current through it; a seized hub cannot turn);
+* voltage saturation, ``max_voltage_v``;
+* a rim speed limit, as a clamp at the no-load voltage of that rim speed (``max_rim_speed_m_per_s
+  / k_v``, k_v = no-load rim speed per volt, ``ConveyorParams.rim_speed_per_volt_m_per_s``);
+* a rim acceleration limit, as a slew-rate limit on the voltage of a_max / k_v volts per second.
+
+The limits are one :class:`~omnitwin.model.params.DriveLimits`: the parameter set's own, tightened
+by the scenario's ``[limits]`` table (:func:`combine_limits`). Controllers and plants never clip.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.model.params import DriveLimits
 
 
@@ -26,22 +32,24 @@ def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
 
 
 class Drive:
-    """Applies DriveLimits to the controller's voltages once per control step."""
+    """Applies faults and one DriveLimits to the commanded voltages, once per control step."""
 
-    def __init__(self, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, control_period_s: float, n_wheels: int) -> None:
+    def __init__(self, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, control_period_s: float, n_wheels: int, faults: WheelFaults | None = None) -> None:
         self.limits = limits
-        caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / rim_speed_per_volt_m_per_s if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]
+        k_v = rim_speed_per_volt_m_per_s
+        caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / k_v if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]
         self.cap_v = min(caps) if caps else np.inf
-        self.max_step_v = limits.max_rim_accel_m_per_s2 / rim_speed_per_volt_m_per_s * control_period_s if limits.max_rim_accel_m_per_s2 > 0 else np.inf
+        self.max_step_v = limits.max_rim_accel_m_per_s2 / k_v * control_period_s if limits.max_rim_accel_m_per_s2 > 0 else np.inf
         self.previous = np.zeros(n_wheels)
+        self.cut = None if faults is None or not faults.any else (faults.dead | faults.seized)
 
-    def apply(self, voltages: np.ndarray) -> np.ndarray:
+    def apply(self, commanded_v: np.ndarray) -> np.ndarray:
+        """(n_wheels,) applied voltages [V] for the (n_wheels,) commanded ones (never modified)."""
+        out = commanded_v if self.cut is None else np.where(self.cut, 0.0, commanded_v)
         if not self.limits.active:
-            return voltages
-        out = np.clip(voltages, -self.cap_v, self.cap_v)
+            return out
+        out = np.clip(out, -self.cap_v, self.cap_v)
         if np.isfinite(self.max_step_v):
             out = self.previous + np.clip(out - self.previous, -self.max_step_v, self.max_step_v)
         self.previous = out
         return out
-
-

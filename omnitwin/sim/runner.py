@@ -6,6 +6,7 @@ control period. Controllers see only the camera's measured poses.
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -13,8 +14,9 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
+from controllers.conveyor import ControllerConfig, ControllerSettings, ControlOutput, ConveyorController, Obstacles
 from controllers.pid import PidParams
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
@@ -39,7 +41,8 @@ class StepFrame:
     t_s: float
     true_xyyaw: np.ndarray
     measured_xyyaw: np.ndarray
-    control: ControlOutput
+    control: ControlOutput  # what the controllers commanded (control.wheel_voltages_v)
+    applied_v: np.ndarray  # (n_wheels,) what the drive let through to the motors [V]
     wheel_currents_a: np.ndarray
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
@@ -76,51 +79,38 @@ class RunResult:
     wheels_under: np.ndarray  # (T, n) number of energised wheels
     clearance_m: np.ndarray  # (T,)
     diagnostics: dict[str, np.ndarray]  # (T, ...) each
+    wheel_ids: np.ndarray  # (T, n, slots) the wheels each package owns (-1: unused slot)
+    commanded_v: np.ndarray  # (T, n, slots) the controllers' voltages on those wheels [V]
+    applied_v: np.ndarray  # (T, n, slots) the drive's output on those wheels [V]
     metrics: dict = field(default_factory=dict)
     aborted: str | None = None
     wall_time_s: float = 0.0
 
 
-def speed_gain(params: ConveyorParams) -> float:
-    """Package speed per wheel volt with no slip and no load: r_W / (Kb + R zeta / Kt) [m/s/V]."""
-    return params.wheel.radius_m * params.no_load_speed_rad_s_per_v()
-
-
 def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController:
     configs = [ControllerConfig(p.controller, p.trajectory, (p.body.length_m, p.body.width_m), p.fica, p.feedforward) for p in scenario.packages]
-    k_v = speed_gain(params)
+    k_v = params.rim_speed_per_volt_m_per_s
     lag_s = scenario.packages[0].body.mass_kg / params.friction.package_viscous_n_s_per_m if params.friction.package_viscous_n_s_per_m > 0 else 0.0
     pid = PidParams.simc(k_v, lag_s, scenario.control_period_s, scenario.pid_closed_loop_time_constant_s)
-    floor = scenario.floor
-    obstacles = scenario.obstacles
-    controller = ConveyorController(
-        configs,
-        scenario.control_period_s,
-        floor.wheels_under,
-        floor.wheel_xy,
-        floor.wheel_drive_xy,
-        k_v,
-        fstc=scenario.fstc,
-        pid=pid,
-        obstacles_xy=np.array([o.start_xyyaw[:2] for o in obstacles]).reshape(-1, 2),
-        obstacle_width_m=np.array([o.width_m for o in obstacles]),
-        max_voltage_v=params.motor.max_voltage_v,
-    )
+    settings = ControllerSettings(scenario.control_period_s, k_v, fstc=scenario.fstc, pid=pid)
+    obstacles = Obstacles(np.array([o.start_xyyaw[:2] for o in scenario.obstacles]).reshape(-1, 2), np.array([o.width_m for o in scenario.obstacles]))
+    controller = ConveyorController(configs, scenario.floor, settings, obstacles)
     for i, p in enumerate(scenario.packages):
         if p.fed:
             controller.release(i)  # parked until the feed releases it
     return controller
 
 
-def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None) -> Plant:
+def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> Plant:
     """The engine's plant. options go to the MuJoCo plant (layout, use_cache: benchmark levers)."""
     bodies = [p.body for p in scenario.packages]
+    faults = wheel_faults(scenario) if faults is None else faults
     if engine == "ideal":
 
-        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=wheel_faults(scenario))
+        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=faults)
     if engine == "mujoco":
 
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=wheel_faults(scenario), **(options or {}))
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
 
@@ -139,17 +129,18 @@ def run_scenario(
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
-    plant = make_plant(scenario, engine, params, plant_options)
+    faults = wheel_faults(scenario)
+    plant = make_plant(scenario, engine, params, plant_options, faults)
     controller = build_controller(scenario, params)
     camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
-    drive = Drive(combine_limits(scenario.limits, params.drive), speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
+    drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, scenario.control_period_s, scenario.floor.n_wheels, faults)
     try:
         for r in recorders:
             r.begin(context)
         period = scenario.control_period_s
         n_steps = int(round(scenario.duration_s / period))
         n = len(scenario.packages)
-        log = _Log(n_steps + 1, n)
+        log = _Log(n_steps + 1, n, wheel_slots_per_package(scenario))
         feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         memory_mb = []
         steps_per_minute = int(round(60.0 / period))
@@ -169,10 +160,10 @@ def run_scenario(
             measured = camera.measure(t, true)
             clock.lap("sensing")
             control = controller.update(t, measured)
-            control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
+            applied_v = drive.apply(control.wheel_voltages_v)
             clock.lap("controllers")
-            frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
-            log.record(k, t, true, measured, control, plant.package_velocities(), frame.diagnostics)
+            frame = StepFrame(k, t, true, measured, control, applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+            log.record(k, t, true, measured, control, applied_v, plant.package_velocities(), frame.diagnostics)
             recorded = k + 1
             clock.lap("logging")
             for r in recorders:
@@ -180,7 +171,7 @@ def run_scenario(
             clock.lap("recording")
             if feed is not None and k % steps_per_minute == 0:
                 memory_mb.append(_resident_memory_mb())
-            cause = _divergence(plant, true, control)
+            cause = _divergence(plant, true, applied_v)
             if cause is not None:
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
@@ -189,7 +180,7 @@ def run_scenario(
                     aborted = f"interrupted at t = {t:.3f} s"
                 break
             try:
-                plant.step(control.wheel_voltages_v, period)
+                plant.step(applied_v, period)
             except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
                 aborted = f"diverged at t = {t:.3f} s: {exc}"
                 break
@@ -205,7 +196,7 @@ def run_scenario(
         clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
         result = RunResult(
             context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
-            clearance, arr["diagnostics"], aborted=aborted,
+            clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted,
         )
         result.wall_time_s = time.perf_counter() - wall_start
         result.metrics = compute_metrics(result, overlap, plant_warnings=_warning_count(plant))
@@ -241,10 +232,20 @@ class StageClock:
             self._last = now
 
 
+def wheel_slots_per_package(scenario: Scenario) -> int:
+    """An upper bound on the wheels one package can own: every wheel's lattice cell lies within
+    0.21 m of it (a module is 0.36 m across), so the wheels under a footprint of half-diagonal R
+    have their cells inside a disc of radius R + 0.21 m; wheel density is 3 per module area."""
+    module_area_m2 = math.sqrt(3.0) / 2.0 * scenario.floor.module.width_m**2
+    half_diagonal_m = max((0.5 * math.hypot(p.body.length_m, p.body.width_m) for p in scenario.packages), default=0.0)
+    bound = math.ceil(3.0 / module_area_m2 * math.pi * (half_diagonal_m + 0.21) ** 2)
+    return max(1, min(bound, scenario.floor.n_wheels))
+
+
 class _Log:
     """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
 
-    def __init__(self, steps: int, n: int) -> None:
+    def __init__(self, steps: int, n: int, wheel_slots: int) -> None:
         # np.full writes every page now: the resident set is taken at the start, not during the run
         self.a = {
             "t": np.full(steps, 0.0),
@@ -259,12 +260,23 @@ class _Log:
             "defl": np.full((steps, n), 0.0),
             "vel": np.full((steps, n, 2), 0.0),
             "under": np.full((steps, n), 0, dtype=np.int64),
+            # the wheels each package owns, and their commanded and applied voltages [V]
+            # (float32: a voltage log to 1e-7 relative; -1 / 0 pads the unused slots)
+            "wheel_ids": np.full((steps, n, wheel_slots), -1, dtype=np.int32),
+            "commanded_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
+            "applied_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
         }
         self.steps = steps
         self.diagnostics: dict[str, np.ndarray] = {}
 
-    def record(self, k: int, t: float, true, measured, control: ControlOutput, velocity, diagnostics: dict) -> None:
+    def record(self, k: int, t: float, true, measured, control: ControlOutput, applied_v: np.ndarray, velocity, diagnostics: dict) -> None:
         a = self.a
+        slots = a["wheel_ids"].shape[2]
+        for i in range(a["wheel_ids"].shape[1]):
+            owned = np.flatnonzero(control.wheel_owner == i)[:slots]
+            a["wheel_ids"][k, i, : len(owned)] = owned
+            a["commanded_v"][k, i, : len(owned)] = control.wheel_voltages_v[owned]
+            a["applied_v"][k, i, : len(owned)] = applied_v[owned]
         a["t"][k] = t
         a["true"][k] = true
         a["meas"][k] = measured
@@ -307,11 +319,11 @@ def _warning_count(plant: Plant) -> int:
     return 0
 
 
-def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput | None) -> str | None:
+def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None) -> str | None:
     if not np.all(np.isfinite(true)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
         return f"NaN or inf in the state of package {bad}"
-    if control is not None and not np.all(np.isfinite(control.wheel_voltages_v)):
+    if applied_v is not None and not np.all(np.isfinite(applied_v)):
         return "NaN or inf in the wheel voltages"
     warn = getattr(plant, "warning_message", None)
     if warn is not None:

@@ -171,7 +171,6 @@ class MujocoPlant:
         self._gear = m.actuator_gear[:, 0].copy()
         self._axle_damping = params.wheel.axle_damping_nm_s_per_rad
         _, self._voltage_scale = mjcf.motor_constants(params)
-        self._max_voltage_v = params.motor.max_voltage_v
         self.data = mujoco.MjData(m)
         # wheel state over the floor [rad, rad/s, A]; authoritative for wheels without a slot
         n_w = floor.n_wheels
@@ -220,8 +219,6 @@ class MujocoPlant:
         v = np.asarray(wheel_voltages_v, dtype=np.float64)
         if v.shape != (self.n_wheels,):
             raise ValueError(f"wheel_voltages_v must have shape ({self.n_wheels},), got {v.shape}")
-        if self._max_voltage_v > 0:
-            v = np.clip(v, -self._max_voltage_v, self._max_voltage_v)
         v = np.where(self.faults.dead | self.faults.seized, 0.0, v)  # open circuit: no current either
         n = round(duration_s / self.physics_dt_s)
         if n < 1 or abs(n * self.physics_dt_s - duration_s) > 1e-9 * max(1.0, duration_s):
