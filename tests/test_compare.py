@@ -1,30 +1,23 @@
-"""omnitwin compare: the PNG writer, the comparison metrics, the files and the CLI.
+"""omnitwin compare: the comparison metrics, the figures, the files and the CLI.
 
 MuJoCo-free: the "mujoco" side is replaced by the ideal engine (itself, or with the other
 parameter set), which is what makes exact expectations possible (distance 0, slip 0).
 """
 
 import json
-import struct
-import zlib
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.image import imread
 from rerun.chunk import RrdReader
 
+from omnitwin.analysis.capture import ContactCapture
+from omnitwin.analysis.compare import compare_scenario, summary_markdown
+from omnitwin.analysis.fidelity import compare_results, engine_series
+from omnitwin.analysis.figures import figure_error, figure_paths, figure_slip, png_bytes
 from omnitwin.cli.main import main
-from omnitwin.analysis.compare import (
-    PNG_SIGNATURE,
-    Canvas,
-    ContactCapture,
-    compare_results,
-    compare_scenario,
-    encode_png,
-    engine_series,
-    nice_ticks,
-    summary_markdown,
-)
 from omnitwin.model.params import PAPER, PHYSICAL
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
@@ -33,65 +26,6 @@ ROOT = Path(__file__).resolve().parents[1]
 OBSTACLE = ROOT / "scenarios" / "paper" / "static_obstacle.toml"
 CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
 SHORT_S = 2.5
-
-
-# --- PNG ------------------------------------------------------------------------------------------
-def decode_png(data: bytes) -> tuple[dict, np.ndarray]:
-    """Minimal independent reader for what encode_png writes: checks every CRC, returns (IHDR, pixels)."""
-    assert data[:8] == PNG_SIGNATURE
-    pos, chunks = 8, []
-    while pos < len(data):
-        (length,) = struct.unpack(">I", data[pos : pos + 4])
-        kind, body = data[pos + 4 : pos + 8], data[pos + 8 : pos + 8 + length]
-        (crc,) = struct.unpack(">I", data[pos + 8 + length : pos + 12 + length])
-        assert crc == zlib.crc32(kind + body) & 0xFFFFFFFF, kind
-        chunks.append((kind, body))
-        pos += 12 + length
-    assert chunks[0][0] == b"IHDR" and chunks[-1] == (b"IEND", b"")
-    w, h, depth, colour, comp, filt, interlace = struct.unpack(">IIBBBBB", chunks[0][1])
-    header = {"width": w, "height": h, "depth": depth, "colour": colour, "compression": comp, "filter": filt, "interlace": interlace}
-    raw = zlib.decompress(b"".join(body for kind, body in chunks if kind == b"IDAT"))
-    rows = np.frombuffer(raw, np.uint8).reshape(h, 1 + 3 * w)
-    assert np.all(rows[:, 0] == 0), "filter type 0 on every row"
-    return header, rows[:, 1:].reshape(h, w, 3)
-
-
-def test_png_round_trip_gives_the_pixels_back():
-    rgb = np.random.default_rng(0).integers(0, 256, size=(7, 11, 3), dtype=np.uint8)
-    header, pixels = decode_png(encode_png(rgb))
-    assert header == {"width": 11, "height": 7, "depth": 8, "colour": 2, "compression": 0, "filter": 0, "interlace": 0}
-    np.testing.assert_array_equal(pixels, rgb)
-
-
-@pytest.mark.parametrize("bad", [np.zeros((4, 4), np.uint8), np.zeros((4, 4, 4), np.uint8), np.zeros((4, 4, 3), np.float64), np.zeros((0, 4, 3), np.uint8)])
-def test_png_rejects_what_it_cannot_encode(bad):
-    with pytest.raises(ValueError):
-        encode_png(bad)
-
-
-def test_canvas_lines_land_on_the_expected_pixels():
-    c = Canvas(20, 10)
-    c.polyline(np.array([[2, 3], [12, 3]]), (255, 0, 0))
-    red = np.all(c.rgb == (255, 0, 0), axis=-1)
-    assert set(zip(*np.nonzero(red))) == {(3, x) for x in range(2, 13)}
-    c.polyline(np.array([[0, 0], [np.nan, np.nan], [-50, -50], [500, 500]]), (0, 0, 255), width=3)  # NaN breaks, off-canvas clipped
-    blue = np.all(c.rgb == (0, 0, 255), axis=-1)
-    assert blue[5, 5] and blue[9, 9] and blue[4, 5]  # the diagonal, 3 px wide
-    c.text(1, 1, "P1 0.5 m")
-    _, pixels = decode_png(c.png())
-    np.testing.assert_array_equal(pixels, c.rgb)
-
-
-def test_dashed_line_leaves_gaps():
-    c = Canvas(100, 5)
-    c.polyline(np.array([[0, 2], [99, 2]]), (0, 0, 0), dash_px=10)
-    row = np.all(c.rgb[2] == 0, axis=-1)
-    assert row[:10].all() and not row[10:20].any() and row[20:30].all()
-
-
-def test_nice_ticks_are_round_and_cover_the_range():
-    np.testing.assert_allclose(nice_ticks(0.0, 20.0), [0, 5, 10, 15, 20])
-    np.testing.assert_allclose(nice_ticks(-0.013, 0.41), [0.0, 0.1, 0.2, 0.3, 0.4])
 
 
 # --- metrics --------------------------------------------------------------------------------------
@@ -136,13 +70,23 @@ def test_no_slip_engine_shows_no_slip_and_both_traction_estimates_agree(short_ob
         assert ratio == pytest.approx(1.0, rel=0.15)
 
 
+def test_figures_are_reproducible_bytes(short_obstacle):
+    (a, cap_a), (b, cap_b) = _run(short_obstacle, PAPER), _run(short_obstacle, PHYSICAL)
+    sa, sb = engine_series(a, cap_a), engine_series(b, cap_b)
+    labels = ("ideal_paper", "ideal_physical")
+    for make in (lambda: figure_paths(a, b, labels), lambda: figure_error(a, b, sa, sb, labels), lambda: figure_slip(a, sa, sb, labels)):
+        first = png_bytes(make())
+        assert first == png_bytes(make())
+        assert b"matplotlib" not in first.lower()  # no version string in the metadata
+
+
 def test_paper_mu_needs_more_traction_than_friction_gives(short_obstacle):
     # READING.md: holding 0.67 m/s against mu = 98 N s/m takes ~65 N; mu_c m g = 19.6 N
     (a, cap_a), (b, cap_b) = _run(short_obstacle, PAPER), _run(short_obstacle, PHYSICAL)
     c = compare_results(a, b, cap_a, cap_b)
     assert c["labels"] == ["ideal_paper", "ideal_physical"]
     pkg = c["packages"][0]
-    assert pkg["ideal_paper"]["traction_limit_n"] == pytest.approx(1.0 * 2.0 * 9.81)
+    assert pkg["ideal_paper"]["traction_limit_n"] == pytest.approx(1.0 * 2.0 * 9.81)  # mu_c m g, standard gravity
     assert pkg["ideal_paper"]["traction_fraction_above_limit"] > 0.9
     assert pkg["ideal_physical"]["traction_fraction_above_limit"] < pkg["ideal_paper"]["traction_fraction_above_limit"]
     assert pkg["distance_max_m"] > 0.0
@@ -173,7 +117,7 @@ def test_json_numbers_are_the_engines_own_metrics(written, short_obstacle):
         stored = data["runs"][label]
         for key in ("min_clearance_m", "collisions"):
             assert stored[key] == own[key]
-        for pkg, own_pkg in zip(data["packages"], own["packages"]):
+        for pkg, own_pkg in zip(data["packages"], own["packages"], strict=True):
             for key in ("convergence_time_s", "rms_error_m", "path_rms_error_m", "final_error_m", "yaw_drift_rad", "time_without_wheels_s"):
                 assert pkg[label][key] == own_pkg[key], (label, key)
         assert {k: v for k, v in stored["metrics"].items() if k not in ("wall_time_s", "real_time_factor")} == {
@@ -184,11 +128,14 @@ def test_json_numbers_are_the_engines_own_metrics(written, short_obstacle):
 
 def test_every_file_is_written_and_valid(written, short_obstacle):
     out, comparison, files = written
-    assert set(files.figures) == {"paths", "error", "slip"}
+    # (height, width) [px]: one package, and an obstacle, so the error figure has a clearance panel
+    sizes = {"paths": (820, 900), "error": (650, 1000), "slip": (350, 1400)}
+    assert set(files.figures) == set(sizes)
     for key, path in files.figures.items():
         assert path.name == f"static_obstacle.compare.{key}.png"
-        header, pixels = decode_png(path.read_bytes())
-        assert header["width"] >= 800 and pixels.std() > 0  # something is drawn
+        pixels = imread(path)  # a valid PNG, or this raises
+        assert pixels.shape[:2] == sizes[key] and pixels.shape[2] in (3, 4)
+        assert pixels[..., :3].std() > 0.05  # something is drawn, not a blank page
     md = files.markdown.read_text()
     assert "survive" in md.lower()
     for key in ("paths", "error", "slip"):
@@ -202,7 +149,9 @@ def test_every_file_is_written_and_valid(written, short_obstacle):
 
 def test_summary_lists_machine_and_every_package(written):
     _, comparison, _ = written
-    md = summary_markdown([("paper", comparison, "paper/static_obstacle.compare.md")], "2026-01-01", {"platform": "Linux-x", "cpu": "CPU-y", "cores": 4, "python": "3.11"})
+    md = summary_markdown(
+        [("paper", comparison, "paper/static_obstacle.compare.md")], "2026-01-01", {"platform": "Linux-x", "cpu": "CPU-y", "cores": 4, "python": "3.11"}
+    )
     assert "Linux-x" in md and "CPU-y" in md and "4 cores" in md
     assert md.count("| static_obstacle | paper | P1 |") == 1
 
@@ -245,8 +194,6 @@ def test_cli_rejects_bad_option_values(tmp_path):
 
 def test_capture_survives_a_diverged_step(short_obstacle):
     """A diverging engine hands NaN poses to the recorders once before the run stops."""
-    from dataclasses import replace
-
     cap = ContactCapture()
     frames = []
 

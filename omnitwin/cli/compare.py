@@ -8,7 +8,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from omnitwin.analysis.compare import DEFAULT_ENGINES, compare_scenario, machine_info, paper_scenarios, summary_markdown, verdict_sentence
+from omnitwin.analysis.compare import compare_scenario, paper_scenarios
+from omnitwin.analysis.fidelity import DEFAULT_ENGINES
+from omnitwin.analysis.report import machine_info, summary_markdown
+from omnitwin.analysis.verdict import verdict_sentence
 from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
