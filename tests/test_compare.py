@@ -50,18 +50,31 @@ def test_an_engine_compared_with_itself_is_at_distance_zero(short_obstacle):
     json.dumps(c, allow_nan=False)
 
 
+def _new_wheel_steps(result) -> np.ndarray:
+    """(T,) True where a wheel is under package 0's true footprint that was not under it one step before."""
+    s = result.context.scenario
+    size = np.array([[p.body.length_m, p.body.width_m] for p in s.packages])
+    sets = [set(s.floor.wheels_under(pose, size)[0].tolist()) for pose in result.true_xyyaw]
+    return np.array([False] + [not now <= before for before, now in zip(sets, sets[1:], strict=False)])
+
+
 def test_no_slip_engine_shows_no_slip_and_both_traction_estimates_agree(short_obstacle):
-    """The ideal engine rolls every wheel under the package with it (omega = d.v / r_W): the
-    rim-speed fit must give the package velocity back. The two traction estimates (package side
-    m a + mu v, wheel side eq. 3) are the same force in this model; they differ by the free-spinning
-    wheels that come under the footprint (their speed jumps) and by sampling the currents at the
-    step start, a few per cent."""
+    """The ideal engine rolls every wheel that was under the package during the step with it
+    (omega = d.v / r_W): the rim-speed fit must give the package velocity back. A wheel the step
+    brought under the footprint still spins freely (the ideal hand-over sets its speed on the next
+    step), so on those steps the one estimator (every wheel under the footprint, as the MuJoCo
+    plant's slip) sees slip. The two traction estimates (package side m a + mu v, wheel side
+    eq. 3) are the same force in this model; they differ by the free-spinning wheels that come
+    under the footprint (their speed jumps) and by sampling the currents at the step start, a few
+    per cent."""
     for params in (PAPER, PHYSICAL):
         result, cap = _run(short_obstacle, params)
         series = engine_series(result, cap)
         assert series.slip_source.startswith("rim-speed fit")
         with_wheels = ~series.no_wheels[:, 0]
-        assert np.nanmax(series.slip_m_per_s[with_wheels, 0]) < 1e-9
+        handover = _new_wheel_steps(result)
+        assert np.nanmax(series.slip_m_per_s[with_wheels & ~handover, 0]) < 1e-9
+        assert np.all(series.slip_m_per_s[with_wheels & handover, 0] > 1e-3)  # the free wheel is seen, not averaged away
         settled = result.t_s > 1.0  # after the start-up transient
         ratio = np.median(series.traction_wheel_side_n[settled, 0]) / np.median(series.traction_n[settled, 0])
         # rel 0.15: the wheel-side force differentiates omega numerically, and a wheel the package

@@ -78,7 +78,7 @@ def engine_series(result: Any, capture: ContactCapture | None = None) -> EngineS
         slip, source = np.asarray(slip_diag, dtype=float), "engine diagnostics slip_m_per_s"
     elif cap is not None:
         slip = np.linalg.norm(vel - cap["noslip_velocity_xy"], axis=-1)
-        source = "rim-speed fit of the wheels under the true footprint (analysis.capture.ContactCapture)"
+        source = "rim-speed fit of the wheels under the true footprint (model.kinematics.no_slip_twist)"
     else:
         slip, source = np.full((len(t), n), np.nan), "unavailable"
     mass = np.array([p.body.mass_kg for p in s.packages], dtype=float)
