@@ -9,7 +9,11 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from omnitwin.io.recording import RerunRecorder, RrdFile, default_blueprint, entity_paths, recording_id
+from omnitwin.io.recording import SIGNALS, Paths, RerunRecorder, RrdFile, default_blueprint, entity_paths, recording_id
+from omnitwin.io.recording.layout import PATH_RESOLUTION_POINTS, Layout
+from omnitwin.io.recording.paths import PATH_ERROR
+from omnitwin.io.recording.series import frame_signals
+from omnitwin.io.recording.trails import TRAIL_WINDOW_S, Trails
 from omnitwin.model.trajectory import distance_to_polyline
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
@@ -112,7 +116,7 @@ def test_scalar_series_equal_the_run_result_at_the_logged_steps(two_run):
         norm = np.linalg.norm(result.reference_xy[step, i] - result.true_xyyaw[step, i, :2], axis=1)
         np.testing.assert_allclose(series(chunks, f"{base}/error/norm")[2][:, 0], norm, rtol=4e-16, atol=0)
         # path error: the windowed computation equals distance_to_polyline over the whole path
-        whole = distance_to_polyline(result.true_xyyaw[step, i, :2], spec.trajectory.polyline())
+        whole = distance_to_polyline(result.true_xyyaw[step, i, :2], spec.trajectory.polyline(PATH_RESOLUTION_POINTS))
         np.testing.assert_allclose(series(chunks, f"{base}/error/path")[2][:, 0], whole, rtol=0, atol=1e-12)
     _, _, clearance = series(chunks, "/run/min_clearance")
     np.testing.assert_array_equal(clearance[:, 0], result.clearance_m)
@@ -145,6 +149,62 @@ def test_wheel_means_match_a_direct_computation(tmp_path):
             twos = wheels[keep.floor.wheel_type[wheels] == 2]
             assert volts[k, 0] == pytest.approx(frame.control.wheel_voltages_v[ones].mean() if len(ones) else 0.0, rel=1e-12, abs=1e-15)
             assert amps[k, 0] == pytest.approx(frame.wheel_currents_a[twos].mean() if len(twos) else 0.0, rel=1e-12, abs=1e-15)
+
+
+def test_signals_have_unique_names_and_one_column_each():
+    """Columns are keyed by entity path: every signal but the path error (computed when sent) has a named column."""
+    scenario = load_scenario(TWO).with_overrides(duration_s=0.05)
+    frames = []
+
+    class Keep:
+        def begin(self, run):
+            self.floor = run.scenario.floor
+
+        def log_step(self, frame):
+            frames.append(frame)
+
+        def end(self, result):
+            pass
+
+    keep = Keep()
+    run_scenario(scenario, "ideal", (keep,))
+    assert len({s.path for s in SIGNALS}) == len(SIGNALS)
+    frame = frames[-1]
+    n = len(scenario.packages)
+    sets = [np.asarray(w, dtype=np.int64) for w in frame.control.wheel_sets[:n]]
+    owner = np.repeat(np.arange(n), [len(w) for w in sets])
+    columns = frame_signals(frame, frame.true_xyyaw[:, :2], keep.floor.wheel_type, np.concatenate(sets), owner)
+    assert set(columns) == {s.path for s in SIGNALS} - {PATH_ERROR}
+    np.testing.assert_array_equal(columns["sigma/y"], frame.control.sigma_xy[:, 1])
+    np.testing.assert_array_equal(columns["fica/theta_da"], frame.control.fica_deflection_rad)
+
+
+def test_trails_show_the_last_window_after_old_points_are_dropped(tmp_path):
+    """Trails of runs longer than TRAIL_WINDOW_S, sent in several batches; the last one ends at the last point."""
+    record_hz = 1.0  # one point a second: a window of 60 points, every point kept
+    window = int(TRAIL_WINDOW_S * record_hz)
+    layout = Layout(["A"], np.ones((1, 3)), np.zeros((1, 3), np.uint8), [None], np.zeros((0, 2)), np.zeros(0, np.int64), 0.0)
+    path = tmp_path / "trail.rrd"
+    rrd = RrdFile(path, "trail")
+    trails = Trails(rrd.stream, Paths(), layout, record_hz, trail_hz=0.5)  # a strip every other point
+    last = 2 * window + 13
+    for k in range(last + 1):
+        trails.add(k, float(k), np.array([[k, 2 * k]], dtype=float))
+        if k % 17 == 0:
+            trails.send()
+    trails.finish()
+    trails.send()
+    rrd.close()
+    sent = {}
+    for chunk in read(path)["/world/packages/A/travelled"]:
+        if not chunk.is_static:
+            batch = chunk.to_record_batch()
+            strips = batch.column("LineStrips3D:strips").to_pylist()
+            sent.update({k: np.array(s[0])[:, :2] for k, s in zip(batch.column("step").to_pylist(), strips, strict=True)})
+    assert sorted(sent) == [*range(0, last + 1, 2), last]
+    for k, strip in sent.items():
+        expected = np.arange(max(0, k + 1 - window), k + 1)
+        np.testing.assert_array_equal(strip, np.column_stack([expected, 2 * expected]), err_msg=f"strip at step {k}")
 
 
 def test_interrupted_run_leaves_a_valid_recording(tmp_path):
@@ -212,9 +272,8 @@ def test_two_runs_share_one_file_under_prefixes(tmp_path):
 
 
 def test_obstacles_collisions_and_engine_diagnostics(tmp_path):
-    """Static obstacles; MuJoCo-like diagnostics (slip, contact points and forces) injected into the frames."""
+    """Static obstacles; MuJoCo-like diagnostics (slip, contact forces) injected into the frames."""
     scenario = load_scenario(OBSTACLE).with_overrides(duration_s=1.0)
-    rng = np.random.default_rng(0)
     n = len(scenario.packages)
 
     class Inject:
@@ -225,16 +284,12 @@ def test_obstacles_collisions_and_engine_diagnostics(tmp_path):
             self.inner.begin(run)
 
         def log_step(self, frame):
-            k = int(rng.integers(0, 6))
             frame = replace(
                 frame,
                 diagnostics={
                     **frame.diagnostics,
                     "slip_m_per_s": np.full(n, 0.01 * frame.step),
                     "contact_force_n": np.full((n, 2), 1.0),
-                    "contact_points_xyz": rng.random((k, 3)),
-                    "contact_forces_xyz": rng.random((k, 3)),
-                    "contact_package": np.zeros(k, dtype=np.int64),
                     "solver_iterations": np.array(3),  # scalar: not recordable per package, reported once
                 },
             )
@@ -253,7 +308,6 @@ def test_obstacles_collisions_and_engine_diagnostics(tmp_path):
     step, _, slip = series(chunks, f"/plots/{name}/diagnostics/slip_m_per_s")
     np.testing.assert_allclose(slip[:, 0], 0.01 * step)
     assert series(chunks, f"/plots/{name}/diagnostics/contact_force_n")[2].shape[1] == 2
-    assert "/world/contacts/points" in chunks and "/world/contacts/forces" in chunks
     log_text = " ".join(str(t) for c in chunks["/log"] for t in c.to_record_batch().column("TextLog:text").to_pylist())
     assert "solver_iterations" in log_text
     _, _, colliding = series(chunks, "/run/collision")
