@@ -64,7 +64,8 @@ SIGNALS: tuple[Signal, ...] = (
         Signal("fica/g_sg", "g_sg", "FICA speed gain g_sg [-]"),
         Signal("fica/theta_da", "theta_da", "FICA deflection angle theta_da [rad]"),
     )
-    + tuple(Signal(f"voltage/type_{j}", f"V type {j}", f"mean voltage of the type-{j} wheels under the package, 0 if none [V]") for j in range(WHEEL_TYPES))
+    + tuple(Signal(f"voltage/type_{j}", f"V type {j}", f"mean applied voltage of the type-{j} wheels under the package, 0 if none [V]") for j in range(WHEEL_TYPES))
+    + tuple(Signal(f"voltage_commanded/type_{j}", f"V cmd type {j}", f"mean commanded voltage of the type-{j} wheels, before the drive [V]") for j in range(WHEEL_TYPES))
     + tuple(Signal(f"current/type_{j}", f"I type {j}", f"mean current of the type-{j} wheels under the package, 0 if none [A]") for j in range(WHEEL_TYPES))
 )
 

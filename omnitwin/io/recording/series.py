@@ -82,9 +82,10 @@ def frame_signals(frame: StepFrame, true_xy: np.ndarray, wheel_type: np.ndarray,
         weights = np.asarray(per_wheel, dtype=float)[wheels]
         return np.bincount(bins, weights=weights, minlength=n * WHEEL_TYPES).reshape(n, WHEEL_TYPES) / count
 
-    volts, amps = means(c.wheel_voltages_v), means(frame.wheel_currents_a)
+    volts, commanded, amps = means(frame.applied_v), means(c.wheel_voltages_v), means(frame.wheel_currents_a)
     for j in range(WHEEL_TYPES):
         out[f"voltage/type_{j}"] = volts[:, j]
+        out[f"voltage_commanded/type_{j}"] = commanded[:, j]
         out[f"current/type_{j}"] = amps[:, j]
     return out
 
