@@ -14,7 +14,10 @@ M, W = PAPER.motor, PAPER.wheel
 
 def _free_wheel_rhs(t, y, v):
     omega, i = y
-    return [(M.torque_constant_nm_per_a * i - W.axle_damping_nm_s_per_rad * omega) / W.inertia_kg_m2, (v - M.resistance_ohm * i - M.back_emf_v_s_per_rad * omega) / M.inductance_h]
+    return [
+        (M.torque_constant_nm_per_a * i - W.axle_damping_nm_s_per_rad * omega) / W.inertia_kg_m2,
+        (v - M.resistance_ohm * i - M.back_emf_v_s_per_rad * omega) / M.inductance_h,
+    ]
 
 
 def test_free_wheel_step_matches_eq3_eq4():

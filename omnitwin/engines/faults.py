@@ -13,7 +13,7 @@ class WheelFaults:
     seized: np.ndarray  # (n_wheels,) bool
 
     @classmethod
-    def none(cls, n_wheels: int) -> "WheelFaults":
+    def none(cls, n_wheels: int) -> WheelFaults:
         return cls(np.zeros(n_wheels, dtype=bool), np.zeros(n_wheels, dtype=bool))
 
     @property

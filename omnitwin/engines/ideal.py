@@ -28,31 +28,19 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import expm
 
 from controllers.allocation import nearest_owner
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.engines.plant import BoxBody
+from omnitwin.engines.freewheel import free_wheel_system, zero_order_hold
+from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams
-
-
-def zero_order_hold(a: np.ndarray, b: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretisation of x' = A x + B u with u held for h seconds: (Phi, Gamma)."""
-    n, m = b.shape
-    block = np.zeros((n + m, n + m))
-    block[:n, :n] = a
-    block[:n, n:] = b
-    e = expm(block * h)
-    return e[:n, :n], e[:n, n:]
 
 
 class IdealPlant:
     """Plant protocol implementation of the paper's ideal model (see module docstring)."""
 
-    def __init__(
-        self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float, faults: WheelFaults | None = None
-    ) -> None:
+    def __init__(self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float, faults: WheelFaults | None = None) -> None:
         self.floor = floor
         self.params = params
         self.step_s = step_s
@@ -66,14 +54,8 @@ class IdealPlant:
         self.omega = np.zeros(floor.n_wheels)
         self.current = np.zeros(floor.n_wheels)
         self._package_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
-        m, w = params.motor, params.wheel
-        a_free = np.array(
-            [
-                [-w.axle_damping_nm_s_per_rad / w.inertia_kg_m2, m.torque_constant_nm_per_a / w.inertia_kg_m2],
-                [-m.back_emf_v_s_per_rad / m.inductance_h, -m.resistance_ohm / m.inductance_h],
-            ]
-        )
-        self._free_phi, self._free_gamma = zero_order_hold(a_free, np.array([[0.0], [1.0 / m.inductance_h]]), step_s)
+        m = params.motor
+        self._free_phi, self._free_gamma = zero_order_hold(*free_wheel_system(params), step_s)
         self._deviation_decay = math.exp(-step_s * m.resistance_ohm / m.inductance_h)
         drive = floor.module.drive_directions_xy
         axle = floor.module.axle_directions_xy
@@ -172,8 +154,7 @@ class IdealPlant:
 
     # -- Plant protocol ---------------------------------------------------------------------------
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
-        n_steps = max(1, int(round(duration_s / self.step_s)))
-        for _ in range(n_steps):
+        for _ in range(whole_steps(duration_s, self.step_s)):
             self._advance(wheel_voltages_v)
 
     def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
@@ -195,3 +176,11 @@ class IdealPlant:
     def diagnostics(self) -> dict[str, np.ndarray]:
         return {"wheels_under_count": np.array([len(s) for s in self.wheels_under_package])}
 
+    def warning_count(self) -> int:
+        return 0  # exact discretisation: nothing to warn about
+
+    def warning_message(self) -> str | None:
+        return None
+
+    def close(self) -> None:
+        self._package_cache.clear()

@@ -1,17 +1,30 @@
 """The interface every engine's plant offers the run loop, and the bodies it simulates.
 
-The run loop (omnitwin/runner.py) owns time, sensing, the controllers and recording; a plant only
+The run loop (omnitwin/sim/runner.py) owns time, sensing, the controllers and recording; a plant only
 integrates physics. Both the ideal engine and the MuJoCo twin implement :class:`Plant`, so the
 same controller objects drive both through the same calls.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Protocol
 
 import numpy as np
 
 from omnitwin.model.geometry import BoxBody  # noqa: F401  (re-exported: the bodies a plant simulates)
+
+# A step duration may differ from a whole number of physics steps by this much, relative.
+STEP_REL_TOL = 1e-9
+
+
+def whole_steps(duration_s: float, step_s: float) -> int:
+    """How many steps of step_s [s] make duration_s [s]; ValueError unless a positive whole number
+    (within ``STEP_REL_TOL`` of duration_s)."""
+    n = round(duration_s / step_s) if math.isfinite(duration_s) else 0
+    if n < 1 or abs(n * step_s - duration_s) > STEP_REL_TOL * duration_s:
+        raise ValueError(f"duration_s {duration_s!r} must be a positive whole number of physics steps of {step_s!r} s")
+    return int(n)
 
 
 class Plant(Protocol):
@@ -20,7 +33,11 @@ class Plant(Protocol):
     time_s: float
 
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
-        """Hold the (n_wheels,) terminal voltages for duration_s [s] and integrate."""
+        """Hold the (n_wheels,) terminal voltages [V] for duration_s [s] and integrate.
+
+        duration_s must be a whole number of the engine's physics steps (:func:`whole_steps`),
+        else ValueError. The voltages are applied as given: limits are the drive's job.
+        """
 
     def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
         """Put package i at rest at a planar pose (feeding it on, or parking it off the floor)."""
@@ -39,3 +56,12 @@ class Plant(Protocol):
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """Engine-specific signals for recording and metrics (may be empty)."""
+
+    def warning_count(self) -> int:
+        """Numerical warnings since construction (0 for an engine that has none)."""
+
+    def warning_message(self) -> str | None:
+        """None, or one line saying which warnings fired (the run loop stops on it)."""
+
+    def close(self) -> None:
+        """Release the engine's resources; the plant is not used afterwards."""
