@@ -1,8 +1,11 @@
-"""The generated MuJoCo model: structure, names, collision filter, wheel inertia, motor law, cache."""
+"""The generated MuJoCo model: structure, names, default classes, collision filter, wheel inertia,
+motor law, cache, and the commands that write it."""
 
 from __future__ import annotations
 
+import hashlib
 import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import mujoco
@@ -10,7 +13,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from omnitwin.cli.main import main
 from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.mujoco import cache, names, parts
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -55,7 +60,7 @@ def test_xml_round_trip_gives_the_same_model():
     spec = mjcf.build_floor_spec(FLOOR_2X2, PHYSICAL)
     direct = spec.compile()
     spec.assets  # noqa: B018  (keeps the spec alive with its buffers)
-    again = mujoco.MjSpec.from_string(spec.to_xml(), assets=mjcf.mesh_assets(PHYSICAL)).compile()
+    again = mujoco.MjSpec.from_string(spec.to_xml(), assets=parts.mesh_assets(PHYSICAL)).compile()
     for field in ("nbody", "njnt", "ngeom", "nu", "na", "nv"):
         assert getattr(direct, field) == getattr(again, field)
     np.testing.assert_allclose(again.dof_damping, direct.dof_damping, rtol=1e-5)
@@ -103,7 +108,7 @@ def test_only_package_contacts_are_possible():
     ct, ca = model.geom_contype, model.geom_conaffinity
     collide = ((ct[:, None] & ca[None, :]) | (ct[None, :] & ca[:, None])) != 0
     allowed = {("package", "roller"), ("roller", "package"), ("package", "package"), ("package", "obstacle"), ("obstacle", "package")}
-    for i, j in zip(*np.nonzero(collide)):
+    for i, j in zip(*np.nonzero(collide), strict=True):
         assert (kinds[i], kinds[j]) in allowed, (names[i], names[j])
     assert np.all(ct[kinds == "other"] == 0) and np.all(ca[kinds == "other"] == 0)
     rollers = kinds == "roller"
@@ -115,7 +120,7 @@ def test_wheel_inertia_about_the_axle_is_i_w_including_rollers():
     plant = MujocoPlant(ONE_MODULE, PAPER, [], [], use_cache=False)
     full = np.zeros((plant.model.nv, plant.model.nv))
     mujoco.mj_fullM(plant.model, plant.data, full)
-    dofs = plant._idx.axle_dof
+    dofs = plant.index.axle_dof
     np.testing.assert_allclose(full[dofs, dofs], PAPER.wheel.inertia_kg_m2, rtol=1e-9)
     np.testing.assert_allclose(plant.model.dof_damping[dofs], PAPER.wheel.axle_damping_nm_s_per_rad)
 
@@ -125,7 +130,7 @@ def test_positive_wheel_speed_moves_the_top_of_the_rim_along_the_drive_direction
     m, d = plant.model, plant.data
     plant.set_state(wheel_speeds_rad_s=np.ones(3))
     for k in range(3):
-        hub = m.body(mjcf.wheel_element_name(k, "hub")).id
+        hub = m.body(names.wheel_element_name(k, "hub")).id
         top = d.xpos[hub] + np.array([0.0, 0.0, PAPER.wheel.radius_m])
         jacp = np.zeros((3, m.nv))
         mujoco.mj_jac(m, d, jacp, None, top, hub)
@@ -138,8 +143,8 @@ def test_rollers_form_a_round_envelope():
     """Highest roller point above each axle, over a full turn: within 0.02 mm of r_W."""
     plant = MujocoPlant(ONE_MODULE, PAPER, [], [], use_cache=False)
     m, d = plant.model, plant.data
-    a, b, c = mjcf.ellipsoid_roller_semi_axes(PAPER)
-    hub0 = m.body(mjcf.wheel_element_name(0, "hub")).id
+    a, b, c = parts.ellipsoid_roller_semi_axes(PAPER)
+    hub0 = m.body(names.wheel_element_name(0, "hub")).id
     rollers = [g for g in range(m.ngeom) if m.geom_bodyid[g] != hub0 and m.body_parentid[m.geom_bodyid[g]] == hub0]
     assert len(rollers) == 2 * PAPER.wheel.roller_count
     tops = []
@@ -159,7 +164,7 @@ def test_rollers_form_a_round_envelope():
 def test_dcmotor_change_of_variables_is_exact():
     """V' = s V, i' = s i with K = sqrt(Kt Kb), s = sqrt(Kt / Kb): L di'/dt = V' - R i' - K w and
     K i' = Kt i, for arbitrary values."""
-    k, s = mjcf.motor_constants(PAPER)
+    k, s = parts.motor_constants(PAPER)
     m = PAPER.motor
     rng = np.random.default_rng(1)
     v, i, w = rng.normal(size=(3, 10))
@@ -209,17 +214,17 @@ def test_free_wheel_step_response_matches_eq_3_4(physics_dt_s):
 def test_compile_cached_writes_and_reuses_an_mjb(tmp_path, monkeypatch):
     monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path))
     pkg = [BoxBody("p", 0.3, 0.3, 0.1, 1.0, (0.0, 0.0, 0.0))]
-    first = mjcf.compile_cached(ONE_MODULE, PHYSICAL, pkg)
+    first = cache.compile_cached(ONE_MODULE, PHYSICAL, pkg)
     files = list(tmp_path.glob("*.mjb"))
-    assert len(files) == 1 and files[0].stem.endswith(mjcf.model_key(ONE_MODULE, PHYSICAL, pkg))
+    assert len(files) == 1 and files[0].stem.endswith(cache.model_key(ONE_MODULE, PHYSICAL, pkg))
     assert not list(tmp_path.glob("*.tmp"))
-    second = mjcf.compile_cached(ONE_MODULE, PHYSICAL, pkg)
+    second = cache.compile_cached(ONE_MODULE, PHYSICAL, pkg)
     assert second.nbody == first.nbody and second.nu == first.nu
     np.testing.assert_array_equal(second.body_mass, first.body_mass)
     # a different input is a different key
-    assert mjcf.model_key(ONE_MODULE, PAPER, pkg) != mjcf.model_key(ONE_MODULE, PHYSICAL, pkg)
+    assert cache.model_key(ONE_MODULE, PAPER, pkg) != cache.model_key(ONE_MODULE, PHYSICAL, pkg)
     moved = [BoxBody("p", 0.3, 0.3, 0.1, 1.0, (0.01, 0.0, 0.0))]
-    assert mjcf.model_key(ONE_MODULE, PHYSICAL, moved) != mjcf.model_key(ONE_MODULE, PHYSICAL, pkg)
+    assert cache.model_key(ONE_MODULE, PHYSICAL, moved) != cache.model_key(ONE_MODULE, PHYSICAL, pkg)
 
 
 def test_package_viscous_friction_is_minus_mu_v_in_the_world_frame():
@@ -228,7 +233,7 @@ def test_package_viscous_friction_is_minus_mu_v_in_the_world_frame():
     pkg = BoxBody("p", 0.3, 0.3, 0.1, 2.0, (0.0, 0.0, 0.0))
     plant = MujocoPlant(ONE_MODULE, PAPER, [pkg], [], use_cache=False)
     plant.model.opt.gravity[:] = 0.0  # no contact: isolate the viscous term
-    plant.data.qpos[plant._idx.pkg_qpos + 2] += 0.05
+    plant.data.qpos[plant.index.pkg_qpos + 2] += 0.05
     plant.set_state(package_velocities=np.array([[0.3, -0.2]]))
     plant.step(np.zeros(3), 0.02)
     tau = pkg.mass_kg / PAPER.friction.package_viscous_n_s_per_m
@@ -248,3 +253,127 @@ def test_step_rejects_bad_inputs():
         MujocoPlant(ONE_MODULE, PAPER, [], [], physics_dt_s=0.01, use_cache=False)
     with pytest.raises(ValueError):
         mjcf.build_floor_spec(ONE_MODULE, PAPER, [BoxBody("bad name", 0.3, 0.3, 0.1, 1.0, (0, 0, 0))])
+
+
+# --- default classes: the XML is shorter, the compiled model is the same -----------------------------
+# sha256 of the arrays below for _scene_with_boxes(), from the generator before the default classes
+# (commit 1b7fba6, explicit attributes on every geom and joint). MuJoCo is pinned (4.0.1), so the
+# compiled values are reproducible bit for bit; a change here changes the simulated physics.
+COMPILED_DIGEST_FLOOR_2X2 = "96f0adb9c51db2dcdfc0b142a68563adf94ebd0ea8a0d6de0a489cca62ddff2b"
+
+
+def _compiled_digest(model: mujoco.MjModel) -> str:
+    fields = ["geom_contype", "geom_conaffinity", "geom_condim", "geom_friction", "geom_solref", "geom_solimp", "body_mass", "body_inertia"]
+    fields += sorted(f for f in dir(model) if f.startswith(("jnt_", "dof_", "actuator_")) and isinstance(getattr(model, f), np.ndarray))
+    h = hashlib.sha256()
+    for f in fields:
+        h.update(f.encode())
+        h.update(np.ascontiguousarray(getattr(model, f)).tobytes())
+    return h.hexdigest()
+
+
+def test_default_classes_leave_the_compiled_model_bit_identical():
+    model, _, _ = _scene_with_boxes()
+    assert _compiled_digest(model) == COMPILED_DIGEST_FLOOR_2X2
+
+
+def test_scene_xml_uses_default_classes_instead_of_per_geom_attributes():
+    text = (MODELS / "floor_2x2" / "scene.xml").read_text()
+    root = ET.fromstring(text)
+    classes = {d.get("class") for d in root.iter("default")} - {None}
+    assert {"visual", "collision", "roller", "package", "obstacle", "axle"} <= classes
+    geoms = list(root.find("worldbody").iter("geom"))
+    assert geoms and all(g.get("class") in classes for g in geoms)
+    assert not any(g.get(attr) is not None for g in geoms for attr in ("contype", "conaffinity", "condim", "friction", "solref", "solimp"))
+    joints = list(root.find("worldbody").iter("joint"))
+    assert joints and all(j.get("class") in ("axle", "roller") and j.get("damping") is None for j in joints)
+
+
+# --- cache key -------------------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("module", "name", "value"),
+    [
+        (parts, "ROLLER_MASS_KG", 0.003),
+        (parts, "HUB_MASS_KG", 0.06),
+        (parts, "AXLE_HEIGHT_M", 0.06),
+        (parts, "ROLLER_ARC_FILL", 0.8),
+        (parts, "ROLLER_MESH_RINGS", 15),
+        (parts, "ROLLER_SHAPE", "barrel"),
+        (mjcf, "CONTACT_SOLREF", (0.005, 1.0)),
+        (mjcf, "CONTACT_SOLIMP", (0.8, 0.95, 0.001, 0.5, 2.0)),
+        (mjcf, "IMPRATIO", 5.0),
+        (mjcf, "CONTACT_CONDIM", 4),
+        (mjcf, "TORSIONAL_FRICTION", 0.01),
+    ],
+)
+def test_model_key_covers_every_generator_constant(monkeypatch, module, name, value):
+    before = cache.model_key(ONE_MODULE, PHYSICAL)
+    monkeypatch.setattr(module, name, value)
+    assert cache.model_key(ONE_MODULE, PHYSICAL) != before
+
+
+def test_model_key_covers_the_generator_source(monkeypatch):
+    before = cache.model_key(ONE_MODULE, PHYSICAL)
+    monkeypatch.setattr(cache, "generator_source_sha256", lambda: "0" * 64)
+    assert cache.model_key(ONE_MODULE, PHYSICAL) != before
+    sources = {Path(m.__file__).name for m in cache.GENERATOR_MODULES}
+    assert {"build.py", "names.py", "parts.py"} <= sources
+
+
+def test_a_changed_constant_rebuilds_the_cached_model(tmp_path, monkeypatch):
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path))
+    light = cache.compile_cached(ONE_MODULE, PHYSICAL)
+    monkeypatch.setattr(parts, "HUB_MASS_KG", 2 * parts.HUB_MASS_KG)
+    heavy = cache.compile_cached(ONE_MODULE, PHYSICAL)
+    assert len(list(tmp_path.glob("*.mjb"))) == 2
+    hub = heavy.body(names.wheel_element_name(0, "hub")).id
+    assert heavy.body_mass[hub] == 2 * light.body_mass[hub]
+
+
+# --- command lines -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("layout", ["full", "window"])
+def test_build_model_writes_a_loadable_scene_and_mjb(tmp_path, capsys, layout):
+    out = tmp_path / "model"
+    assert main(["build-model", "--floor", "1x1", "--params", "paper", "--layout", layout, "--out", str(out)]) == 0
+    from_xml = mujoco.MjModel.from_xml_path(str(out / "scene.xml"))
+    from_mjb = mujoco.MjModel.from_binary_path(str(out / "scene.mjb"))
+    assert (out / "assets" / "chassis.obj").is_file()
+    n_modules = Floor(1.0, 1.0).n_modules if layout == "full" else 1
+    assert from_xml.nu == from_mjb.nu == 3 * n_modules
+    assert from_xml.nbody == from_mjb.nbody
+    assert str(out / "scene.xml") in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--floor", "1by1"],
+        ["--floor", "0x1"],
+        ["--floor", "1x-2"],
+        ["--floor", "1x1", "--params", "nope"],
+        ["--floor", "1x1", "--layout", "auto"],
+        ["--floor", "1x1", "--slots", "3"],
+        ["--floor", "1x1", "--layout", "window", "--slots", "0"],
+        ["--floor", "1x1", "--out", "{file}"],
+    ],
+)
+def test_build_model_rejects_bad_input_with_one_line_and_exit_2(tmp_path, capsys, argv):
+    (tmp_path / "file").write_text("")
+    argv = [a.format(file=tmp_path / "file") for a in argv]
+    with pytest.raises(SystemExit) as exc:  # argparse errors exit from the parser, the others return
+        raise SystemExit(main(["build-model", "--out", str(tmp_path / "m"), *argv]))
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("omnitwin: error: ")
+    assert not (tmp_path / "m" / "scene.xml").exists()
+
+
+def test_build_module_main_has_a_real_command_line(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        mjcf.main(["--help"])
+    assert exc.value.code == 0 and "--out" in capsys.readouterr().out
+    assert list(tmp_path.iterdir()) == []  # '--help' used to create a directory named --help
+    assert mjcf.main(["--out", str(tmp_path / "models")]) == 0
+    for name in mjcf.REFERENCE_FLOORS:
+        mujoco.MjModel.from_xml_path(str(tmp_path / "models" / name / "scene.xml"))

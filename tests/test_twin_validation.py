@@ -14,8 +14,11 @@ import math
 import numpy as np
 import pytest
 
-from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.faults import WheelFaults
+from omnitwin.engines.mujoco import parts
+from omnitwin.engines.mujoco.cache import compile_cached
 from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.mujoco.window import window_slots_needed
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PHYSICAL, ConveyorParams
@@ -54,7 +57,7 @@ def start_in_steady_state(plant: MujocoPlant, voltages: np.ndarray, v_pkg: np.nd
 
 @pytest.fixture(scope="module")
 def cluster_model():
-    return mjcf.compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
+    return compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
 
 
 def _settled_plant(model, dt: float, settle_s: float = 0.2) -> MujocoPlant:
@@ -168,7 +171,6 @@ def test_masking_parked_slots_never_misses_a_contact():
 
 def test_window_pool_size_covers_a_rotated_package():
     _, used = _drive_across("window", steps=60, yaw=math.pi / 4)
-    from omnitwin.engines.mujoco.plant import window_slots_needed
 
     assert used <= window_slots_needed(Floor(3.0, 1.0), [PACKAGE])
 
@@ -189,7 +191,6 @@ def test_runs_are_deterministic():
 # --- faults, feeds -------------------------------------------------------------------------------
 @pytest.mark.parametrize("layout", ["full", "window"])
 def test_dead_and_seized_wheels(layout):
-    from omnitwin.engines.faults import WheelFaults
 
     floor = Floor(1.8, 1.6)
     dead = np.zeros(floor.n_wheels, bool)
@@ -217,5 +218,5 @@ def test_place_package_parks_off_the_floor_and_returns():
     plant.place_package(0, (0.9, 0.78, 0.3))
     plant.step(np.zeros(CLUSTER.n_wheels), 0.3)
     np.testing.assert_allclose(plant.package_poses()[0], [0.9, 0.78, 0.3], atol=1e-4)
-    assert abs(plant.package_heights_m()[0] - (mjcf.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
+    assert abs(plant.package_heights_m()[0] - (parts.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
     assert plant.warning_count() == 0 and plant.warning_message() is None
