@@ -7,6 +7,7 @@ import sys
 
 from omnitwin.cli.args import EXIT_BAD_INPUT, Parser, UsageError
 from omnitwin.cli.bench import add_bench_parser
+from omnitwin.cli.build_model import add_build_model_parser
 from omnitwin.cli.check import add_check_parsers
 from omnitwin.cli.compare import add_compare_parser
 from omnitwin.cli.run import add_run_parser
@@ -20,6 +21,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_check_parsers(sub)
     add_compare_parser(sub)
     add_bench_parser(sub)
+    add_build_model_parser(sub)
     return parser
 
 

@@ -1,0 +1,64 @@
+"""`omnitwin build-model`: write a floor's MJCF (scene.xml + assets/) and its compiled .mjb."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from omnitwin.cli.args import UsageError, positive_float
+from omnitwin.engines.mujoco import build
+from omnitwin.engines.mujoco.cache import save_mjb_atomic
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PARAMETER_SETS
+
+_side = positive_float("--floor side")
+
+
+def floor_size(text: str) -> tuple[float, float]:
+    """An argparse type: 'WxH' in metres, both sides finite and > 0."""
+    sides = text.lower().split("x")
+    if len(sides) != 2:
+        raise argparse.ArgumentTypeError(f"--floor must look like WxH in metres (e.g. 1x1), got {text!r}")
+    w, h = (_side(s) for s in sides)
+    return w, h
+
+
+def _slots(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--slots must be an integer, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"--slots must be >= 1, got {n}")
+    return n
+
+
+def add_build_model_parser(sub) -> None:
+    p = sub.add_parser("build-model", help="write a floor's scene.xml (+ assets/) and compiled scene.mjb")
+    p.add_argument("--floor", type=floor_size, required=True, metavar="WxH", help="floor size in metres, e.g. 2x1.5")
+    p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
+    p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable module slots (window)")
+    p.add_argument("--slots", type=_slots, help="window layout: number of module slots (default 1)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
+    p.set_defaults(func=cmd_build_model)
+
+
+def cmd_build_model(args: argparse.Namespace) -> int:
+    if args.slots is not None and args.layout != "window":
+        raise UsageError("--slots needs --layout window")
+    try:
+        floor = Floor(*args.floor)
+    except ValueError as exc:
+        raise UsageError(f"--floor: {exc}") from None
+    if floor.n_modules < 1:
+        raise UsageError(f"--floor {args.floor[0]:g}x{args.floor[1]:g} holds no module")
+    params = PARAMETER_SETS[args.params]
+    n_slots = (args.slots or 1) if args.layout == "window" else None
+    if args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out} exists and is not a directory")
+    scene = build.write_model(floor, params, args.out, n_slots=n_slots)
+    mjb = args.out / "scene.mjb"
+    save_mjb_atomic(build.build_spec(floor, params, n_slots=n_slots).compile(), mjb)
+    print(scene)
+    print(mjb)
+    return 0
