@@ -149,7 +149,9 @@ class ConveyorController:
     def update(self, t_s: float, measured_xyyaw: np.ndarray) -> ControlOutput:
         n = len(self.packages)
         xy = measured_xyyaw[:, :2]
-        reference = np.array([p.reference.position(t_s) if p.reference is not None and self.active[i] else xy[i] for i, p in enumerate(self.packages)]).reshape(n, 2)
+        reference = np.array([p.reference.position(t_s) if p.reference is not None and self.active[i] else xy[i] for i, p in enumerate(self.packages)]).reshape(
+            n, 2
+        )
         error = reference - xy
         error_rate = np.stack([d.update(error[i]) for i, d in enumerate(self._diffs)]) if n else np.zeros((0, 2))
         sigma, command = self._tracking(t_s, error, error_rate)

@@ -67,9 +67,7 @@ def wrap_angle(a: np.ndarray) -> np.ndarray:
     return np.arctan2(np.sin(a), np.cos(a))
 
 
-def collision_candidate(
-    own_xy: np.ndarray, reference_xy: np.ndarray, other_xy: np.ndarray, other_width_m: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def collision_candidate(own_xy: np.ndarray, reference_xy: np.ndarray, other_xy: np.ndarray, other_width_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 9-13: (d_cc [m], theta_cc [rad]) of each package against one other body each."""
     delta = other_xy - own_xy
     d_pp = np.hypot(delta[..., 0], delta[..., 1])

@@ -4,6 +4,7 @@ MuJoCo-free: the "mujoco" side is replaced by the ideal engine (itself, or with 
 parameter set), which is what makes exact expectations possible (distance 0, slip 0).
 """
 
+import itertools
 import json
 from dataclasses import replace
 from pathlib import Path
@@ -55,7 +56,7 @@ def _new_wheel_steps(result) -> np.ndarray:
     s = result.context.scenario
     size = np.array([[p.body.length_m, p.body.width_m] for p in s.packages])
     sets = [set(s.floor.wheels_under(pose, size)[0].tolist()) for pose in result.true_xyyaw]
-    return np.array([False] + [not now <= before for before, now in zip(sets, sets[1:], strict=False)])
+    return np.array([False] + [not now <= before for before, now in itertools.pairwise(sets)])
 
 
 def test_no_slip_engine_shows_no_slip_and_both_traction_estimates_agree(short_obstacle):
@@ -194,7 +195,7 @@ def test_cli_writes_the_files(tmp_path, capsys):
 )
 def test_cli_bad_input_exits_2_before_writing(tmp_path, argv):
     out = tmp_path / "out"
-    assert _main(argv + ["--out", str(out)]) == 2
+    assert _main([*argv, "--out", str(out)]) == 2
     assert not out.exists()
 
 

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-import skfuzzy  # noqa: E402  (test dependency: the independent oracle)
+import skfuzzy
 
 from controllers.allocation import allocate_wheel_voltages
 from controllers.fica import TABLE1_GAIN, FicaParams, collision_candidate, fica_adjust, fica_inference
@@ -91,9 +91,18 @@ def test_fstc_is_odd_and_monotonic():
 D_PEAK = {"N": 0.0, "M": 0.7, "F": 2.0}
 TH_PEAK = {"BN": -5 * PI / 6, "N": -PI / 6, "P": PI / 6, "BP": 5 * PI / 6}
 TABLE1 = {
-    ("N", "BN"): (0.05, lambda t: PI + t), ("N", "N"): (0.05, lambda t: PI + t), ("N", "P"): (0.05, lambda t: t - PI), ("N", "BP"): (0.05, lambda t: t - PI),
-    ("M", "BN"): (1.0, lambda t: 0.0), ("M", "N"): (0.2, lambda t: PI / 2 + t), ("M", "P"): (0.2, lambda t: PI / 2 + t), ("M", "BP"): (1.0, lambda t: 0.0),
-    ("F", "BN"): (1.0, lambda t: 0.0), ("F", "N"): (1.0, lambda t: 0.0), ("F", "P"): (1.0, lambda t: 0.0), ("F", "BP"): (1.0, lambda t: 0.0),
+    ("N", "BN"): (0.05, lambda t: PI + t),
+    ("N", "N"): (0.05, lambda t: PI + t),
+    ("N", "P"): (0.05, lambda t: t - PI),
+    ("N", "BP"): (0.05, lambda t: t - PI),
+    ("M", "BN"): (1.0, lambda t: 0.0),
+    ("M", "N"): (0.2, lambda t: PI / 2 + t),
+    ("M", "P"): (0.2, lambda t: PI / 2 + t),
+    ("M", "BP"): (1.0, lambda t: 0.0),
+    ("F", "BN"): (1.0, lambda t: 0.0),
+    ("F", "N"): (1.0, lambda t: 0.0),
+    ("F", "P"): (1.0, lambda t: 0.0),
+    ("F", "BP"): (1.0, lambda t: 0.0),
 }
 
 
@@ -129,7 +138,9 @@ def test_eq15_is_a_scaled_rotation():
     g, th, u = rng.uniform(0, 1, 50), rng.uniform(-PI, PI, 50), rng.normal(size=(50, 2))
     out = fica_adjust(g, th, u)
     np.testing.assert_allclose(np.linalg.norm(out, axis=1), g * np.linalg.norm(u, axis=1))
-    np.testing.assert_allclose(np.arctan2(out[:, 1], out[:, 0]), np.arctan2(np.sin(np.arctan2(u[:, 1], u[:, 0]) + th), np.cos(np.arctan2(u[:, 1], u[:, 0]) + th)), atol=1e-9)
+    np.testing.assert_allclose(
+        np.arctan2(out[:, 1], out[:, 0]), np.arctan2(np.sin(np.arctan2(u[:, 1], u[:, 0]) + th), np.cos(np.arctan2(u[:, 1], u[:, 0]) + th)), atol=1e-9
+    )
 
 
 def test_eq9_to_12_collision_candidate():

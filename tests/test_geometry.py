@@ -74,7 +74,7 @@ def test_wheels_under_matches_brute_force_on_random_poses():
     rng = np.random.default_rng(1)
     poses = np.column_stack([rng.uniform(-0.5, 4.5, 200), rng.uniform(-0.5, 3.5, 200), rng.uniform(-np.pi, np.pi, 200)])
     sizes = np.column_stack([rng.uniform(0.2, 1.5, 200), rng.uniform(0.1, 0.6, 200)])
-    for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes):
+    for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes, strict=False):
         np.testing.assert_array_equal(got, _brute_force_under(floor, pose, size))
 
 

@@ -73,7 +73,7 @@ def test_package_on_fixed_wheels_matches_per_wheel_ode(params):
     for _ in range(100):
         plant.step(volts, 0.001)
     assert np.array_equal(floor.wheels_under(plant.package_poses(), body.size_xy[None])[0], under)
-    rhs, types = _package_rhs(params, counts, 2.0)
+    rhs, _types = _package_rhs(params, counts, 2.0)
     order = np.argsort(floor.wheel_type[under], kind="stable")
     v_sorted = volts[under][order]
     ref = solve_ivp(rhs, (0, 0.1), np.concatenate([[1.05, 1.1, 0, 0], np.zeros(len(under))]), args=(v_sorted,), method="Radau", rtol=1e-10, atol=1e-13)

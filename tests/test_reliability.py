@@ -89,7 +89,7 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
     free_dead[0] = True
     plant = IdealPlant(floor, PHYSICAL, [], 0.001, faults=WheelFaults(free_dead, np.zeros_like(free_dead)))
     plant.omega[0] = 20.0
-    plant.step(np.full(floor.n_wheels, 1.0), 0.0002)  # a 1 V command must not reach an open circuit
+    plant.step(np.full(floor.n_wheels, 1.0), 0.001)  # one 1 ms step: a 1 V command must not reach an open circuit
     w = PHYSICAL.wheel
     assert plant.wheel_speeds_rad_s()[0] == pytest.approx(20.0 * math.exp(-0.001 * w.axle_damping_nm_s_per_rad / w.inertia_kg_m2), rel=1e-12)
 
@@ -180,7 +180,9 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     old.write_text('{"earlier": true}\n')  # an earlier run's output: replaced only by a complete file
     proc = subprocess.Popen(
         [sys.executable, "-m", "omnitwin", "run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--engine", "ideal", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=ROOT,
     )
     rrd = out / "continuous_feed.ideal.rrd"
     deadline = time.monotonic() + 120

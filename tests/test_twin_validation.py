@@ -77,7 +77,7 @@ def test_steady_speed_matches_noslip_model(cluster_model, direction_deg, dt):
     start_in_steady_state(plant, voltages, v_pred)
     z0 = plant.package_heights_m()[0]
     speeds, heights, yaw_rates = [], [], []
-    for _ in range(int(round(0.3 / dt))):  # 0.3 s, 0.18 m
+    for _ in range(round(0.3 / dt)):  # 0.3 s, 0.18 m
         plant.step(voltages, dt)
         speeds.append(plant.package_velocities()[0])
         heights.append(plant.package_heights_m()[0])
@@ -116,12 +116,12 @@ def test_speed_kept_crossing_modules(dt):
     v_pred = noslip_steady_state(PHYSICAL, floor, wheels, voltages)
     start_in_steady_state(plant, voltages, v_pred)
     speeds = []
-    for _ in range(int(round(2.5 / dt))):  # 2.5 s, 1.5 m: about four module pitches
+    for _ in range(round(2.5 / dt)):  # 2.5 s, 1.5 m: about four module pitches
         plant.step(voltages, dt)
         speeds.append(np.linalg.norm(plant.package_velocities()[0]))
     speeds = np.asarray(speeds)
     # 20 ms moving average: the speed the package keeps, not the judder of one roller hand-over
-    window = int(round(0.02 / dt))
+    window = round(0.02 / dt)
     smooth = np.convolve(speeds, np.ones(window) / window, mode="valid")
     x_end = plant.package_poses()[0, 0]
     print(f"crossing: x {x_end:.3f} m, speed min {smooth.min():.4f} max {smooth.max():.4f} pred {np.linalg.norm(v_pred):.4f}")

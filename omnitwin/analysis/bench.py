@@ -19,23 +19,23 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
-from omnitwin.analysis.compare import machine_info as platform_info
+from omnitwin.analysis.report import machine_info as platform_info
 from omnitwin.engines.mujoco.plant import MujocoPlant
-from omnitwin.engines.plant import BoxBody
 from omnitwin.io.recording import RerunRecorder
+from omnitwin.model.geometry import BoxBody
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import PackageSpec, Scenario
 from omnitwin.sim.feed import lane_trajectory
-from omnitwin.sim.runner import build_controller, make_plant, run_scenario
+from omnitwin.sim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SCENARIO = ROOT / "scenarios" / "paper" / "four_packages.toml"
 
 
 def machine_info() -> dict:
-    import mujoco
 
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), **platform_info(), "mujoco": mujoco.__version__}
 
@@ -92,7 +92,7 @@ def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_optio
     result = run_scenario(scenario, engine, recorders, params=params, stage_times_s=stages, plant_options=plant_options)
     wall = time.perf_counter() - t0
     tmp.cleanup()
-    substeps = int(round(scenario.control_period_s / (scenario.physics_step_s if engine == "mujoco" else scenario.ideal_step_s)))
+    substeps = round(scenario.control_period_s / (scenario.physics_step_s if engine == "mujoco" else scenario.ideal_step_s))
     per_step_ms = [1e3 * s / substeps for s in stages.get("physics", [])]
     sim = float(result.t_s[-1])
     loop_s = sum(sum(v) for v in stages.values())
@@ -110,22 +110,23 @@ def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_optio
 
 
 def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: int = 2000) -> dict:
-    """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on)."""
-    import mujoco
+    """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on), over
+    the first ``steps`` physics steps of the scenario run by the ordinary run loop (camera,
+    controllers, drive and all), so the figures describe the same run as every other row."""
+    timers: dict[str, float] = {}
 
-    plant = make_plant(scenario, "mujoco", params, plant_options)
-    controller = build_controller(scenario, params)
-    mujoco.set_mjcb_time(time.perf_counter)
-    try:
-        period = scenario.control_period_s
-        for k in range(int(round(steps * scenario.physics_step_s / period))):
-            out = controller.update(k * period, plant.package_poses())
-            plant.step(out.wheel_voltages_v, period)
+    def read_timers(plant) -> None:
         timer = plant.data.timer
         n = max(int(timer[mujoco.mjtTimer.mjTIMER_STEP].number), 1)
-        return {name: 1e3 * float(timer[i].duration) / n for i, name in enumerate(mujoco.mjTIMERSTRING)}
+        timers.update({name: 1e3 * float(timer[i].duration) / n for i, name in enumerate(mujoco.mjTIMERSTRING)})
+
+    short = scenario.with_overrides(duration_s=min(scenario.duration_s, steps * scenario.physics_step_s))
+    mujoco.set_mjcb_time(time.perf_counter)
+    try:
+        run_scenario(short, "mujoco", params=params, plant_options=plant_options, inspect_plant=read_timers)
     finally:
         mujoco.set_mjcb_time(None)
+    return timers
 
 
 def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers: bool = False) -> dict:
@@ -205,6 +206,7 @@ def format_report(r: dict) -> str:
     ]
     for row in r.get("levers", []):
         lines.append(
-            f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, {row['ms_per_control_step_median']:.2f} ms/control step, loop RTF {row['loop_real_time_factor']:.2f}"
+            f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, "
+            f"{row['ms_per_control_step_median']:.2f} ms/control step, loop RTF {row['loop_real_time_factor']:.2f}"
         )
     return "\n".join(lines)

@@ -82,8 +82,8 @@ def format_table(rows: list[CheckRow]) -> str:
 
     header = ("scenario", "engine", "params", "metric", "bound", "measured", "result")
     body = [(r.scenario, r.engine, r.parameter_set, r.metric, fmt_bound(r.bound), fmt_value(r.measured), "pass" if r.passed else "FAIL") for r in rows]
-    widths = [max(len(str(x)) for x in col) for col in zip(header, *body)] if body else [len(h) for h in header]
-    lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths)) for row in [header, *body]]
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *body, strict=False)] if body else [len(h) for h in header]
+    lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths, strict=False)) for row in [header, *body]]
     return "\n".join(lines)
 
 

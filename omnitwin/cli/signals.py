@@ -9,8 +9,8 @@ class StopOnSignal:
     def __init__(self) -> None:
         self.requested = False
 
-    def __enter__(self) -> "StopOnSignal":
-        def handler(signum, frame):  # noqa: ARG001
+    def __enter__(self) -> StopOnSignal:
+        def handler(signum, frame):
             self.requested = True
 
         self._old = {sig: signal.signal(sig, handler) for sig in (signal.SIGTERM, signal.SIGINT)}

@@ -35,12 +35,12 @@ class Floor:
         row_dy = pitch * math.sqrt(3.0) / 2.0
         centres = []
         # lattice anchored at the nominal origin, so a margin adds rings without moving modules
-        row_lo = -int(math.floor(self.margin_m / row_dy + 1e-9))
-        row_hi = int(math.floor((self.height_m + self.margin_m) / row_dy + 1e-9))
+        row_lo = -math.floor(self.margin_m / row_dy + 1e-9)
+        row_hi = math.floor((self.height_m + self.margin_m) / row_dy + 1e-9)
         for row in range(row_lo, row_hi + 1):
             x0 = 0.5 * pitch if row % 2 else 0.0
-            k_lo = int(math.ceil((-self.margin_m - x0) / pitch - 1e-9))
-            k_hi = int(math.floor((self.width_m + self.margin_m - x0) / pitch + 1e-9))
+            k_lo = math.ceil((-self.margin_m - x0) / pitch - 1e-9)
+            k_hi = math.floor((self.width_m + self.margin_m - x0) / pitch + 1e-9)
             xs = x0 + pitch * np.arange(k_lo, k_hi + 1)
             centres.append(np.stack([xs, np.full(len(xs), row * row_dy)], axis=1))
         module_centres = np.concatenate(centres).astype(np.float64)
@@ -98,10 +98,10 @@ class Floor:
         c = self._cell_m
         ox, oy = self._grid_origin
         nx, ny = self._grid_shape
-        i0 = max(int(math.floor((x - radius) / c)) - ox, 0)
-        i1 = min(int(math.floor((x + radius) / c)) - ox, nx - 1)
-        j0 = max(int(math.floor((y - radius) / c)) - oy, 0)
-        j1 = min(int(math.floor((y + radius) / c)) - oy, ny - 1)
+        i0 = max(math.floor((x - radius) / c) - ox, 0)
+        i1 = min(math.floor((x + radius) / c) - ox, nx - 1)
+        j0 = max(math.floor((y - radius) / c) - oy, 0)
+        j1 = min(math.floor((y + radius) / c) - oy, ny - 1)
         if i0 > i1 or j0 > j1:
             return np.empty(0, dtype=np.int64)
         parts = [self._grid_order[self._grid_starts[i * ny + j0] : self._grid_starts[i * ny + j1 + 1]] for i in range(i0, i1 + 1)]
@@ -116,7 +116,7 @@ class Floor:
         pose_xyyaw = np.atleast_2d(np.asarray(pose_xyyaw, dtype=float))
         size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))
         out = []
-        for (x, y, yaw), (length, width) in zip(pose_xyyaw, size_xy):
+        for (x, y, yaw), (length, width) in zip(pose_xyyaw, size_xy, strict=False):
             half = 0.5 * np.array([length, width])
             cand = self._candidates(x, y, float(np.hypot(*half)))
             d = self.wheel_xy[cand] - (x, y)

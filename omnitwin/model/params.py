@@ -137,7 +137,6 @@ class DriveLimits:
         return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
 
 
-
 @dataclass(frozen=True)
 class ConveyorParams:
     """Everything physical about the conveyor floor; one named set per ``parameter_set`` key."""

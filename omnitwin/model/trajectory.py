@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from math import comb
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 _BINOMIALS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -71,8 +72,6 @@ def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.n
     nearest vertex: the nearest vertex is found with a k-d tree, then the two segments that
     meet there are measured exactly. Falls back to all segments for short polylines.
     """
-    from scipy.spatial import cKDTree
-
     p = np.atleast_2d(np.asarray(points_xy, dtype=float))
     line = np.asarray(polyline_xy, dtype=float)
     if len(line) < 64:

@@ -89,7 +89,7 @@ class Scenario:
     feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
 
-    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
+    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> Scenario:
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
 
 

@@ -34,7 +34,9 @@ def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
 class Drive:
     """Applies faults and one DriveLimits to the commanded voltages, once per control step."""
 
-    def __init__(self, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, control_period_s: float, n_wheels: int, faults: WheelFaults | None = None) -> None:
+    def __init__(
+        self, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, control_period_s: float, n_wheels: int, faults: WheelFaults | None = None
+    ) -> None:
         self.limits = limits
         k_v = rim_speed_per_volt_m_per_s
         caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / k_v if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]

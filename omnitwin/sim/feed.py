@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controllers.conveyor import ControllerConfig
-from omnitwin.model.geometry import parking_pose  # noqa: F401
+from omnitwin.model.geometry import parking_pose
 from omnitwin.model.trajectory import BezierTrajectory
 from omnitwin.scenario.schema import FeedSpec
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.trajectory import distance_to_polyline
-from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS  # noqa: E402,F401
+from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS  # noqa: F401
 
 
 def convergence_time(t_s: np.ndarray, error_m: np.ndarray, tolerance_m: float) -> float | None:
@@ -30,9 +30,7 @@ def count_intervals(flags: np.ndarray) -> int:
     return int(f[0]) + int(np.count_nonzero(f[1:] & ~f[:-1]))
 
 
-def clearance_series(
-    poses: np.ndarray, sizes: np.ndarray, obstacle_poses: np.ndarray, obstacle_sizes: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def clearance_series(poses: np.ndarray, sizes: np.ndarray, obstacle_poses: np.ndarray, obstacle_sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """poses (T, n, 3). Returns min clearance over all pairs (T,), and overlap of any pair (T,)."""
     t_count, n = poses.shape[:2]
     min_clear = np.full(t_count, np.inf)

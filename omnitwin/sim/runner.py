@@ -9,8 +9,9 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -49,9 +50,9 @@ class StepFrame:
 
 
 class Recorder(Protocol):
-    def begin(self, run: "RunContext") -> None: ...
+    def begin(self, run: RunContext) -> None: ...
     def log_step(self, frame: StepFrame) -> None: ...
-    def end(self, result: "RunResult") -> None: ...
+    def end(self, result: RunResult) -> None: ...
 
 
 @dataclass
@@ -123,9 +124,12 @@ def run_scenario(
     stop_requested: Callable[[], bool] | None = None,
     stage_times_s: dict[str, list[float]] | None = None,
     plant_options: dict | None = None,
+    inspect_plant: Callable[[Plant], None] | None = None,
 ) -> RunResult:
     """Run one scenario on one engine. stage_times_s, if given, collects per-control-step wall
-    times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks."""
+    times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks;
+    inspect_plant, if given, sees the plant once after the run, before it is closed (benchmarks
+    read MuJoCo's stage timers there)."""
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
@@ -138,12 +142,12 @@ def run_scenario(
         for r in recorders:
             r.begin(context)
         period = scenario.control_period_s
-        n_steps = int(round(scenario.duration_s / period))
+        n_steps = round(scenario.duration_s / period)
         n = len(scenario.packages)
         log = _Log(n_steps + 1, n, wheel_slots_per_package(scenario))
         feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         memory_mb = []
-        steps_per_minute = int(round(60.0 / period))
+        steps_per_minute = round(60.0 / period)
         aborted = None
         recorded = 0
         clock = StageClock(stage_times_s)
@@ -199,7 +203,7 @@ def run_scenario(
             clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted,
         )
         result.wall_time_s = time.perf_counter() - wall_start
-        result.metrics = compute_metrics(result, overlap, plant_warnings=_warning_count(plant))
+        result.metrics = compute_metrics(result, overlap, plant_warnings=plant.warning_count())
         if feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
             result.metrics["feed"] = feed.metrics(float(result.t_s[-1]))
             after_first_minute = memory_mb[1:] if len(memory_mb) > 2 else memory_mb[-1:]
@@ -207,6 +211,9 @@ def run_scenario(
         for r in recorders:
             r.end(result)
     finally:
+        if inspect_plant is not None:
+            inspect_plant(plant)
+        plant.close()
         for r in recorders:  # a crash still leaves a valid partial recording
             close = getattr(r, "close", None)
             if close is not None:
@@ -312,25 +319,13 @@ def _resident_memory_mb() -> float:
         return float("nan")
 
 
-def _warning_count(plant: Plant) -> int:
-    count = getattr(plant, "warning_count", None)
-    if count is not None:
-        return int(count())
-    return 0
-
-
 def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None) -> str | None:
     if not np.all(np.isfinite(true)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
         return f"NaN or inf in the state of package {bad}"
     if applied_v is not None and not np.all(np.isfinite(applied_v)):
         return "NaN or inf in the wheel voltages"
-    warn = getattr(plant, "warning_message", None)
-    if warn is not None:
-        message = warn()
-        if message:
-            return message
-    return None
+    return plant.warning_message()
 
 
 def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int) -> dict:

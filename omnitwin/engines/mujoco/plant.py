@@ -156,11 +156,6 @@ class MujocoPlant:
     def n_slots(self) -> int:
         return self.slots.n_slots
 
-    @property
-    def _idx(self) -> names.ModelIndex:
-        # old private name, still read by tests/test_reliability.py; use ``index``
-        return self.index
-
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
         """Hold the (n_wheels,) terminal voltages [V], as given, for duration_s [s] (a whole number of physics steps)."""
         v = np.asarray(wheel_voltages_v, dtype=np.float64)

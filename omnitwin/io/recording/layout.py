@@ -71,7 +71,7 @@ class Layout:
 def yaw_quaternions_xyzw(yaw_rad: np.ndarray | float) -> np.ndarray:
     """Rotations about z by yaw [rad], as (..., 4) quaternions x, y, z, w."""
     half = 0.5 * np.asarray(yaw_rad, dtype=float)
-    q = np.zeros(half.shape + (4,))
+    q = np.zeros((*half.shape, 4))
     q[..., 2] = np.sin(half)
     q[..., 3] = np.cos(half)
     return q

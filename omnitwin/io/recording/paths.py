@@ -50,23 +50,26 @@ class Signal:
 PATH_ERROR = "error/path"  # the one signal that needs a planned path; computed when sent
 
 SIGNALS: tuple[Signal, ...] = (
-    (
-        Signal("error/e_x", "e_x", "tracking error e = B(t) - measured, x [m]"),
-        Signal("error/e_y", "e_y", "tracking error, y [m]"),
-        Signal("error/norm", "|e|", "tracking error |B(t) - true| [m]"),
-        Signal(PATH_ERROR, "path error", "distance of the true centre to the planned path [m]"),
-        Signal("sigma/x", "sigma_x", "FSTC sliding surface sigma = a e + b e_dot, x [m]"),
-        Signal("sigma/y", "sigma_y", "sliding surface, y [m]"),
-        Signal("command/u_star_x", "u*_x", "tracking controller output u*, x [V]"),
-        Signal("command/u_star_y", "u*_y", "u*, y [V]"),
-        Signal("command/u_c_x", "u_c_x", "command after FICA u_c, x [V]"),
-        Signal("command/u_c_y", "u_c_y", "u_c, y [V]"),
-        Signal("fica/g_sg", "g_sg", "FICA speed gain g_sg [-]"),
-        Signal("fica/theta_da", "theta_da", "FICA deflection angle theta_da [rad]"),
-    )
-    + tuple(Signal(f"voltage/type_{j}", f"V type {j}", f"mean applied voltage of the type-{j} wheels under the package, 0 if none [V]") for j in range(WHEEL_TYPES))
-    + tuple(Signal(f"voltage_commanded/type_{j}", f"V cmd type {j}", f"mean commanded voltage of the type-{j} wheels, before the drive [V]") for j in range(WHEEL_TYPES))
-    + tuple(Signal(f"current/type_{j}", f"I type {j}", f"mean current of the type-{j} wheels under the package, 0 if none [A]") for j in range(WHEEL_TYPES))
+    Signal("error/e_x", "e_x", "tracking error e = B(t) - measured, x [m]"),
+    Signal("error/e_y", "e_y", "tracking error, y [m]"),
+    Signal("error/norm", "|e|", "tracking error |B(t) - true| [m]"),
+    Signal(PATH_ERROR, "path error", "distance of the true centre to the planned path [m]"),
+    Signal("sigma/x", "sigma_x", "FSTC sliding surface sigma = a e + b e_dot, x [m]"),
+    Signal("sigma/y", "sigma_y", "sliding surface, y [m]"),
+    Signal("command/u_star_x", "u*_x", "tracking controller output u*, x [V]"),
+    Signal("command/u_star_y", "u*_y", "u*, y [V]"),
+    Signal("command/u_c_x", "u_c_x", "command after FICA u_c, x [V]"),
+    Signal("command/u_c_y", "u_c_y", "u_c, y [V]"),
+    Signal("fica/g_sg", "g_sg", "FICA speed gain g_sg [-]"),
+    Signal("fica/theta_da", "theta_da", "FICA deflection angle theta_da [rad]"),
+    *tuple(
+        Signal(f"voltage/type_{j}", f"V type {j}", f"mean applied voltage of the type-{j} wheels under the package, 0 if none [V]") for j in range(WHEEL_TYPES)
+    ),
+    *tuple(
+        Signal(f"voltage_commanded/type_{j}", f"V cmd type {j}", f"mean commanded voltage of the type-{j} wheels, before the drive [V]")
+        for j in range(WHEEL_TYPES)
+    ),
+    *tuple(Signal(f"current/type_{j}", f"I type {j}", f"mean current of the type-{j} wheels under the package, 0 if none [A]") for j in range(WHEEL_TYPES)),
 )
 
 

@@ -38,7 +38,7 @@ def _log_floor(rec: rr.RecordingStream, paths: Paths, scenario: Scenario, layout
     z = layout.bottom_z_m
     hexes = scenario.floor.hexagon_corners_xy()
     closed = np.concatenate([hexes, hexes[:, :1]], axis=1)
-    strips = np.concatenate([closed, np.full(closed.shape[:2] + (1,), z)], axis=2)
+    strips = np.concatenate([closed, np.full((*closed.shape[:2], 1), z)], axis=2)
     rec.log(paths.hexagons, rr.LineStrips3D(strips, radii=0.002, colors=FLOOR_COLOUR), static=True)
     wheels = np.column_stack([layout.wheel_xy, np.full(len(layout.wheel_xy), z)])
     colours = WHEEL_TYPE_COLOURS[layout.wheel_type]

@@ -59,7 +59,7 @@ class Trails:
             return
         rows, self._rows = self._rows, []
         stride = max(1, round(self.record_hz / TRAIL_POINTS_PER_S))
-        window = max(1, int(round(TRAIL_WINDOW_S * self.record_hz)))
+        window = max(1, round(TRAIL_WINDOW_S * self.record_hz))
         idx = indexes([s for s, _, _ in rows], [t for _, t, _ in rows])
         z = self._layout.bottom_z_m + 0.004
         for i, name in enumerate(self._layout.names):
