@@ -1,26 +1,52 @@
-"""Scenario files (TOML): loading and validation.
+"""Scenario files (TOML): loading and validation into the frozen dataclasses of schema.py.
+
+The schema is declarative: keys.py lists every key as a :class:`~omnitwin.scenario.fields.Field`
+(kind, range, default, unit) and one generic validator (fields.validate) checks a table against
+it; this module only adds the checks that relate keys to each other (steps dividing the control
+period, boxes on the floor and apart, wheel indices on this floor). Dataclasses with one generic
+validator rather than pydantic: the `FILE: KEY: REASON` messages stay exactly ours, with no
+translation layer over pydantic's error types, and no new dependency.
 
 Every error is a :class:`ScenarioError` naming the file, the key and the reason, so the CLI can
-print one line and exit 2. The schema lives in this module only: SCHEMA below lists every key.
+print one line and exit 2.
 """
 
 from __future__ import annotations
 
-import math
+import stat
 import tomllib
-from dataclasses import fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from scipy.spatial import cKDTree
 
-from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
 from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
-from omnitwin.model.params import PARAMETER_SETS, DriveLimits
+from omnitwin.model.params import DriveLimits
 from omnitwin.model.trajectory import NAMED_CURVES, BezierTrajectory
 from omnitwin.scenario.expect import validate_expect
+from omnitwin.scenario.fields import Fail, check_name, number, reject_huge_integers, show, validate
+from omnitwin.scenario.keys import (
+    FAULTS,
+    FEED,
+    FEED_LANE_POINT,
+    FLOOR,
+    FSTC,
+    LIMITS,
+    MAX_PACKAGE_SPEED_M_S,
+    MAX_PACKAGES,
+    MAX_SUBSTEPS,
+    OBSTACLE,
+    PACKAGE,
+    PID,
+    SENSING,
+    TOP,
+)
+from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's public types)
+    DEFAULT_MASS_KG,
     DROPOUT_POLICIES,
     ENGINES,
     FaultSpec,
@@ -31,367 +57,259 @@ from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's
     SensingSpec,
 )
 
-# --- schema ---------------------------------------------------------------------------------------
-TOP_KEYS = {
-    "name": "string",
-    "description": "string",
-    "duration_s": "number > 0",
-    "seed": "integer >= 0",
-    "parameter_set": f"one of {', '.join(PARAMETER_SETS)}",
-    "control_period_s": "number > 0",
-    "physics_step_s": "number > 0",
-    "ideal_step_s": "number > 0",
-    "convergence_tolerance_m": "number > 0",
-    "settle_time_s": "number >= 0",
-    "floor": "table",
-    "sensing": "table",
-    "packages": "array of tables",
-    "obstacles": "array of tables",
-    "fstc": "table",
-    "pid": "table",
-    "expect": "table",
-    "faults": "table",
-    "limits": "table",
-    "feed": "table",
-}
-FLOOR_KEYS = {"width_m", "height_m", "margin_m"}
-SENSING_KEYS = {"noise_std_m", "rate_hz", "latency_s", "dropouts", "dropout_policy"}
-FAULT_KEYS = {"dead_wheels", "seized_wheels", "dead_wheel_per_module_along"}
-FEED_KEYS = {"pool", "interval_s", "lanes", "speed_m_per_s", "size_m", "mass_kg", "exit_grace_s", "entry_clearance_m", "exit_tolerance_m", "controller"}
-LIMIT_KEYS = {"max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2"}
-PACKAGE_KEYS = {"name", "size_m", "mass_kg", "start", "trajectory", "trajectory_duration_s", "controller", "fica", "feedforward"}
-OBSTACLE_KEYS = {"name", "size_m", "pose"}
-PID_KEYS = {"closed_loop_time_constant_s"}
-FSTC_KEYS = {f.name for f in fields(FstcParams)} - {"input_sets", "output_singletons_v", "z_band_m"}
+MAX_FILE_BYTES = 16 * 2**20
 
 
-class _Reader:
-    def __init__(self, path: Path) -> None:
-        self.path = path
+def _read_text(path: Path) -> str:
+    def fail(reason: str) -> ScenarioError:
+        return ScenarioError(path, "(file)", reason)
 
-    def fail(self, key: str, reason: str) -> ScenarioError:
-        return ScenarioError(self.path, key, reason)
-
-    def check_keys(self, table: dict, valid: set[str] | dict, prefix: str) -> None:
-        for key in table:
-            if key not in valid:
-                raise self.fail(prefix + key, f"unknown key; valid keys: {', '.join(sorted(valid))}")
-
-    def number(self, table: dict, key: str, prefix: str, default: float | None = None, minimum: float | None = None, strict: bool = True) -> float:
-        if key not in table:
-            if default is None:
-                raise self.fail(prefix + key, "required key is missing")
-            return default
-        value = table[key]
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.fail(prefix + key, f"expected a number, got {type(value).__name__} {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise self.fail(prefix + key, f"must be finite, got {value}")
-        if minimum is not None and (value <= minimum if strict else value < minimum):
-            raise self.fail(prefix + key, f"must be {'>' if strict else '>='} {minimum:g}, got {value:g}")
-        return value
-
-    def vector(self, table: dict, key: str, prefix: str, length: int, default: list | None = None) -> list[float]:
-        if key not in table:
-            if default is None:
-                raise self.fail(prefix + key, "required key is missing")
-            return default
-        value = table[key]
-        if not isinstance(value, list) or len(value) != length:
-            raise self.fail(prefix + key, f"expected a list of {length} numbers, got {value!r}")
-        out = []
-        for i, v in enumerate(value):
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise self.fail(f"{prefix}{key}[{i}]", f"expected a number, got {v!r}")
-            if not math.isfinite(float(v)):
-                raise self.fail(f"{prefix}{key}[{i}]", f"must be finite, got {v}")
-            out.append(float(v))
-        return out
-
-    def boolean(self, table: dict, key: str, prefix: str, default: bool) -> bool:
-        value = table.get(key, default)
-        if not isinstance(value, bool):
-            raise self.fail(prefix + key, f"expected true or false, got {value!r}")
-        return value
-
-    def string(self, table: dict, key: str, prefix: str, default: str | None = None) -> str:
-        if key not in table:
-            if default is None:
-                raise self.fail(prefix + key, "required key is missing")
-            return default
-        value = table[key]
-        if not isinstance(value, str):
-            raise self.fail(prefix + key, f"expected a string, got {value!r}")
-        return value
-
-    def table(self, data: dict, key: str) -> dict:
-        value = data.get(key, {})
-        if not isinstance(value, dict):
-            raise self.fail(key, f"expected a table, got {type(value).__name__}")
-        return value
-
-    def tables(self, data: dict, key: str) -> list[dict]:
-        value = data.get(key, [])
-        if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-            raise self.fail(key, "expected an array of tables ([[" + key + "]])")
-        return value
-
-
-def _box(reader: _Reader, entry: dict, prefix: str, pose_key: str, default_name: str) -> BoxBody:
-    name = reader.string(entry, "name", prefix, default_name)
-    size = reader.vector(entry, "size_m", prefix, 3, [0.8, 0.4, 0.2])
-    for i, v in enumerate(size):
-        if v <= 0:
-            raise reader.fail(f"{prefix}size_m[{i}]", f"must be > 0, got {v:g}")
-    if size[1] > size[0]:
-        raise reader.fail(prefix + "size_m", "give length before width (length >= width)")
-    mass = reader.number(entry, "mass_kg", prefix, 2.0, minimum=0.0)
-    pose = reader.vector(entry, pose_key, prefix, 3)
-    return BoxBody(name, size[0], size[1], size[2], mass, (pose[0], pose[1], pose[2]))
-
-
-def load_scenario(path: str | Path) -> Scenario:
-    path = Path(path)
     try:
-        text = path.read_bytes().decode("utf-8")
+        st = path.stat()
+        if stat.S_ISDIR(st.st_mode):
+            raise fail("is a directory, not a scenario file")
+        if not stat.S_ISREG(st.st_mode):
+            raise fail("not a regular file")
+        if st.st_size > MAX_FILE_BYTES:
+            raise fail(f"larger than {MAX_FILE_BYTES // 2**20} MB ({st.st_size} bytes)")
+        return path.read_bytes().decode("utf-8")
     except FileNotFoundError:
-        raise ScenarioError(path, "(file)", "no such file") from None
+        raise fail("no such file") from None
     except IsADirectoryError:
-        raise ScenarioError(path, "(file)", "is a directory, not a scenario file") from None
+        raise fail("is a directory, not a scenario file") from None
     except PermissionError:
-        raise ScenarioError(path, "(file)", "not readable (permission denied)") from None
+        raise fail("not readable (permission denied)") from None
     except UnicodeDecodeError as exc:
-        raise ScenarioError(path, "(file)", f"not UTF-8 text ({exc.reason})") from None
+        raise fail(f"not UTF-8 text ({exc.reason})") from None
+    except OSError as exc:  # a symlink loop, a name too long, an I/O error
+        raise fail(f"cannot be read ({exc.strerror or exc})") from None
+    except ValueError as exc:  # a NUL in the path
+        raise fail(f"not a usable path ({exc})") from None
+
+
+def load_scenario(path: str | Path, engine: str | None = None) -> Scenario:
+    """Load and validate a scenario file; with engine, also that engine's own limits."""
+    path = Path(path)
+    text = _read_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(path, "(file)", f"not valid TOML: {exc}") from None
-    return parse_scenario(data, path)
+    except RecursionError:
+        raise ScenarioError(path, "(file)", "nested too deeply") from None
+    scenario = parse_scenario(data, path)
+    if engine is not None:
+        check_engine_limits(scenario, engine)
+    return scenario
 
 
 def parse_scenario(data: dict, path: Path) -> Scenario:
-    r = _Reader(path)
-    r.check_keys(data, TOP_KEYS, "")
-    name = r.string(data, "name", "", path.stem)
-    description = r.string(data, "description", "", "")
-    duration = r.number(data, "duration_s", "", minimum=0.0)
-    seed = data.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise r.fail("seed", f"expected an integer >= 0, got {seed!r}")
-    pset = r.string(data, "parameter_set", "", "paper")
-    if pset not in PARAMETER_SETS:
-        raise r.fail("parameter_set", f"unknown parameter set {pset!r}; valid: {', '.join(PARAMETER_SETS)}")
-    control_period = r.number(data, "control_period_s", "", 0.01, minimum=0.0)
-    physics_step = r.number(data, "physics_step_s", "", 0.002, minimum=0.0)
-    ideal_step = r.number(data, "ideal_step_s", "", control_period, minimum=0.0)
-    for key, step in (("physics_step_s", physics_step), ("ideal_step_s", ideal_step)):
-        ratio = control_period / step
-        if step > control_period or abs(ratio - round(ratio)) > 1e-9:
-            raise r.fail(key, f"must divide control_period_s ({control_period:g} s) a whole number of times, got {step:g}")
-    if control_period > duration:
-        raise r.fail("control_period_s", f"longer than duration_s ({duration:g} s)")
-    tolerance = r.number(data, "convergence_tolerance_m", "", 0.1, minimum=0.0)
-    settle = r.number(data, "settle_time_s", "", 1.5, minimum=0.0, strict=False)
+    def fail(key: str, reason: str) -> ScenarioError:
+        return ScenarioError(path, key, reason)
 
-    floor_t = r.table(data, "floor")
-    r.check_keys(floor_t, FLOOR_KEYS, "floor.")
-    floor = Floor(
-        r.number(floor_t, "width_m", "floor.", 10.0, minimum=0.0),
-        r.number(floor_t, "height_m", "floor.", 10.0, minimum=0.0),
-        margin_m=r.number(floor_t, "margin_m", "floor.", 0.0, minimum=0.0, strict=False),
-    )
+    reject_huge_integers(data, "", fail)
+    top = validate(data, TOP, "", fail)
+    name = check_name(top.get("name", path.stem), "name" if "name" in top else "name (the file name)", fail)
+    timing = _timing(top, fail)
+    floor = Floor(**validate(top["floor"], FLOOR, "floor.", fail))
+    sensing = _sensing(top["sensing"], fail)
+    limits = DriveLimits(**validate(top["limits"], LIMITS, "limits.", fail))
+    fstc = FstcParams(**validate(top["fstc"], FSTC, "fstc.", fail))
+    pid = validate(top["pid"], PID, "pid.", fail)
 
-    sensing_t = r.table(data, "sensing")
-    r.check_keys(sensing_t, SENSING_KEYS, "sensing.")
-    dropouts = []
-    raw_dropouts = sensing_t.get("dropouts", [])
-    if not isinstance(raw_dropouts, list):
-        raise r.fail("sensing.dropouts", "expected a list of [start_s, duration_s] pairs")
-    for i, _ in enumerate(raw_dropouts):
-        start, length = r.vector({f"dropouts[{i}]": raw_dropouts[i]}, f"dropouts[{i}]", "sensing.", 2)
-        if start < 0 or length <= 0:
-            raise r.fail(f"sensing.dropouts[{i}]", f"needs start >= 0 and duration > 0 s, got {raw_dropouts[i]!r}")
-        dropouts.append((start, length))
-    policy = r.string(sensing_t, "dropout_policy", "sensing.", "hold")
-    if policy not in DROPOUT_POLICIES:
-        raise r.fail("sensing.dropout_policy", f"unknown policy {policy!r}; valid: {', '.join(DROPOUT_POLICIES)}")
-    sensing = SensingSpec(
-        noise_std_m=r.number(sensing_t, "noise_std_m", "sensing.", 0.0, minimum=0.0, strict=False),
-        rate_hz=r.number(sensing_t, "rate_hz", "sensing.", 0.0, minimum=0.0, strict=False),
-        latency_s=r.number(sensing_t, "latency_s", "sensing.", 0.0, minimum=0.0, strict=False),
-        dropouts_s=tuple(dropouts),
-        dropout_policy=policy,
-    )
-
-    limits_t = r.table(data, "limits")
-    r.check_keys(limits_t, LIMIT_KEYS, "limits.")
-    limits = DriveLimits(**{k: r.number(limits_t, k, "limits.", minimum=0.0) for k in limits_t})
-
-    fstc_t = r.table(data, "fstc")
-    r.check_keys(fstc_t, FSTC_KEYS, "fstc.")
-    fstc_kwargs = {k: r.number(fstc_t, k, "fstc.", minimum=0.0, strict=k != "derivative_filter_s") for k in fstc_t}
-    fstc = FstcParams(**fstc_kwargs)
-    pid_t = r.table(data, "pid")
-    r.check_keys(pid_t, PID_KEYS, "pid.")
-    pid_tc = r.number(pid_t, "closed_loop_time_constant_s", "pid.", 0.25, minimum=0.0)
-
-    packages = []
-    seen_names: set[str] = set()
-    for i, entry in enumerate(r.tables(data, "packages")):
-        prefix = f"packages[{i}]."
-        r.check_keys(entry, PACKAGE_KEYS, prefix)
-        body = _box(r, entry, prefix, "start", f"P{i + 1}")
-        controller = r.string(entry, "controller", prefix, "fstc")
-        if controller not in TRACKING_KINDS:
-            raise r.fail(prefix + "controller", f"unknown controller {controller!r}; valid: {', '.join(TRACKING_KINDS)}")
-        trajectory = None
-        if "trajectory" in entry:
-            spec = entry["trajectory"]
-            if isinstance(spec, str):
-                if spec not in NAMED_CURVES:
-                    raise r.fail(prefix + "trajectory", f"unknown curve {spec!r}; valid: {', '.join(NAMED_CURVES)} or a list of [x, y] points")
-                points = NAMED_CURVES[spec]
-            elif isinstance(spec, list) and len(spec) >= 2 and all(isinstance(p, list) and len(p) == 2 for p in spec):
-                points = []
-                for j, p in enumerate(spec):
-                    for v in p:
-                        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-                            raise r.fail(f"{prefix}trajectory[{j}]", f"expected finite numbers, got {p!r}")
-                    points.append((float(p[0]), float(p[1])))
-                points = tuple(points)
-            else:
-                raise r.fail(prefix + "trajectory", f"expected a curve name or a list of [x, y] points, got {spec!r}")
-            traj_duration = r.number(entry, "trajectory_duration_s", prefix, duration, minimum=0.0)
-            trajectory = BezierTrajectory(points, traj_duration)
-            path_pts = trajectory.polyline(200)
-            off = ~floor.contains_xy(path_pts)
-            if np.any(off):
-                x, y = path_pts[np.argmax(off)]
-                raise r.fail(prefix + "trajectory", f"leaves the floor ({floor.width_m:g} x {floor.height_m:g} m) at ({x:.2f}, {y:.2f})")
-        elif controller != "none":
-            raise r.fail(prefix + "trajectory", f"required for a {controller} package")
-        if body.name in seen_names:
-            raise r.fail(prefix + "name", f"duplicate name {body.name!r}")
-        seen_names.add(body.name)
-        packages.append(PackageSpec(body, controller, trajectory, r.boolean(entry, "fica", prefix, True), r.boolean(entry, "feedforward", prefix, False)))
-    feed = _parse_feed(r, r.table(data, "feed"), floor) if "feed" in data else None
+    packages = [_package(entry, i, floor, top["duration_s"], fail) for i, entry in enumerate(top["packages"])]
+    feed = _feed(top["feed"], floor, len(packages), fail) if "feed" in top else None
     if not packages and feed is None:
-        raise r.fail("packages", "a scenario needs at least one [[packages]] entry (or a [feed])")
-
-    obstacles = []
-    for i, entry in enumerate(r.tables(data, "obstacles")):
-        prefix = f"obstacles[{i}]."
-        r.check_keys(entry, OBSTACLE_KEYS, prefix)
-        obstacle = _box(r, entry, prefix, "pose", f"O{i + 1}")
-        if obstacle.name in seen_names:
-            raise r.fail(prefix + "name", f"duplicate name {obstacle.name!r}")
-        seen_names.add(obstacle.name)
-        obstacles.append(obstacle)
-
-    bodies = [(f"packages[{i}]", p.body, "start") for i, p in enumerate(packages) if not p.fed] + [(f"obstacles[{i}]", o, "pose") for i, o in enumerate(obstacles)]
-    for label, body, key in bodies:
-        x, y, _ = body.start_xyyaw
-        if not floor.contains_xy(np.array([x, y])):
-            raise r.fail(f"{label}.{key}", f"centre ({x:g}, {y:g}) is off the {floor.width_m:g} x {floor.height_m:g} m floor")
-        if body.length_m > max(floor.width_m, floor.height_m):
-            raise r.fail(f"{label}.size_m", f"box {body.length_m:g} m long is larger than the floor")
-    corners = [rectangle_corners(np.array([b.start_xyyaw]), b.size_xy) for _, b, _ in bodies]
-    for i in range(len(bodies)):
-        for j in range(i + 1, len(bodies)):
-            if rectangles_overlap(corners[i], corners[j])[0]:
-                raise r.fail(f"{bodies[j][0]}.{bodies[j][2]}", f"footprint overlaps {bodies[i][1].name!r} at the start")
-
+        raise fail("packages", "a scenario needs at least one [[packages]] entry (or a [feed])")
+    obstacles = [
+        _box(validate(entry, OBSTACLE, f"obstacles[{i}].", fail), f"obstacles[{i}].", "pose", f"O{i + 1}", fail) for i, entry in enumerate(top["obstacles"])
+    ]
+    labelled = [(f"packages[{i}]", p.body, "start") for i, p in enumerate(packages)] + [(f"obstacles[{i}]", o, "pose") for i, o in enumerate(obstacles)]
+    _check_names(labelled, fail)
+    _check_placement(floor, labelled, fail)
     if feed is not None:
-        for k in range(feed.pool):
-            slot_name = f"F{k + 1}"
-            if slot_name in seen_names:
-                raise r.fail("feed.pool", f"feed slot name {slot_name!r} is already a package or obstacle name")
-            body = BoxBody(slot_name, feed.size_m[0], feed.size_m[1], feed.size_m[2], feed.mass_kg, parking_pose(len(packages)))
-            packages.append(PackageSpec(body, "none", None, True, False, fed=True))
-
-    faults_t = r.table(data, "faults")
-    r.check_keys(faults_t, FAULT_KEYS, "faults.")
-    wheel_lists = {}
-    for key in ("dead_wheels", "seized_wheels"):
-        value = faults_t.get(key, [])
-        if not isinstance(value, list) or not all(isinstance(v, int) and not isinstance(v, bool) for v in value):
-            raise r.fail(f"faults.{key}", f"expected a list of wheel indices, got {value!r}")
-        bad = [v for v in value if not 0 <= v < floor.n_wheels]
-        if bad:
-            raise r.fail(f"faults.{key}", f"wheel index {bad[0]} is outside 0..{floor.n_wheels - 1} of this floor")
-        wheel_lists[key] = tuple(value)
-    along = faults_t.get("dead_wheel_per_module_along", [])
-    if not isinstance(along, list) or not all(isinstance(v, str) for v in along):
-        raise r.fail("faults.dead_wheel_per_module_along", f"expected a list of package names, got {along!r}")
-    for pname in along:
-        match = [p for p in packages if p.body.name == pname]
-        if not match or match[0].trajectory is None:
-            raise r.fail("faults.dead_wheel_per_module_along", f"{pname!r} is not a package with a trajectory")
-    faults = FaultSpec(wheel_lists["dead_wheels"], wheel_lists["seized_wheels"], tuple(along))
-
-    expect = r.table(data, "expect")
-    validate_expect(expect, {p.body.name for p in packages}, r.fail)
-    return Scenario(
+        packages += _feed_slots(feed, {b.name for _, b, _ in labelled}, len(packages), fail)
+    faults = _faults(top["faults"], floor, packages, fail)
+    validate_expect(top["expect"], {p.body.name for p in packages}, fail)
+    scenario = Scenario(
         path=path,
         name=name,
-        description=description,
-        duration_s=duration,
-        seed=seed,
-        parameter_set=pset,
-        control_period_s=control_period,
-        physics_step_s=physics_step,
-        ideal_step_s=ideal_step,
-        convergence_tolerance_m=tolerance,
-        settle_time_s=settle,
+        description=top["description"],
+        seed=top["seed"],
+        parameter_set=top["parameter_set"],
+        convergence_tolerance_m=top["convergence_tolerance_m"],
+        settle_time_s=top["settle_time_s"],
         floor=floor,
         sensing=sensing,
         packages=tuple(packages),
         obstacles=tuple(obstacles),
         fstc=fstc,
-        pid_closed_loop_time_constant_s=pid_tc,
+        pid_closed_loop_time_constant_s=pid["closed_loop_time_constant_s"],
         faults=faults,
         limits=limits,
         feed=feed,
-        expect=expect,
+        expect=top["expect"],
+        **timing,
     )
+    check_run_size(scenario)
+    return scenario
 
 
-def _parse_feed(r: _Reader, t: dict, floor: Floor) -> FeedSpec:
-    r.check_keys(t, FEED_KEYS, "feed.")
-    pool = t.get("pool")
-    if isinstance(pool, bool) or not isinstance(pool, int) or pool < 1:
-        raise r.fail("feed.pool", f"expected an integer >= 1, got {pool!r}")
-    raw_lanes = t.get("lanes")
-    if not isinstance(raw_lanes, list) or not raw_lanes:
-        raise r.fail("feed.lanes", "expected a list of [[x0, y0], [x1, y1]] entry-exit pairs")
-    lanes = []
-    for i, lane in enumerate(raw_lanes):
-        if not isinstance(lane, list) or len(lane) != 2:
-            raise r.fail(f"feed.lanes[{i}]", f"expected [[x0, y0], [x1, y1]], got {lane!r}")
-        a = r.vector({"entry": lane[0]}, "entry", f"feed.lanes[{i}].", 2)
-        b = r.vector({"exit": lane[1]}, "exit", f"feed.lanes[{i}].", 2)
-        if not (floor.contains_xy(np.array(a)) and floor.contains_xy(np.array(b))):
-            raise r.fail(f"feed.lanes[{i}]", f"entry {a} or exit {b} is off the {floor.width_m:g} x {floor.height_m:g} m floor")
-        if a == b:
-            raise r.fail(f"feed.lanes[{i}]", "entry and exit are the same point")
-        lanes.append((tuple(a), tuple(b)))
-    size = r.vector(t, "size_m", "feed.", 3, [0.8, 0.4, 0.2])
-    if min(size) <= 0 or size[1] > size[0]:
-        raise r.fail("feed.size_m", f"expected positive length >= width, got {size}")
-    controller = r.string(t, "controller", "feed.", "fstc")
-    if controller not in ("fstc", "pid"):
-        raise r.fail("feed.controller", f"expected fstc or pid, got {controller!r}")
-    spec = FeedSpec(
-        pool=pool,
-        interval_s=r.number(t, "interval_s", "feed.", minimum=0.0),
-        lanes=tuple(lanes),
-        speed_m_per_s=r.number(t, "speed_m_per_s", "feed.", minimum=0.0),
-        size_m=(size[0], size[1], size[2]),
-        mass_kg=r.number(t, "mass_kg", "feed.", 2.0, minimum=0.0),
-        exit_grace_s=r.number(t, "exit_grace_s", "feed.", 5.0, minimum=0.0, strict=False),
-        entry_clearance_m=r.number(t, "entry_clearance_m", "feed.", 1.2, minimum=0.0, strict=False),
-        exit_tolerance_m=r.number(t, "exit_tolerance_m", "feed.", 0.3, minimum=0.0),
-        controller=controller,
-    )
-    return spec
+def _timing(top: dict, fail: Fail) -> dict[str, float]:
+    duration, period = top["duration_s"], top["control_period_s"]
+    steps = {"physics_step_s": top["physics_step_s"], "ideal_step_s": top.get("ideal_step_s", period)}
+    for key, step in steps.items():
+        ratio = period / step
+        if step > period or abs(ratio - round(ratio)) > 1e-9:
+            raise fail(key, f"must divide control_period_s ({period:g} s) a whole number of times, got {step:g}")
+        if round(ratio) > MAX_SUBSTEPS:
+            raise fail(key, f"{round(ratio)} steps per control period; at most {MAX_SUBSTEPS}")
+    if period > duration:
+        raise fail("control_period_s", f"longer than duration_s ({duration:g} s)")
+    return {"duration_s": duration, "control_period_s": period, **steps}
+
+
+def _sensing(table: dict, fail: Fail) -> SensingSpec:
+    values = validate(table, SENSING, "sensing.", fail)
+    dropouts = values.pop("dropouts", ())
+    for i, (start, length) in enumerate(dropouts):
+        if start < 0 or length <= 0:
+            raise fail(f"sensing.dropouts[{i}]", f"needs start >= 0 and duration > 0 s, got {[start, length]}")
+    return SensingSpec(dropouts_s=dropouts, **values)
+
+
+def _box(values: dict, prefix: str, pose_key: str, default_name: str, fail: Fail) -> BoxBody:
+    name = check_name(values.get("name", default_name), prefix + "name", fail)
+    length, width, height = values["size_m"]
+    if width > length:
+        raise fail(prefix + "size_m", "give length before width (length >= width)")
+    return BoxBody(name, length, width, height, values.get("mass_kg", DEFAULT_MASS_KG), values[pose_key])
+
+
+def _package(entry: dict, i: int, floor: Floor, duration_s: float, fail: Fail) -> PackageSpec:
+    prefix = f"packages[{i}]."
+    values = validate(entry, PACKAGE, prefix, fail)
+    body = _box(values, prefix, "start", f"P{i + 1}", fail)
+    controller = values["controller"]
+    trajectory = None
+    if "trajectory" in values:
+        trajectory = _trajectory(values, prefix, floor, duration_s, fail)
+    elif controller != "none":
+        raise fail(prefix + "trajectory", f"required for a {controller} package")
+    return PackageSpec(body, controller, trajectory, values["fica"], values["feedforward"])
+
+
+def _trajectory(values: dict, prefix: str, floor: Floor, duration_s: float, fail: Fail) -> BezierTrajectory:
+    spec = values["trajectory"]
+    points = NAMED_CURVES[spec] if isinstance(spec, str) else spec
+    duration = values.get("trajectory_duration_s", duration_s)
+    trajectory = BezierTrajectory(points, duration)
+    path_pts = trajectory.polyline(200)
+    off = ~floor.contains_xy(path_pts)
+    if np.any(off):
+        x, y = path_pts[np.argmax(off)]
+        raise fail(prefix + "trajectory", f"leaves the floor ({floor.width_m:g} x {floor.height_m:g} m) at ({x:.2f}, {y:.2f})")
+    length = float(np.sum(np.linalg.norm(np.diff(path_pts, axis=0), axis=1)))
+    if length / duration > MAX_PACKAGE_SPEED_M_S:
+        key = "trajectory_duration_s" if "trajectory_duration_s" in values else "trajectory"
+        raise fail(prefix + key, f"{length:.3g} m in {duration:g} s is {length / duration:.3g} m/s; at most {MAX_PACKAGE_SPEED_M_S:g} m/s")
+    return trajectory
+
+
+def _check_names(labelled: list[tuple[str, BoxBody, str]], fail: Fail) -> None:
+    seen: set[str] = set()
+    for label, body, _ in labelled:
+        if body.name in seen:
+            raise fail(f"{label}.name", f"duplicate name {body.name!r}")
+        seen.add(body.name)
+
+
+def _check_placement(floor: Floor, labelled: list[tuple[str, BoxBody, str]], fail: Fail) -> None:
+    """Every box on the floor and no two footprints overlapping at the start. Candidate pairs come
+    from a k-d tree on the centres (bounding circles), so 1,000 boxes take milliseconds."""
+    if not labelled:
+        return
+    poses = np.array([b.start_xyyaw for _, b, _ in labelled])
+    on = floor.contains_xy(poses[:, :2])
+    for (label, body, key), ok in zip(labelled, on, strict=True):
+        x, y, _ = body.start_xyyaw
+        if not ok:
+            raise fail(f"{label}.{key}", f"centre ({x:g}, {y:g}) is off the {floor.width_m:g} x {floor.height_m:g} m floor")
+        if body.length_m > max(floor.width_m, floor.height_m):
+            raise fail(f"{label}.size_m", f"box {body.length_m:g} m long is larger than the floor")
+    radius = np.array([0.5 * np.hypot(b.length_m, b.width_m) for _, b, _ in labelled])
+    pairs = cKDTree(poses[:, :2]).query_pairs(2.0 * radius.max(), output_type="ndarray")
+    if not len(pairs):
+        return
+    i, j = np.sort(pairs, axis=1).T
+    near = np.hypot(*(poses[i, :2] - poses[j, :2]).T) < radius[i] + radius[j]
+    i, j = i[near], j[near]
+    corners = np.concatenate([rectangle_corners(poses[k : k + 1], b.size_xy) for k, (_, b, _) in enumerate(labelled)])
+    hit = rectangles_overlap(corners[i], corners[j]) if len(i) else np.zeros(0, bool)
+    if np.any(hit):
+        first = np.lexsort((i[hit], j[hit]))[0]  # the earliest box that overlaps an earlier one
+        a, b = i[hit][first], j[hit][first]
+        raise fail(f"{labelled[b][0]}.{labelled[b][2]}", f"footprint overlaps {labelled[a][1].name!r} at the start")
+
+
+def _lane(lane: Any, i: int, floor: Floor, fail: Fail) -> tuple[tuple[float, float], tuple[float, float]]:
+    key = f"feed.lanes[{i}]"
+    if not isinstance(lane, list) or len(lane) != 2:
+        raise fail(key, f"expected [[x0, y0], [x1, y1]], got {show(lane)}")
+    a = tuple(number(v, FEED_LANE_POINT, f"{key}.entry", fail) for v in _pair(lane[0], f"{key}.entry", fail))
+    b = tuple(number(v, FEED_LANE_POINT, f"{key}.exit", fail) for v in _pair(lane[1], f"{key}.exit", fail))
+    if not (floor.contains_xy(np.array(a)) and floor.contains_xy(np.array(b))):
+        raise fail(key, f"entry {list(a)} or exit {list(b)} is off the {floor.width_m:g} x {floor.height_m:g} m floor")
+    if a == b:
+        raise fail(key, "entry and exit are the same point")
+    return a, b  # type: ignore[return-value]
+
+
+def _pair(value: Any, key: str, fail: Fail) -> list:
+    if not isinstance(value, list) or len(value) != 2:
+        raise fail(key, f"expected a list of 2 numbers, got {show(value)}")
+    return value
+
+
+def _feed(table: dict, floor: Floor, n_packages: int, fail: Fail) -> FeedSpec:
+    if not isinstance(table, dict):
+        raise fail("feed", f"expected a table, got {type(table).__name__}")
+    raw_lanes = table.get("lanes")
+    if "lanes" in table and (not isinstance(raw_lanes, list) or not raw_lanes):
+        raise fail("feed.lanes", "expected a list of [[x0, y0], [x1, y1]] entry-exit pairs")
+    values = validate({k: v for k, v in table.items() if k != "lanes"}, {k: f for k, f in FEED.items() if k != "lanes"}, "feed.", fail)
+    if raw_lanes is None:
+        raise fail("feed.lanes", "required key is missing")
+    if len(raw_lanes) > FEED["lanes"].length:
+        raise fail("feed.lanes", f"at most {FEED['lanes'].length} lanes, got {len(raw_lanes)}")
+    if n_packages + values["pool"] > MAX_PACKAGES:
+        raise fail("feed.pool", f"packages + pool must be <= {MAX_PACKAGES}, got {n_packages} + {values['pool']}")
+    size = values.get("size_m")
+    if size is not None and size[1] > size[0]:
+        raise fail("feed.size_m", f"expected positive length >= width, got {list(size)}")
+    lanes = tuple(_lane(lane, i, floor, fail) for i, lane in enumerate(raw_lanes))
+    return FeedSpec(lanes=lanes, **values)
+
+
+def _feed_slots(feed: FeedSpec, names: set[str], first: int, fail: Fail) -> list[PackageSpec]:
+    slots = []
+    for k in range(feed.pool):
+        slot_name = f"F{k + 1}"
+        if slot_name in names:
+            raise fail("feed.pool", f"feed slot name {slot_name!r} is already a package or obstacle name")
+        body = BoxBody(slot_name, *feed.size_m, feed.mass_kg, parking_pose(first + k))
+        slots.append(PackageSpec(body, "none", None, True, False, fed=True))
+    return slots
+
+
+def _faults(table: dict, floor: Floor, packages: list[PackageSpec], fail: Fail) -> FaultSpec:
+    values = validate(table, FAULTS, "faults.", fail)
+    for key in ("dead_wheels", "seized_wheels"):
+        bad = [v for v in values.get(key, ()) if not 0 <= v < floor.n_wheels]
+        if bad:
+            raise fail(f"faults.{key}", f"wheel index {show(bad[0])} is outside 0..{floor.n_wheels - 1} of this floor")
+    tracked = {p.body.name for p in packages if p.trajectory is not None}
+    for pname in values.get("dead_wheel_per_module_along", ()):
+        if pname not in tracked:
+            raise fail("faults.dead_wheel_per_module_along", f"{show(pname)} is not a package with a trajectory")
+    return FaultSpec(**values)

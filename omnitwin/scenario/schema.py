@@ -16,10 +16,21 @@ from omnitwin.model.trajectory import BezierTrajectory
 ENGINES = ("ideal", "mujoco")
 
 
+DEFAULT_BOX_SIZE_M = (0.8, 0.4, 0.2)  # length, width, height of a package or obstacle
+DEFAULT_MASS_KG = 2.0
+
+
+def one_line(text: str) -> str:
+    """text, with newlines and other control characters escaped: an error is always one line."""
+    return text if text.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class ScenarioError(ValueError):
+    """FILE: KEY: REASON, on one line (a key or path with a newline in it is escaped)."""
+
     def __init__(self, path: str | Path, key: str, reason: str) -> None:
         self.path, self.key, self.reason = str(path), key, reason
-        super().__init__(f"{path}: {key}: {reason}")
+        super().__init__(f"{one_line(str(path))}: {one_line(key)}: {one_line(reason)}")
 
 
 @dataclass(frozen=True)
@@ -57,8 +68,8 @@ class FeedSpec:
     interval_s: float
     lanes: tuple[tuple[tuple[float, float], tuple[float, float]], ...]
     speed_m_per_s: float
-    size_m: tuple[float, float, float] = (0.8, 0.4, 0.2)
-    mass_kg: float = 2.0
+    size_m: tuple[float, float, float] = DEFAULT_BOX_SIZE_M
+    mass_kg: float = DEFAULT_MASS_KG
     exit_grace_s: float = 5.0
     entry_clearance_m: float = 1.2
     exit_tolerance_m: float = 0.3
@@ -89,7 +100,5 @@ class Scenario:
     feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
 
-    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
+    def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> Scenario:
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
-
-
