@@ -24,8 +24,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -37,6 +35,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from scipy.spatial import cKDTree
 
+from omnitwin.io.atomic import make_temp, publish
 from omnitwin.model.trajectory import distance_to_polyline
 
 if TYPE_CHECKING:
@@ -253,9 +252,7 @@ class RrdFile:
 
     def __init__(self, path: str | Path, recording_id: str, blueprint: rrb.Blueprint | None = None, name: str | None = None) -> None:
         self.path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.", suffix=".tmp")
-        os.close(fd)
-        self._tmp = Path(tmp)
+        self._tmp = make_temp(self.path)  # names this process: a later run clears it if we are killed
         self.closed = False
         try:
             self.stream = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, send_properties=True)
@@ -282,10 +279,12 @@ class RrdFile:
             except BaseException:
                 self._tmp.unlink(missing_ok=True)
                 raise
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(self._tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
-        os.replace(self._tmp, self.path)
+        if not self._tmp.parent.is_dir():  # the output folder was deleted mid-run: nothing to keep
+            return
+        try:
+            publish(self._tmp, self.path)
+        except FileNotFoundError:  # deleted between the check and the rename
+            self._tmp.unlink(missing_ok=True)
 
     def discard(self) -> None:
         """Close without keeping the file."""
