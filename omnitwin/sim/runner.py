@@ -18,7 +18,9 @@ from controllers.pid import PidParams
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
+from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
@@ -136,6 +138,7 @@ def run_scenario(
 ) -> RunResult:
     """Run one scenario on one engine. stage_times_s, if given, collects per-control-step wall
     times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks."""
+    check_run_size(scenario)  # before anything is opened: a --duration override may have grown it
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
@@ -162,7 +165,7 @@ def run_scenario(
             if feed is not None:
                 feed.update(t, plant.package_poses(), plant, controller)
             true = plant.package_poses()
-            cause = _divergence(plant, true, None)
+            cause = _divergence(plant, true, None, scenario)
             if cause is not None:  # before the controllers see it
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
@@ -180,7 +183,7 @@ def run_scenario(
             clock.lap("recording")
             if feed is not None and k % steps_per_minute == 0:
                 memory_mb.append(_resident_memory_mb())
-            cause = _divergence(plant, true, control)
+            cause = _divergence(plant, true, control, scenario)
             if cause is not None:
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
@@ -307,12 +310,40 @@ def _warning_count(plant: Plant) -> int:
     return 0
 
 
-def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput | None) -> str | None:
+OFF_FLOOR_MARGIN_M = 5.0  # a package this far beyond the tiled floor (margin included) has left the physics
+MAX_SPEED_M_S = 50.0  # no conveyor moves a box this fast: a faster one is a numerical blow-up
+MAX_VOLTAGE_V = 1e4
+
+
+def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput | None, scenario: Scenario) -> str | None:
+    """None, or why the state is not physical: NaN or inf, a package far off the floor (feed
+    slots parked at their parking pose are exempt), a speed or a voltage beyond physical bounds,
+    or a MuJoCo warning."""
     if not np.all(np.isfinite(true)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
         return f"NaN or inf in the state of package {bad}"
-    if control is not None and not np.all(np.isfinite(control.wheel_voltages_v)):
-        return "NaN or inf in the wheel voltages"
+    floor, edge = scenario.floor, scenario.floor.margin_m + OFF_FLOOR_MARGIN_M
+    x, y = true[:, 0], true[:, 1]
+    off = (x < -edge) | (x > floor.width_m + edge) | (y < -edge) | (y > floor.height_m + edge)
+    if np.any(off):
+        index = np.arange(len(true))
+        park_x = PARK_ORIGIN_XY[0] - PARK_SPACING_M * index
+        fed = np.array([p.fed for p in scenario.packages], dtype=bool)
+        off &= ~(fed & (np.hypot(x - park_x, y - PARK_ORIGIN_XY[1]) < 1.0))
+        if np.any(off):
+            i = int(np.flatnonzero(off)[0])
+            return f"package {scenario.packages[i].body.name} at ({x[i]:.3g}, {y[i]:.3g}) m is more than {OFF_FLOOR_MARGIN_M:g} m off the floor"
+    with np.errstate(over="ignore", invalid="ignore"):
+        speed = np.hypot(*np.asarray(plant.package_velocities(), dtype=float).reshape(-1, 2).T)
+    if not np.all(speed <= MAX_SPEED_M_S):  # also NaN
+        i = int(np.flatnonzero(~(speed <= MAX_SPEED_M_S))[0])
+        return f"package {scenario.packages[i].body.name} speed {speed[i]:.3g} m/s beyond {MAX_SPEED_M_S:g} m/s"
+    if control is not None:
+        volts = control.wheel_voltages_v
+        if not np.all(np.isfinite(volts)):
+            return "NaN or inf in the wheel voltages"
+        if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
+            return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
     warn = getattr(plant, "warning_message", None)
     if warn is not None:
         message = warn()
