@@ -10,6 +10,7 @@ from pathlib import Path
 from omnitwin.analysis.check import default_scenarios, evaluate, expectation_table, format_table, parameter_sets_expected, suggest_expectations
 from omnitwin.cli.args import EXIT_FAILED, UsageError
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS, parameter_set
 from omnitwin.scenario.load import ENGINES, load_scenario
 from omnitwin.sim.runner import run_scenario
@@ -19,9 +20,10 @@ def cmd_check(args: argparse.Namespace) -> int:
     paths = [Path(p) for p in args.scenarios] or default_scenarios(Path.cwd())
     if not paths:
         raise UsageError("no scenario files given and none found under ./scenarios")
-    scenarios = [load_scenario(p) for p in paths]
-    out_dir = ensure_writable_dir(args.out)
     engines = list(ENGINES) if args.engine == "all" else [args.engine]
+    scenarios = [load_scenario(p, engine="mujoco" if "mujoco" in engines else "ideal") for p in paths]
+    out_dir = ensure_writable_dir(args.out)
+    check_json = output_path(out_dir, "check.json")
     rows = []
     for scenario in scenarios:
         for engine in engines:
@@ -33,10 +35,10 @@ def cmd_check(args: argparse.Namespace) -> int:
     print(format_table(rows))
     if not rows:
         print("omnitwin: error: no [expect] bounds matched: nothing was checked", file=sys.stderr)
-        write_json_atomic(out_dir / "check.json", {"passed": False, "rows": [], "reason": "no expectations matched"})
+        write_json_atomic(check_json, {"passed": False, "rows": [], "reason": "no expectations matched"})
         return EXIT_FAILED
     failed = [r for r in rows if not r.passed]
-    write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows]})
+    write_json_atomic(check_json, {"passed": not failed, "rows": [r.as_dict() for r in rows]})
     print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
     return EXIT_FAILED if failed else 0
 

@@ -13,7 +13,9 @@ from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
 
 
@@ -53,7 +55,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
     for s in scenarios:
         if s.control_period_s > s.duration_s:
             raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")
+        check_run_size(s)
+        for engine in engines:
+            check_engine_limits(s, engine)
     out_dir = ensure_writable_dir(args.out)
+    for s in scenarios:  # the names make the file names: every one must stay inside --out
+        output_path(out_dir, f"{s.name}.compare.json")
     progress = None if not sys.stderr.isatty() else Progress
     with StopOnSignal() as stop:
         if not args.all:
@@ -66,7 +73,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         sets = [args.params] if args.params else list(PARAMETER_SETS)
         rows = []
         for pset in sets:
-            sub = ensure_writable_dir(out_dir / pset)
+            sub = ensure_writable_dir(output_path(out_dir, pset))
             for s in scenarios:
                 if stop.requested:
                     break
@@ -75,7 +82,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
                 )
                 rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
                 print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
-        summary = out_dir / "summary.md"
+        summary = output_path(out_dir, "summary.md")
         write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
         print(f"wrote {summary}")
         return EXIT_INTERRUPTED if stop.requested else 0

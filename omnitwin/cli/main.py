@@ -1,39 +1,62 @@
-"""The `omnitwin` command: one parser, one module per subcommand, one error boundary."""
+"""The `omnitwin` command: one parser, one module per subcommand, one error boundary.
+
+The boundary: bad input (scenario, flags, output paths) is one line and exit 2; any other exception
+that escapes a command is one line `omnitwin: error: ...` and exit 1, with the traceback only under
+the global ``--debug``; Ctrl-C outside a run's own handling is exit 130. A message is always one
+line: newlines in a path or a key are escaped.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 
-from omnitwin.cli.args import EXIT_BAD_INPUT, Parser, UsageError
+from omnitwin.cli.args import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, Parser, UsageError
 from omnitwin.cli.bench import add_bench_parser
 from omnitwin.cli.check import add_check_parsers
 from omnitwin.cli.compare import add_compare_parser
 from omnitwin.cli.run import add_run_parser
-from omnitwin.scenario.load import ScenarioError
+from omnitwin.io.paths import OutputPathError
+from omnitwin.scenario.schema import ScenarioError, one_line
+
+BAD_INPUT = (ScenarioError, UsageError, OutputPathError, NotADirectoryError, PermissionError, FileExistsError)
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="omnitwin", description="Digital twin of an omnidirectional conveyor (IEEE Access 2023).")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an unexpected error")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     add_run_parser(sub)
     add_check_parsers(sub)
     add_compare_parser(sub)
     add_bench_parser(sub)
+    for command in sub.choices.values():  # `omnitwin run --debug ...` works too
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
+
+
+def _error(message: str, debug: bool) -> None:
+    if debug:
+        traceback.print_exc()
+    print(f"omnitwin: error: {one_line(message)}", file=sys.stderr)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    debug = bool(getattr(args, "debug", False))
     try:
         return args.func(args)
-    except ScenarioError as exc:
-        print(f"omnitwin: error: {exc}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("omnitwin: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BAD_INPUT as exc:
+        _error(str(exc), debug)
         return EXIT_BAD_INPUT
-    except (UsageError, NotADirectoryError, PermissionError, FileExistsError) as exc:
-        print(f"omnitwin: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    except Exception as exc:  # the one boundary for the unexpected
+        _error(f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__, debug)
+        return EXIT_FAILED
 
 
 if __name__ == "__main__":

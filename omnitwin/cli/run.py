@@ -11,9 +11,11 @@ from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, positiv
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_json_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.params import PARAMETER_SETS
-from omnitwin.scenario.load import ENGINES, load_scenario
+from omnitwin.scenario.limits import check_run_size
+from omnitwin.scenario.load import ENGINES, Scenario, load_scenario
 from omnitwin.sim.runner import run_scenario
 
 
@@ -39,7 +41,7 @@ def summary(metrics: dict) -> str:
 
 
 def run_one(
-    path: str,
+    scenario: Scenario,
     engine: str,
     out_dir: Path,
     seed: int | None,
@@ -49,19 +51,17 @@ def run_one(
     quiet: bool = False,
     params: str | None = None,
 ) -> dict:
-    scenario = load_scenario(path).with_overrides(seed=seed, duration_s=duration)
+    scenario = scenario.with_overrides(seed=seed, duration_s=duration)
     stem = f"{scenario.name}.{engine}"
     if params is not None and params != scenario.parameter_set:
         scenario = replace(scenario, parameter_set=params)
         stem += f".{params}"  # never overwrite the scenario's own-set files
-    recorders = []
-    if record:
-        recorders.append(RerunRecorder(out_dir / f"{stem}.rrd", record_hz))
+    metrics_path = output_path(out_dir, f"{stem}.metrics.json")  # both checked before simulating
+    recorders = [RerunRecorder(output_path(out_dir, f"{stem}.rrd"), record_hz)] if record else []
     with StopOnSignal() as stop:
         result = run_scenario(
             scenario, engine, tuple(recorders), progress=None if quiet else Progress(f"{scenario.name}/{engine}"), stop_requested=lambda: stop.requested
         )
-    metrics_path = out_dir / f"{stem}.metrics.json"
     write_json_atomic(metrics_path, result.metrics)
     if not quiet:
         print(summary(result.metrics))
@@ -70,12 +70,13 @@ def run_one(
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)  # bad input fails before anything is created
+    scenario = load_scenario(args.scenario, engine=args.engine)  # bad input fails before anything is created
     duration = args.duration if args.duration is not None else scenario.duration_s
     if duration < scenario.control_period_s:
         raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
+    check_run_size(scenario.with_overrides(duration_s=duration))
     out_dir = ensure_writable_dir(args.out)
-    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
+    metrics = run_one(scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
     if metrics.get("aborted"):
         print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
         return EXIT_FAILED if metrics.get("diverged") else EXIT_INTERRUPTED
