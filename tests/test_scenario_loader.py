@@ -41,7 +41,11 @@ BAD_CASES = {
     "start_off_floor": (_replace("start = [0.0, 4.0, 0.0]", "start = [-1.0, 4.0, 0.0]"), "packages[0].start", "off the"),
     "overlapping_starts": (_replace("start = [7.0, 0.0, 0.0]", "start = [0.3, 4.0, 0.0]"), "packages[1].start", "overlaps"),
     "package_larger_than_floor": (_replace("size_m = [0.8, 0.4, 0.2]", "size_m = [12.0, 0.4, 0.2]"), "packages[0].size_m", "larger than the floor"),
-    "trajectory_leaves_floor": (_replace('trajectory = "B1"', "trajectory = [[1.0, 1.0], [14.0, 5.0], [9.0, 9.0]]"), "packages[0].trajectory", "leaves the floor"),
+    "trajectory_leaves_floor": (
+        _replace('trajectory = "B1"', "trajectory = [[1.0, 1.0], [14.0, 5.0], [9.0, 9.0]]"),
+        "packages[0].trajectory",
+        "leaves the floor",
+    ),
     "unknown_curve": (_replace('trajectory = "B1"', 'trajectory = "B3"'), "packages[0].trajectory", "unknown curve"),
     "unknown_controller": (_replace('controller = "fstc"', 'controller = "lqr"'), "packages[0].controller", "unknown controller"),
     "seed_not_integer": (_replace("seed = 0", "seed = 1.5"), "seed", "integer"),
@@ -96,6 +100,7 @@ def test_unreadable_file(tmp_path, monkeypatch):
     if os.geteuid() != 0:
         p.chmod(0)
     else:  # root reads any file: make the read fail the way a permission error does
+
         def denied(self):
             raise PermissionError(13, "Permission denied", str(self))
 
@@ -128,7 +133,9 @@ def test_cli_exit_code_2_one_line_and_no_output(tmp_path, capsys, case):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("flags", [["--seed", "x"], ["--seed", "-1"], ["--duration", "0"], ["--duration", "nan"], ["--record-hz", "-5"], ["--engine", "bullet"]])
+@pytest.mark.parametrize(
+    "flags", [["--seed", "x"], ["--seed", "-1"], ["--duration", "0"], ["--duration", "nan"], ["--record-hz", "-5"], ["--engine", "bullet"]]
+)
 def test_cli_flags_out_of_range_exit_2(tmp_path, capsys, flags):
     with pytest.raises(SystemExit) as exc:
         main(["run", str(PAPER_SCENARIOS[0]), "--out", str(tmp_path / "o"), *flags])
@@ -142,3 +149,26 @@ def test_unwritable_output_dir_fails_before_simulating(tmp_path, capsys):
     blocker.write_text("x")
     assert main(["run", str(PAPER_SCENARIOS[0]), "--out", str(blocker / "sub"), "--no-record"]) == 2
     assert "omnitwin: error" in capsys.readouterr().err
+
+
+def test_every_number_key_has_a_documented_range():
+    from omnitwin.scenario.keys import SECTIONS, limits_markdown  # noqa: PLC0415  (only this test needs the tables)
+
+    table = limits_markdown()
+    for prefix, keys in SECTIONS.items():
+        for key, f in keys.items():
+            if f.kind in ("number", "integer", "vector", "points", "pairs"):
+                assert f.lo is not None and f.hi is not None, prefix + key
+            assert f"`{prefix}{key}`" in table or f.kind in ("table", "tables")
+
+
+def test_loader_is_a_schema_not_a_long_function():
+    import ast  # noqa: PLC0415
+
+    for module in ("load", "fields", "keys", "limits", "schema"):
+        path = ROOT / "omnitwin" / "scenario" / f"{module}.py"
+        tree = ast.parse(path.read_text())
+        assert len(path.read_text().splitlines()) <= 500, module
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef):
+                assert node.end_lineno - node.lineno < 80, f"{module}.{node.name}"

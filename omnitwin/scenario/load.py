@@ -73,6 +73,8 @@ def _read_text(path: Path) -> str:
         if st.st_size > MAX_FILE_BYTES:
             raise fail(f"larger than {MAX_FILE_BYTES // 2**20} MB ({st.st_size} bytes)")
         return path.read_bytes().decode("utf-8")
+    except ScenarioError:
+        raise
     except FileNotFoundError:
         raise fail("no such file") from None
     except IsADirectoryError:
