@@ -11,8 +11,12 @@ import numpy as np
 import pytest
 
 from omnitwin.cli.main import main
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
-from omnitwin.model.params import PAPER, DriveLimits
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL, DriveLimits
 from omnitwin.scenario.load import SensingSpec, load_scenario
 from omnitwin.sim.drive import Drive
 from omnitwin.sim.faults import wheel_faults
@@ -61,10 +65,6 @@ def test_drive_limits_clamp_and_slew():
 
 
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
-    from omnitwin.engines.faults import WheelFaults
-    from omnitwin.engines.plant import BoxBody
-    from omnitwin.model.floor import Floor
-    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -105,10 +105,6 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
 
 
 def test_a_seized_wheel_brakes_a_package_sliding_over_it():
-    from omnitwin.engines.faults import WheelFaults
-    from omnitwin.engines.plant import BoxBody
-    from omnitwin.model.floor import Floor
-    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -208,7 +204,6 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
 @pytest.mark.slow
 def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypatch, capsys):
     """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
-    from omnitwin.engines.mujoco.plant import MujocoPlant
 
     monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
 

@@ -21,7 +21,9 @@ from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
+from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
@@ -107,10 +109,8 @@ def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options:
     bodies = [p.body for p in scenario.packages]
     faults = wheel_faults(scenario) if faults is None else faults
     if engine == "ideal":
-
         return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=faults)
     if engine == "mujoco":
-
         return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
@@ -130,6 +130,7 @@ def run_scenario(
     times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks;
     inspect_plant, if given, sees the plant once after the run, before it is closed (benchmarks
     read MuJoCo's stage timers there)."""
+    check_run_size(scenario)  # before anything is opened: a --duration override may have grown it
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
@@ -157,7 +158,7 @@ def run_scenario(
             if feed is not None:
                 feed.update(t, plant.package_poses(), plant, controller)
             true = plant.package_poses()
-            cause = _divergence(plant, true, None)
+            cause = _divergence(plant, true, None, scenario)
             if cause is not None:  # before the controllers see it
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
@@ -175,7 +176,7 @@ def run_scenario(
             clock.lap("recording")
             if feed is not None and k % steps_per_minute == 0:
                 memory_mb.append(_resident_memory_mb())
-            cause = _divergence(plant, true, applied_v)
+            cause = _divergence(plant, true, applied_v, scenario)
             if cause is not None:
                 aborted = f"diverged at t = {t:.3f} s: {cause}"
                 break
@@ -199,8 +200,25 @@ def run_scenario(
         obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
         clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
         result = RunResult(
-            context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
-            clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted,
+            context,
+            arr["t"],
+            arr["true"],
+            arr["meas"],
+            arr["ref"],
+            arr["err"],
+            arr["sig"],
+            arr["cmd"],
+            arr["adj"],
+            arr["gain"],
+            arr["defl"],
+            arr["vel"],
+            arr["under"],
+            clearance,
+            arr["diagnostics"],
+            arr["wheel_ids"],
+            arr["commanded_v"],
+            arr["applied_v"],
+            aborted=aborted,
         )
         result.wall_time_s = time.perf_counter() - wall_start
         result.metrics = compute_metrics(result, overlap, plant_warnings=plant.warning_count())
@@ -319,12 +337,40 @@ def _resident_memory_mb() -> float:
         return float("nan")
 
 
-def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None) -> str | None:
+OFF_FLOOR_MARGIN_M = 5.0  # a package this far beyond the tiled floor (margin included) has left the physics
+MAX_SPEED_M_S = 50.0  # no conveyor moves a box this fast: a faster one is a numerical blow-up
+MAX_VOLTAGE_V = 1e4
+
+
+def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None, scenario: Scenario) -> str | None:
+    """None, or why the state is not physical: NaN or inf, a package far off the floor (feed
+    slots parked at their parking pose are exempt), a speed or a voltage beyond physical bounds,
+    or a MuJoCo warning."""
     if not np.all(np.isfinite(true)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
         return f"NaN or inf in the state of package {bad}"
-    if applied_v is not None and not np.all(np.isfinite(applied_v)):
-        return "NaN or inf in the wheel voltages"
+    floor, edge = scenario.floor, scenario.floor.margin_m + OFF_FLOOR_MARGIN_M
+    x, y = true[:, 0], true[:, 1]
+    off = (x < -edge) | (x > floor.width_m + edge) | (y < -edge) | (y > floor.height_m + edge)
+    if np.any(off):
+        index = np.arange(len(true))
+        park_x = PARK_ORIGIN_XY[0] - PARK_SPACING_M * index
+        fed = np.array([p.fed for p in scenario.packages], dtype=bool)
+        off &= ~(fed & (np.hypot(x - park_x, y - PARK_ORIGIN_XY[1]) < 1.0))
+        if np.any(off):
+            i = int(np.flatnonzero(off)[0])
+            return f"package {scenario.packages[i].body.name} at ({x[i]:.3g}, {y[i]:.3g}) m is more than {OFF_FLOOR_MARGIN_M:g} m off the floor"
+    with np.errstate(over="ignore", invalid="ignore"):
+        speed = np.hypot(*np.asarray(plant.package_velocities(), dtype=float).reshape(-1, 2).T)
+    if not np.all(speed <= MAX_SPEED_M_S):  # also NaN
+        i = int(np.flatnonzero(~(speed <= MAX_SPEED_M_S))[0])
+        return f"package {scenario.packages[i].body.name} speed {speed[i]:.3g} m/s beyond {MAX_SPEED_M_S:g} m/s"
+    if applied_v is not None:
+        volts = applied_v
+        if not np.all(np.isfinite(volts)):
+            return "NaN or inf in the wheel voltages"
+        if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
+            return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
     return plant.warning_message()
 
 
@@ -342,7 +388,9 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         # slip is undefined (NaN) while no wheel is under the package (parked, or off the floor)
         m["max_slip_m_per_s"] = float(np.nanmax(slip[:, i])) if slip is not None and slip.size and np.any(np.isfinite(slip[:, i])) else None
         no_wheels = result.diagnostics.get("wheels_under_count")
-        m["time_without_wheels_s"] = float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
+        m["time_without_wheels_s"] = (
+            float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
+        )
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {

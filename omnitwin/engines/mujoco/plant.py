@@ -59,6 +59,19 @@ from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams
 
 FULL_LAYOUT_MAX_MODULES = 100
+
+
+def _quiet_mujoco_log() -> None:
+    """MuJoCo writes its warnings to MUJOCO_LOG.TXT in the working directory and to the console
+    by default. The twin counts them itself (``data.warning``, which stops a run), so neither is
+    wanted: a run must write nothing outside --out."""
+    log = mujoco.MjLogConfig.get()
+    log.logto_file = False
+    log.logto_console = False
+    log.set()
+
+
+_quiet_mujoco_log()
 LAYOUTS = ("auto", "full", "window")
 
 
