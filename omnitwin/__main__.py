@@ -1,5 +1,3 @@
-import sys
+from omnitwin.cli.main import entry_point
 
-from omnitwin.cli.main import main
-
-sys.exit(main())
+entry_point()

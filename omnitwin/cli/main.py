@@ -9,6 +9,7 @@ line: newlines in a path or a key are escaped.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import traceback
 
@@ -61,5 +62,14 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILED
 
 
+def entry_point() -> None:
+    """The console script: main(), then exit with its code. A Ctrl-C that arrives after the
+    command has finished (the second of a double Ctrl-C, during interpreter shutdown) must not
+    turn a clean exit 130 into death by SIGINT, so SIGINT is ignored from here on."""
+    code = main()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry_point()
