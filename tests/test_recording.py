@@ -10,11 +10,11 @@ import pytest
 from rerun.chunk import RrdReader
 
 from omnitwin.io.recording import SIGNALS, Paths, RerunRecorder, RrdFile, default_blueprint, entity_paths, recording_id
-from omnitwin.io.recording.layout import PATH_RESOLUTION_POINTS, Layout
+from omnitwin.io.recording.layout import Layout
 from omnitwin.io.recording.paths import PATH_ERROR
 from omnitwin.io.recording.series import frame_signals
 from omnitwin.io.recording.trails import TRAIL_WINDOW_S, Trails
-from omnitwin.model.trajectory import distance_to_polyline
+from omnitwin.model.trajectory import DRAW_POINTS, distance_to_polyline
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
 
@@ -116,7 +116,7 @@ def test_scalar_series_equal_the_run_result_at_the_logged_steps(two_run):
         norm = np.linalg.norm(result.reference_xy[step, i] - result.true_xyyaw[step, i, :2], axis=1)
         np.testing.assert_allclose(series(chunks, f"{base}/error/norm")[2][:, 0], norm, rtol=4e-16, atol=0)
         # path error: the windowed computation equals distance_to_polyline over the whole path
-        whole = distance_to_polyline(result.true_xyyaw[step, i, :2], spec.trajectory.polyline(PATH_RESOLUTION_POINTS))
+        whole = distance_to_polyline(result.true_xyyaw[step, i, :2], spec.trajectory.polyline(DRAW_POINTS))
         np.testing.assert_allclose(series(chunks, f"{base}/error/path")[2][:, 0], whole, rtol=0, atol=1e-12)
     _, _, clearance = series(chunks, "/run/min_clearance")
     np.testing.assert_array_equal(clearance[:, 0], result.clearance_m)

@@ -27,7 +27,7 @@ from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
 from omnitwin.model.params import parameter_set
-from omnitwin.scenario.load import PackageSpec, Scenario
+from omnitwin.scenario.schema import DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, PackageSpec, Scenario
 from omnitwin.sim.feed import lane_trajectory
 from omnitwin.sim.runner import run_scenario
 
@@ -48,7 +48,7 @@ def lane_packages_scenario(base: Scenario, n: int) -> Scenario:
     packages = []
     for i, y in enumerate(lanes):
         traj = lane_trajectory((0.6, float(y)), (floor.width_m - 0.6, float(y)), 0.4)
-        packages.append(PackageSpec(BoxBody(f"P{i + 1}", 0.8, 0.4, 0.2, 2.0, (0.6, float(y), 0.0)), "fstc", traj, True, False))
+        packages.append(PackageSpec(BoxBody(f"P{i + 1}", *DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, (0.6, float(y), 0.0)), "fstc", traj, True, False))
     if n > 1 and (lanes[1] - lanes[0]) < 0.5:
         raise ValueError(f"{n} lanes on a {floor.height_m:g} m floor are closer than 0.5 m: the boxes would overlap")
     return replace(base, name=f"lanes_{n}", packages=tuple(packages), obstacles=(), expect={}, feed=None, faults=type(base.faults)())

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
 from omnitwin.analysis.fidelity import EngineSeries
+from omnitwin.model.trajectory import DRAW_POINTS
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.metrics import rectangle_corners
 
@@ -57,7 +58,7 @@ def figure_paths(result_a: Any, result_b: Any, labels: tuple[str, str]) -> Figur
     for k, o in enumerate(s.obstacles):
         corners = rectangle_corners(np.asarray(o.start_xyyaw, float), np.array([o.length_m, o.width_m]))
         ax.add_patch(Polygon(corners, closed=True, facecolor=OBSTACLE_COLOUR, edgecolor="none", label="obstacle" if k == 0 else None))
-    plans = [p.trajectory.polyline(400) for p in s.packages if p.trajectory is not None]
+    plans = [p.trajectory.polyline(DRAW_POINTS) for p in s.packages if p.trajectory is not None]
     for k, plan in enumerate(plans):
         ax.plot(plan[:, 0], plan[:, 1], "--", color=PLAN_COLOUR, lw=1.5, label="plan" if k == 0 else None)
     for result, colour, label in ((result_a, ENGINE_COLOURS[0], labels[0]), (result_b, ENGINE_COLOURS[1], labels[1])):

@@ -8,10 +8,6 @@ import numpy as np
 
 from omnitwin.model.trajectory import segments_distance
 
-# A package whose size or mass a scenario does not give (READING.md: the paper's box).
-DEFAULT_PACKAGE_SIZE_M = (0.8, 0.4, 0.2)  # length, width (short side), height
-DEFAULT_PACKAGE_MASS_KG = 2.0
-
 PARK_ORIGIN_XY = (-50.0, -50.0)  # off every floor: no wheel lies under a parked package
 PARK_SPACING_M = 3.0
 

@@ -11,6 +11,14 @@ from scipy.spatial import cKDTree
 _BINOMIALS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
 
+# Samples of a planned path. For path-error metrics the chord sag between samples must be far
+# below the 0.1 m delivery tolerance and the 1 mm reporting resolution (a 13 m curve in 2,000
+# samples: 6.7 mm chords, sag < 0.01 mm); for drawing, fault expansion along a path and the
+# loader's on-the-floor check, 400 samples (33 mm chords) are plenty.
+METRIC_POINTS = 2000
+DRAW_POINTS = 400
+
+
 @dataclass(frozen=True)
 class BezierTrajectory:
     control_points_xy: tuple[tuple[float, float], ...]
@@ -56,8 +64,8 @@ class BezierTrajectory:
         v = self._bernstein(self.order - 1, s) @ deriv_points / self.duration_s
         return np.where((t > self.duration_s)[..., None], 0.0, v)
 
-    def polyline(self, n: int = 400) -> np.ndarray:
-        """(n, 2) points along the curve, for path errors and drawing."""
+    def polyline(self, n: int = DRAW_POINTS) -> np.ndarray:
+        """(n, 2) points along the curve, evenly spaced in the curve parameter."""
         return self.at_s(np.linspace(0.0, 1.0, n))
 
     def length_m(self, n: int = 20001) -> float:

@@ -25,7 +25,7 @@ from controllers.fstc import FstcParams
 from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
 from omnitwin.model.params import DriveLimits
-from omnitwin.model.trajectory import NAMED_CURVES, BezierTrajectory
+from omnitwin.model.trajectory import DRAW_POINTS, NAMED_CURVES, BezierTrajectory
 from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.fields import Fail, check_name, number, reject_huge_integers, show, validate
 from omnitwin.scenario.keys import (
@@ -206,7 +206,7 @@ def _trajectory(values: dict, prefix: str, floor: Floor, duration_s: float, fail
     points = NAMED_CURVES[spec] if isinstance(spec, str) else spec
     duration = values.get("trajectory_duration_s", duration_s)
     trajectory = BezierTrajectory(points, duration)
-    path_pts = trajectory.polyline(200)
+    path_pts = trajectory.polyline(DRAW_POINTS)
     off = ~floor.contains_xy(path_pts)
     if np.any(off):
         x, y = path_pts[np.argmax(off)]

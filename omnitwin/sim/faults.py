@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.model.trajectory import distance_to_polyline
+from omnitwin.model.trajectory import DRAW_POINTS, distance_to_polyline
 from omnitwin.scenario.schema import Scenario
 
 
@@ -25,6 +25,6 @@ def wheel_faults(scenario: Scenario) -> WheelFaults:
     seized[list(scenario.faults.seized_wheels)] = True
     for pname in scenario.faults.dead_wheel_per_module_along:
         spec = next(p for p in scenario.packages if p.body.name == pname)
-        modules = modules_along(scenario.floor, spec.trajectory.polyline(400), 0.5 * float(np.hypot(spec.body.length_m, spec.body.width_m)))
+        modules = modules_along(scenario.floor, spec.trajectory.polyline(DRAW_POINTS), 0.5 * float(np.hypot(spec.body.length_m, spec.body.width_m)))
         dead[3 * modules + modules % 3] = True
     return WheelFaults(dead, seized)

@@ -23,6 +23,7 @@ from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
 from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.model.trajectory import METRIC_POINTS
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
@@ -379,7 +380,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     sim_time = float(result.t_s[-1]) if len(result.t_s) else 0.0
     packages = []
     for i, spec in enumerate(s.packages):
-        polyline = spec.trajectory.polyline(2000) if spec.trajectory is not None else None
+        polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
         m = {"name": spec.body.name, "controller": spec.controller}
         m.update(package_metrics(result.t_s, result.true_xyyaw[:, i, :2], result.reference_xy[:, i], polyline, s.convergence_tolerance_m, s.settle_time_s))
         yaw = np.unwrap(result.true_xyyaw[:, i, 2])

@@ -7,12 +7,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from omnitwin.model.trajectory import DRAW_POINTS
+
 if TYPE_CHECKING:
     from omnitwin.sim.runner import RunContext
 
 # Points of the planned-path polyline, drawn and used for the path error. The default of
 # Trajectory.polyline, named here: docs/recording.md states it ("400-point polyline").
-PATH_RESOLUTION_POINTS = 400
+
 
 # Package bottoms rest on the wheels' rolling envelope: mjcf.AXLE_HEIGHT_M + r_W
 # (mjcf.envelope_top_z_m). Not imported from omnitwin.engines.mujoco.build, which would load mujoco into ideal
@@ -44,7 +46,7 @@ class Layout:
     names: list[str]
     sizes_m: np.ndarray  # (n, 3) length, width, height
     colours: np.ndarray  # (n, 3) uint8
-    polylines_xy: list[np.ndarray | None]  # (PATH_RESOLUTION_POINTS, 2) per package, None without a trajectory
+    polylines_xy: list[np.ndarray | None]  # (DRAW_POINTS, 2) per package, None without a trajectory
     wheel_xy: np.ndarray  # (w, 2)
     wheel_type: np.ndarray  # (w,) 0, 1 or 2
     bottom_z_m: float  # height of the package bottoms and of the drawn floor
@@ -57,7 +59,7 @@ class Layout:
             names=names,
             sizes_m=np.array([[p.body.length_m, p.body.width_m, p.body.height_m] for p in s.packages], dtype=float).reshape(-1, 3),
             colours=PALETTE[np.arange(len(names)) % len(PALETTE)],
-            polylines_xy=[p.trajectory.polyline(PATH_RESOLUTION_POINTS) if p.trajectory is not None else None for p in s.packages],
+            polylines_xy=[p.trajectory.polyline(DRAW_POINTS) if p.trajectory is not None else None for p in s.packages],
             wheel_xy=s.floor.wheel_xy,
             wheel_type=s.floor.wheel_type,
             bottom_z_m=AXLE_HEIGHT_M + run.params.wheel.radius_m,

@@ -204,7 +204,7 @@ class TimeSeries:
 
         The nearest polyline vertex of every point (KD tree) bounds the stretch, padded by
         PATH_WINDOW segments; the whole-path computation costs ~40 us a point (T x
-        PATH_RESOLUTION_POINTS segments). Equal to the whole-path result unless the path comes
+        DRAW_POINTS segments). Equal to the whole-path result unless the path comes
         back within one path error of itself away from that stretch (tests compare the two on
         the paper scenarios).
         """
