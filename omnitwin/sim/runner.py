@@ -140,93 +140,12 @@ def run_scenario(
     controller = build_controller(scenario, params)
     camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
     drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, scenario.control_period_s, scenario.floor.n_wheels, faults)
+    loop = _RunLoop(scenario, plant, controller, camera, drive, recorders, StageClock(stage_times_s))
     try:
         for r in recorders:
             r.begin(context)
-        period = scenario.control_period_s
-        n_steps = round(scenario.duration_s / period)
-        n = len(scenario.packages)
-        log = _Log(n_steps + 1, n, wheel_slots_per_package(scenario))
-        feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
-        memory_mb = []
-        steps_per_minute = round(60.0 / period)
-        aborted = None
-        recorded = 0
-        clock = StageClock(stage_times_s)
-        for k in range(n_steps + 1):
-            t = k * period
-            clock.start()
-            if feed is not None:
-                feed.update(t, plant.package_poses(), plant, controller)
-            true = plant.package_poses()
-            cause = _divergence(plant, true, None, scenario)
-            if cause is not None:  # before the controllers see it
-                aborted = f"diverged at t = {t:.3f} s: {cause}"
-                break
-            measured = camera.measure(t, true)
-            clock.lap("sensing")
-            control = controller.update(t, measured)
-            applied_v = drive.apply(control.wheel_voltages_v)
-            clock.lap("controllers")
-            frame = StepFrame(k, t, true, measured, control, applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
-            log.record(k, t, true, measured, control, applied_v, plant.package_velocities(), frame.diagnostics)
-            recorded = k + 1
-            clock.lap("logging")
-            for r in recorders:
-                r.log_step(frame)
-            clock.lap("recording")
-            if feed is not None and k % steps_per_minute == 0:
-                memory_mb.append(_resident_memory_mb())
-            cause = _divergence(plant, true, applied_v, scenario)
-            if cause is not None:
-                aborted = f"diverged at t = {t:.3f} s: {cause}"
-                break
-            if k == n_steps or (stop_requested is not None and stop_requested()):
-                if k != n_steps:
-                    aborted = f"interrupted at t = {t:.3f} s"
-                break
-            try:
-                plant.step(applied_v, period)
-            except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
-                aborted = f"diverged at t = {t:.3f} s: {exc}"
-                break
-            clock.lap("physics")
-            if progress is not None:
-                progress(t + period, scenario.duration_s)
-        if feed is not None:
-            memory_mb.append(_resident_memory_mb())
-        arr = log.trimmed(recorded)
-        sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
-        obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
-        obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
-        clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
-        result = RunResult(
-            context,
-            arr["t"],
-            arr["true"],
-            arr["meas"],
-            arr["ref"],
-            arr["err"],
-            arr["sig"],
-            arr["cmd"],
-            arr["adj"],
-            arr["gain"],
-            arr["defl"],
-            arr["vel"],
-            arr["under"],
-            clearance,
-            arr["diagnostics"],
-            arr["wheel_ids"],
-            arr["commanded_v"],
-            arr["applied_v"],
-            aborted=aborted,
-        )
-        result.wall_time_s = time.perf_counter() - wall_start
-        result.metrics = compute_metrics(result, overlap, plant_warnings=plant.warning_count())
-        if feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
-            result.metrics["feed"] = feed.metrics(float(result.t_s[-1]))
-            after_first_minute = memory_mb[1:] if len(memory_mb) > 2 else memory_mb[-1:]
-            result.metrics["memory_mb"] = {"samples_per_minute": memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
+        aborted = loop.run(progress, stop_requested)
+        result = _result(context, loop, aborted, wall_start)
         for r in recorders:
             r.end(result)
     finally:
@@ -237,6 +156,93 @@ def run_scenario(
             close = getattr(r, "close", None)
             if close is not None:
                 close()
+    return result
+
+
+class _RunLoop:
+    """One run's control loop: sense, control, drive, log, record, step the plant."""
+
+    def __init__(self, scenario: Scenario, plant: Plant, controller, camera: Camera, drive: Drive, recorders: tuple[Recorder, ...], clock: StageClock) -> None:
+        self.scenario, self.plant, self.controller, self.camera, self.drive = scenario, plant, controller, camera, drive
+        self.recorders, self.clock = recorders, clock
+        self.period = scenario.control_period_s
+        self.n_steps = round(scenario.duration_s / self.period)
+        n = len(scenario.packages)
+        self.log = _Log(self.n_steps + 1, n, wheel_slots_per_package(scenario))
+        self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
+        self.memory_mb: list[float] = []
+        self.steps_per_minute = round(60.0 / self.period)
+        self.recorded = 0
+
+    def run(self, progress: Callable[[float, float], None] | None, stop_requested: Callable[[], bool] | None) -> str | None:
+        """Every control step up to the duration; returns why the run stopped early, or None."""
+        aborted = None
+        for k in range(self.n_steps + 1):
+            t = k * self.period
+            aborted = self._control_step(k, t)
+            if aborted is not None:
+                break
+            if k == self.n_steps or (stop_requested is not None and stop_requested()):
+                if k != self.n_steps:
+                    aborted = f"interrupted at t = {t:.3f} s"
+                break
+            try:
+                self.plant.step(self._applied_v, self.period)
+            except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
+                aborted = f"diverged at t = {t:.3f} s: {exc}"
+                break
+            self.clock.lap("physics")
+            if progress is not None:
+                progress(t + self.period, self.scenario.duration_s)
+        if self.feed is not None:
+            self.memory_mb.append(_resident_memory_mb())
+        return aborted
+
+    def _control_step(self, k: int, t: float) -> str | None:
+        """Sense, control, drive, log and record step k; the divergence cause, or None."""
+        plant, clock = self.plant, self.clock
+        clock.start()
+        if self.feed is not None:
+            self.feed.update(t, plant.package_poses(), plant, self.controller)
+        true = plant.package_poses()
+        cause = _divergence(plant, true, None, self.scenario)
+        if cause is not None:  # before the controllers see it
+            return f"diverged at t = {t:.3f} s: {cause}"
+        measured = self.camera.measure(t, true)
+        clock.lap("sensing")
+        control = self.controller.update(t, measured)
+        applied_v = self._applied_v = self.drive.apply(control.wheel_voltages_v)
+        clock.lap("controllers")
+        frame = StepFrame(k, t, true, measured, control, applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+        self.log.record(k, t, true, measured, control, applied_v, plant.package_velocities(), frame.diagnostics)
+        self.recorded = k + 1
+        clock.lap("logging")
+        for r in self.recorders:
+            r.log_step(frame)
+        clock.lap("recording")
+        if self.feed is not None and k % self.steps_per_minute == 0:
+            self.memory_mb.append(_resident_memory_mb())
+        cause = _divergence(plant, true, applied_v, self.scenario)
+        return None if cause is None else f"diverged at t = {t:.3f} s: {cause}"
+
+
+def _result(context: RunContext, loop: _RunLoop, aborted: str | None, wall_start_s: float) -> RunResult:
+    """The run's logged arrays, clearance and metrics."""
+    scenario = context.scenario
+    n = len(scenario.packages)
+    arr = loop.log.trimmed(loop.recorded)
+    sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
+    obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
+    obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
+    clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
+    series = [arr[key] for key in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")]
+    result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)
+    result.wall_time_s = time.perf_counter() - wall_start_s
+    result.metrics = compute_metrics(result, overlap, plant_warnings=loop.plant.warning_count())
+    if loop.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
+        result.metrics["feed"] = loop.feed.metrics(float(result.t_s[-1]))
+        after_first_minute = loop.memory_mb[1:] if len(loop.memory_mb) > 2 else loop.memory_mb[-1:]
+        result.metrics["memory_mb"] = {"samples_per_minute": loop.memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
     return result
 
 
