@@ -13,7 +13,6 @@ import functools
 import hashlib
 import json
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
@@ -22,6 +21,7 @@ import mujoco
 
 from omnitwin.engines.mujoco import build, names, parts
 from omnitwin.engines.plant import BoxBody
+from omnitwin.io.atomic import make_temp, publish
 from omnitwin.model import floor as floor_module
 from omnitwin.model import geometry
 from omnitwin.model import params as params_module
@@ -85,16 +85,15 @@ def model_key(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] 
 
 
 def save_mjb_atomic(model: mujoco.MjModel, path: Path) -> None:
-    """Write the compiled model to path (.mjb) via a temp file + os.replace: never a torn file."""
+    """Write the compiled model to path (.mjb) through the project's one atomic-file route
+    (omnitwin/io/atomic.py): a temporary naming this process, renamed into place."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
-    os.close(fd)
+    tmp = make_temp(path)
     try:
-        mujoco.mj_saveModel(model, tmp, None)
-        os.replace(tmp, path)
+        mujoco.mj_saveModel(model, str(tmp), None)
+        publish(tmp, path)
     finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        tmp.unlink(missing_ok=True)
 
 
 def compile_cached(
