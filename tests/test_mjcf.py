@@ -237,7 +237,7 @@ def test_package_viscous_friction_is_minus_mu_v_in_the_world_frame():
     plant.set_state(package_velocities=np.array([[0.3, -0.2]]))
     plant.step(np.zeros(3), 0.02)
     tau = pkg.mass_kg / PAPER.friction.package_viscous_n_s_per_m
-    # implicitfast integrates the damping implicitly: v_n = v_0 (1 + dt / tau)^-n exactly
+    # discrete (like implicitfast) integrates the damping implicitly: v_n = v_0 (1 + dt / tau)^-n exactly
     # (2% from exp(-t / tau) at dt = 1 ms, tau = 20 ms).
     np.testing.assert_allclose(plant.package_velocities()[0], np.array([0.3, -0.2]) * (1 + 1e-3 / tau) ** -20, rtol=1e-9)
     assert plant.package_yaw_rates_rad_s()[0] == 0.0
@@ -302,6 +302,7 @@ def test_scene_xml_uses_default_classes_instead_of_per_geom_attributes():
         (mjcf, "CONTACT_SOLREF", (0.005, 1.0)),
         (mjcf, "CONTACT_SOLIMP", (0.8, 0.95, 0.001, 0.5, 2.0)),
         (mjcf, "IMPRATIO", 5.0),
+        (mjcf, "INTEGRATOR", int(mujoco.mjtIntegrator.mjINT_IMPLICITFAST)),
         (mjcf, "CONTACT_CONDIM", 4),
         (mjcf, "TORSIONAL_FRICTION", 0.01),
     ],

@@ -148,8 +148,10 @@ def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0, mask_parked_s
 
 def test_window_layout_matches_the_full_floor():
     """Moving module slots under the package gives the same motion as simulating every module:
-    wheels outside the window are unloaded, so eq. 3-4 with F = 0 (advanced exactly) is all
-    they do. Tolerance: the hand-over copies hub states exactly, so only round-off differs."""
+    wheels outside the window are unloaded, so eq. 3-4 with F = 0 is all they do, advanced with
+    MuJoCo's own one-step map (engines/mujoco/unloaded.py; an exact ZOH differed by 3.7 um here
+    under the discrete integrator). Tolerance: the hand-over copies hub states exactly, so only
+    round-off differs (measured 2e-13 m)."""
     full, _ = _drive_across("full")
     window, used = _drive_across("window")
     assert window.n_slots < full.n_slots and used <= window.n_slots

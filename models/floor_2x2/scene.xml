@@ -1,7 +1,7 @@
 <mujoco model="omnitwin_floor">
   <compiler angle="radian" meshdir="assets"/>
 
-  <option timestep="0.001" impratio="10" integrator="implicitfast" cone="elliptic"/>
+  <option timestep="0.001" impratio="10" integrator="discrete" cone="elliptic"/>
 
   <size memory="67695984"/>
 

@@ -59,6 +59,15 @@ CONTACT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)  # MuJoCo's default
 # Elliptic friction cones with impratio > 1 make the friction dimensions stiffer than the normal
 # one, which keeps the soft-contact creep (slip under a tangential load) small.
 IMPRATIO = 10.0
+# Integrator "discrete" (MuJoCo 4.0, doc/computation "Discrete-time"): the constraint solve runs in
+# the metric M + h D that also performs the implicit update. Under implicitfast the contact forces
+# were computed against M alone while the hub's axle damping zeta was applied implicitly afterwards;
+# with h zeta / I_W ~ 13 at 2 ms the solver expected the wheel to yield when it did not, pushed
+# packages ahead of their rims (positive friction power) and accelerated them from rest up to 2x
+# too fast (issue 14; docs/validation.md). Same cost per step. Stored as int for the cache key.
+INTEGRATOR = int(mujoco.mjtIntegrator.mjINT_DISCRETE)
+# Largest physics step the twin is validated at (``omnitwin validate``, tests/test_twin_validation.py).
+MAX_PHYSICS_STEP_S = 0.002
 DEFAULT_TIMESTEP_S = 0.001
 ARENA_BASE_BYTES = 64 * 2**20
 ARENA_BYTES_PER_BODY = 2 * 2**10
@@ -104,7 +113,7 @@ def _set_options(spec: mujoco.MjSpec) -> None:
     spec.compiler.degree = False
     spec.compiler.autolimits = True
     spec.option.timestep = DEFAULT_TIMESTEP_S
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.integrator = mujoco.mjtIntegrator(INTEGRATOR)
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = IMPRATIO
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON

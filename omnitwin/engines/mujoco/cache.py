@@ -29,7 +29,7 @@ from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams, as_dict
 
 # Bump to invalidate every cached model by hand (the source hash below usually does it already).
-GENERATOR_VERSION = "2"
+GENERATOR_VERSION = "3"
 
 # Modules whose code or constants shape the compiled model.
 GENERATOR_MODULES: tuple[ModuleType, ...] = (build, names, parts, floor_module, geometry, params_module)

@@ -18,8 +18,8 @@ Two layouts of the same physics (``layout``):
   slot: the slot's static base body is moved there (``model.body_pos``) and its three hubs take
   the module's wheel state (angle, speed, current). Modules no package is near give their slot
   back (never while a slot geom touches a package). Wheels outside the window carry no load,
-  so they follow eq. 3-4 with F = 0, which is linear: they are advanced exactly (zero-order-hold
-  matrix exponential) in numpy. The rollers are axisymmetric, so their angles carry no state.
+  so they follow eq. 3-4 with F = 0, which is linear: they are advanced in numpy with MuJoCo's own
+  one-step map (:mod:`omnitwin.engines.mujoco.unloaded`), so window and full layout agree. The rollers are axisymmetric, so their angles carry no state.
   ``"auto"`` picks ``"full"`` up to ``FULL_LAYOUT_MAX_MODULES`` modules, else ``"window"``.
 
 Physics that is not plain MuJoCo:
@@ -32,7 +32,7 @@ Physics that is not plain MuJoCo:
 * Package viscous friction mu (eq. 1): the world-frame horizontal force -mu (vx, vy) at the
   package centre. A free joint's first three dofs are the world-frame linear velocity of the
   body origin, which is the box centre and centre of mass, so per-dof damping mu on the x and y
-  dofs *is* that force. MuJoCo integrates it implicitly (implicitfast) with no Python hook
+  dofs *is* that force. MuJoCo integrates it implicitly (``build.INTEGRATOR``, discrete) with no Python hook
   per physics step; it is set on the compiled model's ``dof_damping``.
 * Faults (omnitwin/engines/faults.py): a dead motor is open-circuit, i.e. its actuator gear is 0 (no
   torque, no back-EMF, no current); a seized hub gets axle damping ``SEIZED_DAMPING_NM_S_PER_RAD``
@@ -53,6 +53,7 @@ from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.freewheel import FreeWheels
 from omnitwin.engines.mujoco import build, diagnostics, names, parts
 from omnitwin.engines.mujoco.cache import compile_cached
+from omnitwin.engines.mujoco.unloaded import MatchedFreeWheels, one_step_map
 from omnitwin.engines.mujoco.window import SlotPool, WheelState, window_slots_needed
 from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
@@ -79,8 +80,8 @@ class MujocoPlant:
     """MuJoCo twin of the floor. Arrays are over packages (n) or floor wheels (n_wheels).
 
     floor, params: what to build; packages: free boxes resting on the rollers at their start
-    poses; obstacles: static boxes; physics_dt_s: MuJoCo time step [s] (1 ms default; the contact
-    time constant ``build.CONTACT_SOLREF`` stays >= 2 steps up to 2 ms); faults: dead / seized
+    poses; obstacles: static boxes; physics_dt_s: MuJoCo time step [s] (1 ms default; validated up to
+    ``build.MAX_PHYSICS_STEP_S`` = 2 ms, see ``omnitwin validate``); faults: dead / seized
     wheels; layout: "full", "window" or "auto" (module docstring); n_slots: window pool size
     (default :func:`omnitwin.engines.mujoco.window.window_slots_needed`); mask_parked_slots: take
     parked slots out of the broad phase; model: an already compiled model of exactly these inputs
@@ -103,8 +104,8 @@ class MujocoPlant:
         model: mujoco.MjModel | None = None,
         use_cache: bool = True,
     ) -> None:
-        if not (math.isfinite(physics_dt_s) and 0 < physics_dt_s <= 0.5 * build.CONTACT_SOLREF[0]):
-            raise ValueError(f"physics_dt_s must be in (0, {0.5 * build.CONTACT_SOLREF[0]}] s, got {physics_dt_s!r}")
+        if not (math.isfinite(physics_dt_s) and 0 < physics_dt_s <= build.MAX_PHYSICS_STEP_S):
+            raise ValueError(f"physics_dt_s must be in (0, {build.MAX_PHYSICS_STEP_S}] s, got {physics_dt_s!r}")
         if layout not in LAYOUTS:
             raise ValueError(f"layout must be 'auto', 'full' or 'window', got {layout!r}")
         if layout == "auto":
@@ -153,6 +154,7 @@ class MujocoPlant:
         )
         self._update_parking()
         if window:
+            self._free_wheels = self._matched_free_wheels()
             self._update_window(0.0)
         mujoco.mj_forward(m, self.data)
 
@@ -300,6 +302,18 @@ class MujocoPlant:
         parked = np.flatnonzero(~on_floor)
         for i in parked:  # hold them still
             self.data.qvel[self.index.pkg_dof[i] : self.index.pkg_dof[i] + 6] = 0.0
+
+    def _matched_free_wheels(self) -> MatchedFreeWheels:
+        """MuJoCo's one-step maps of slot 0's first hub, driven and open-circuit (gear 0), probed
+        while every slot is still parked (so it touches nothing and has its unfaulted gear)."""
+        m, idx = self.model, self.index
+        motor, qpos, dof = int(idx.motor[0, 0]), int(idx.axle_qpos[0, 0]), int(idx.axle_dof[0, 0])
+        live = one_step_map(m, motor, qpos, dof, self._voltage_scale)
+        gear = m.actuator_gear[motor, 0]
+        m.actuator_gear[motor, 0] = 0.0
+        dead = one_step_map(m, motor, qpos, dof, self._voltage_scale)
+        m.actuator_gear[motor, 0] = gear
+        return MatchedFreeWheels(self.params, live, dead, self.physics_dt_s)
 
     def _update_window(self, duration_s: float) -> None:
         self.slots.update(self.package_poses(), self.package_velocities(), self._size_xy, duration_s)
