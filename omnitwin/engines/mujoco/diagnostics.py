@@ -57,3 +57,46 @@ def slip_fit(
         noslip[i] = twist[:2]
         slip[i] = float(np.hypot(*(velocities[i] - twist[:2])))
     return under, slip, noslip
+
+
+# Contacts slipping faster than this [m/s] count as sliding for the Coulomb-force check.
+SLIDING_SLIP_M_S = 0.05
+
+
+def _point_velocity(model: mujoco.MjModel, data: mujoco.MjData, body: int, point: np.ndarray) -> np.ndarray:
+    vel = np.zeros(6)
+    mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, body, vel, 0)  # [ang, lin] at the body origin, world
+    return vel[3:] + np.cross(vel[:3], point - data.xpos[body])
+
+
+def package_friction(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> dict[str, float]:
+    """The contacts of one package body now (for validation, not for controllers): count; summed
+    normal force [N]; friction force on the package, world x and y [N]; friction power [W] = sum
+    over contacts of friction force . slip velocity (the package's material point minus the other
+    body's; Coulomb friction dissipates, so > 0 means the solver injects energy); and over the
+    contacts sliding faster than SLIDING_SLIP_M_S: summed |friction| and normal force [N]."""
+    out = dict.fromkeys(("normal_n", "fx_n", "fy_n", "power_w", "sliding_friction_n", "sliding_normal_n"), 0.0)
+    out["n"] = 0
+    f6 = np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        b1, b2 = int(model.geom_bodyid[c.geom[0]]), int(model.geom_bodyid[c.geom[1]])
+        if body not in (b1, b2):
+            continue
+        mujoco.mj_contactForce(model, data, i, f6)
+        frame = c.frame.reshape(3, 3)  # rows: normal (geom1 -> geom2), two tangents
+        sign = 1.0 if b2 == body else -1.0
+        f_pkg = sign * (frame.T @ f6[:3])  # the force on geom2's body, turned onto the package
+        v_rel = sign * (_point_velocity(model, data, b2, c.pos) - _point_velocity(model, data, b1, c.pos))
+        normal = frame[0]
+        f_t = f_pkg - normal * (f_pkg @ normal)
+        v_t = v_rel - normal * (v_rel @ normal)
+        out["n"] += 1
+        out["normal_n"] += float(f6[0])
+        out["fx_n"] += float(f_t[0])
+        out["fy_n"] += float(f_t[1])
+        out["power_w"] += float(f_t @ v_t)
+        if np.linalg.norm(v_t) > SLIDING_SLIP_M_S:
+            out["sliding_friction_n"] += float(np.linalg.norm(f_t))
+            out["sliding_normal_n"] += float(f6[0])
+    return out

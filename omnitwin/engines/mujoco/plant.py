@@ -294,6 +294,11 @@ class MujocoPlant:
             "window_slots_used": np.array([int(np.count_nonzero(self.slots.active()))]),
         }
 
+    def package_friction(self, i: int) -> dict[str, float]:
+        """Contact forces, friction power and sliding friction of package i now
+        (:func:`omnitwin.engines.mujoco.diagnostics.package_friction`; for validation)."""
+        return diagnostics.package_friction(self.model, self.data, int(self.index.pkg_body[i]))
+
     # --- internals ----------------------------------------------------------------------------
     def _update_parking(self) -> None:
         """Gravity compensation for packages off the floor (parked), none for the others."""
