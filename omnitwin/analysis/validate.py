@@ -38,7 +38,7 @@ SLIP_FRICTION_ERROR_PCT = 10.0
 # A box at rest at 0 V must stay put: 10 um in 5 s is 2 um/s, invisible to any controller.
 DRIFT_UM = 10.0
 # Transfer between modules: the smoothed speed within 10 % of the no-slip speed at every hand-over,
-# and the box must really cross (> 1.2 m, about three module pitches, in 2.5 s).
+# and the box must really cross (> 1.2 m, three module pitches, in the 1.5 m at the no-slip speed).
 TRANSFER_SPEED_DEVIATION_PCT = 10.0
 TRANSFER_DISTANCE_M = 1.2
 # Window vs full layout: the window's free wheels follow MuJoCo's own one-step map
@@ -93,7 +93,7 @@ def _items(name: str, r: dict) -> list[Item]:
     if name == "transfer":
         return [
             Item("transfer: speed at hand-overs", r["speed_deviation_pct"], TRANSFER_SPEED_DEVIATION_PCT, "%"),
-            Item("transfer: distance in 2.5 s", r["distance_m"], TRANSFER_DISTANCE_M, "m", at_least=True),
+            Item("transfer: distance", r["distance_m"], TRANSFER_DISTANCE_M, "m", at_least=True),
         ]
     if name == "layout":
         return [

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from omnitwin.analysis.validate_probes import noslip_steady_state, start_in_steady_state
+from omnitwin.analysis.validate_probes import noslip_speed_cap, noslip_steady_state, start_in_steady_state
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -15,29 +15,34 @@ from omnitwin.model.params import ConveyorParams
 
 TRANSFER_FLOOR = Floor(3.0, 1.0)  # 34 modules in a strip
 TRANSFER_PACKAGE = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, 0.0))
-TRANSFER_S = 2.5
+TRANSFER_DISTANCE_M = 1.5  # about four module pitches; the run lasts this distance at the no-slip speed
+TRANSFER_MAX_S = 15.0
 SMOOTHING_S = 0.02  # moving average: the speed kept, not the judder of one roller hand-over
 LAYOUT_FLOOR = Floor(3.0, 1.6)  # 51 modules, full layout still cheap
 LAYOUT_PACKAGE = BoxBody("box", 0.6, 0.4, 0.2, 2.0, (0.45, 0.8, 0.0))
 LAYOUT_CONTROL_S = 0.01
 LAYOUT_PATH_M = 2.0  # the comparison runs until the box has travelled this far
-LAYOUT_MAX_S = 8.0
-LAYOUT_SPEED_M_S = 0.8  # no-slip steady speed of the voltages
+LAYOUT_SPEED_M_S = 0.8  # no-slip steady speed of the voltages (at most the traction cap below)
+LAYOUT_TRACTION_FRACTION = 0.8  # a different physics (slip, hops) would not compare layouts
 LAYOUT_TURN_RAD, LAYOUT_TURN_PERIOD_S = 0.6, 2.0  # heading = TURN sin(2 pi t / PERIOD)
 
 
 def transfer(params: ConveyorParams, step_s: float) -> dict:
-    """Box started in the no-slip steady state along +x on a strip, TRANSFER_S [s] (about four
-    module pitches): worst deviation of its smoothed speed from the no-slip speed [%], x at the end."""
+    """Box started in the no-slip steady state along +x on a strip (1 V, or the speed
+    :func:`noslip_speed_cap`), for TRANSFER_DISTANCE_M at that speed: worst deviation of its
+    smoothed speed from the no-slip speed [%], distance travelled [m]."""
     floor, pkg = TRANSFER_FLOOR, TRANSFER_PACKAGE
     plant = MujocoPlant(floor, params, [pkg], [], step_s)
     plant.step(np.zeros(floor.n_wheels), round(0.2 / step_s) * step_s)
     voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
     wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
     v_pred = noslip_steady_state(params, floor, wheels, voltages)
+    scale = min(1.0, noslip_speed_cap(params) / float(np.linalg.norm(v_pred)))
+    voltages, v_pred = scale * voltages, scale * v_pred
     start_in_steady_state(plant, voltages, v_pred)
     speeds = []
-    for _ in range(round(TRANSFER_S / step_s)):
+    duration_s = min(TRANSFER_MAX_S, TRANSFER_DISTANCE_M / float(np.linalg.norm(v_pred)))
+    for _ in range(round(duration_s / step_s)):
         plant.step(voltages, step_s)
         speeds.append(np.linalg.norm(plant.package_velocities()[0]))
     window = max(1, round(SMOOTHING_S / step_s))
@@ -46,6 +51,7 @@ def transfer(params: ConveyorParams, step_s: float) -> dict:
         "speed_deviation_pct": 100 * float(np.max(np.abs(smooth / np.linalg.norm(v_pred) - 1))),
         "distance_m": float(plant.package_poses()[0, 0] - pkg.start_xyyaw[0]),
         "predicted_speed_m_s": float(np.linalg.norm(v_pred)),
+        "duration_s": duration_s,
         "warnings": plant.warning_count(),
     }
 
@@ -63,10 +69,12 @@ def window_vs_full(params: ConveyorParams, step_s: float) -> dict:
     plants = [MujocoPlant(floor, params, [pkg], [], step_s, layout=layout) for layout in ("full", "window")]
     wheels = floor.wheels_under(np.array([pkg.start_xyyaw]), pkg.size_xy[None])[0]
     unit = floor.wheel_drive_xy @ np.array([1.0, 0.0])
-    scale = LAYOUT_SPEED_M_S / float(noslip_steady_state(params, floor, wheels, unit)[0])
+    speed = min(LAYOUT_SPEED_M_S, noslip_speed_cap(params, LAYOUT_TRACTION_FRACTION))
+    scale = speed / float(noslip_steady_state(params, floor, wheels, unit)[0])
+    max_s = 3 * LAYOUT_PATH_M / speed
     path, pos_diff, yaw_diff, t = 0.0, 0.0, 0.0, 0.0
     last = plants[0].package_poses()[0, :2].copy()
-    while path < LAYOUT_PATH_M and t < LAYOUT_MAX_S:
+    while path < LAYOUT_PATH_M and t < max_s:
         v = _turning_voltages(floor, scale, t)
         for plant in plants:
             plant.step(v, LAYOUT_CONTROL_S)

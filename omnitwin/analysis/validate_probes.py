@@ -39,6 +39,16 @@ SLIP_BOX_SPEED_M_S = 0.2
 SLIP_RUN_IN_S, SLIP_MEASURE_S = 0.1, 0.4
 MOTOR_SAMPLES_S = (0.05, 0.2, 0.5)
 DRIFT_S = 5.0
+# The no-slip model holds only while the rims' force stays below Coulomb's mu_c m g: with the
+# package drag mu of eq. 1 (paper set: 98 N s/m) a box at v needs mu v, so the no-slip probes aim
+# at no more than TRACTION_FRACTION of the speed mu_c m g / mu that friction can sustain.
+TRACTION_FRACTION = 0.5
+
+
+def noslip_speed_cap(params: ConveyorParams, fraction: float = TRACTION_FRACTION) -> float:
+    """Highest no-slip speed [m/s] the probes drive the 2 kg box at (inf without package drag)."""
+    mu = params.friction.package_viscous_n_s_per_m
+    return math.inf if mu == 0 else fraction * params.friction.contact_friction * PACKAGE.mass_kg * GRAVITY_M_S2 / mu
 
 
 def noslip_steady_state(params: ConveyorParams, floor: Floor, wheels: np.ndarray, voltages: np.ndarray) -> np.ndarray:
@@ -89,7 +99,8 @@ def motor_step(params: ConveyorParams, step_s: float) -> dict:
 
 
 def steady_speed(params: ConveyorParams, step_s: float) -> dict:
-    """Box started in the no-slip steady state along six directions, 0.3 s at 1 V amplitude:
+    """Box started in the no-slip steady state along six directions, 0.3 s at 1 V amplitude (less
+    if that speed exceeds :func:`noslip_speed_cap`):
     worst speed error [%] (mean over the last 2/3 vs the no-slip model), yaw rate [rad/s], height
     ripple [mm]."""
     rows = []
@@ -98,6 +109,8 @@ def steady_speed(params: ConveyorParams, step_s: float) -> dict:
         voltages = CLUSTER.wheel_drive_xy @ _unit(deg)
         wheels = CLUSTER.wheels_under(plant.package_poses(), PACKAGE.size_xy[None])[0]
         v_pred = noslip_steady_state(params, CLUSTER, wheels, voltages)
+        scale = min(1.0, noslip_speed_cap(params) / float(np.linalg.norm(v_pred)))
+        voltages, v_pred = scale * voltages, scale * v_pred
         start_in_steady_state(plant, voltages, v_pred)
         speeds, heights, yaw = [], [], []
         for _ in range(round(0.3 / step_s)):
@@ -129,7 +142,8 @@ def _transient_one(params: ConveyorParams, step_s: float, deg: float) -> dict:
     plant = cluster_plant(params, step_s)
     wheels = CLUSTER.wheels_under(plant.package_poses(), PACKAGE.size_xy[None])[0]
     unit = CLUSTER.wheel_drive_xy @ u
-    voltages = unit * (TRANSIENT_SPEED_M_S / float(noslip_steady_state(params, CLUSTER, wheels, unit) @ u))
+    target = min(TRANSIENT_SPEED_M_S, noslip_speed_cap(params))
+    voltages = unit * (target / float(noslip_steady_state(params, CLUSTER, wheels, unit) @ u))
     ideal = IdealPlant(CLUSTER, params, [dataclasses.replace(PACKAGE, start_xyyaw=tuple(plant.package_poses()[0]))], step_s=step_s)
     samples = {round(t / step_s): t for t in TRANSIENT_SAMPLES_S}
     out: dict = {"direction_deg": deg, "error_pct_at": {}, "friction_power_max_w": -math.inf, "steps_positive_power": 0}
@@ -147,8 +161,8 @@ def _transient_one(params: ConveyorParams, step_s: float, deg: float) -> dict:
 
 
 def transient_from_rest(params: ConveyorParams, step_s: float) -> dict:
-    """Box, wheels and currents at rest, then voltages for a TRANSIENT_SPEED_M_S no-slip steady
-    speed along 0, 60 and 90 deg: speed along the direction vs the no-slip ODE (eq. 1-4, the ideal
+    """Box, wheels and currents at rest, then voltages for a TRANSIENT_SPEED_M_S (at most
+    :func:`noslip_speed_cap`) no-slip steady speed along 0, 60 and 90 deg: speed along the direction vs the no-slip ODE (eq. 1-4, the ideal
     engine) at 10, 50, 100 ms [% of the ODE speed, worst direction]; steps (of all directions) with
     friction power above POSITIVE_POWER_W."""
     rows = [_transient_one(params, step_s, deg) for deg in TRANSIENT_DIRECTIONS_DEG]
