@@ -6,7 +6,8 @@
 Runs member 0 (the scenario exactly as written) of every file in scenarios/paper/ on both
 engines with the file's own parameter set, and compares every metric except the wall-clock ones
 (wall time, real-time factor) with ==, float for float. Floats are compared through repr, so
-1e-17 differences count.
+1e-17 differences count. Metrics that did not exist when BEFORE.json was written are listed,
+not compared.
 """
 
 from __future__ import annotations
@@ -38,6 +39,26 @@ def measure(engines: tuple[str, ...] = ("ideal", "mujoco")) -> dict:
     return json.loads(json.dumps(out, default=repr))
 
 
+def _common(before, now):
+    """now restricted to the keys before has (metrics added later are not a difference)."""
+    if isinstance(before, dict) and isinstance(now, dict):
+        return {k: _common(v, now[k]) if k in now else object() for k, v in before.items()}
+    if isinstance(before, list) and isinstance(now, list) and len(before) == len(now):
+        return [_common(b, n) for b, n in zip(before, now, strict=True)]
+    return now
+
+
+def _added(before, now, prefix: str = "") -> set[str]:
+    if isinstance(before, dict) and isinstance(now, dict):
+        out = {prefix + k for k in now if k not in before}
+        for k in before.keys() & now.keys():
+            out |= _added(before[k], now[k], prefix + k + ".")
+        return out
+    if isinstance(before, list) and isinstance(now, list):
+        return set().union(*(_added(b, n, prefix) for b, n in zip(before, now, strict=False))) if before else set()
+    return set()
+
+
 def main(argv: list[str]) -> int:
     if len(argv) != 2 or argv[0] not in ("write", "compare"):
         print(__doc__, file=sys.stderr)
@@ -48,9 +69,12 @@ def main(argv: list[str]) -> int:
         Path(file).write_text(json.dumps(now, indent=1, sort_keys=True))
         return 0
     before = json.loads(Path(file).read_text())
-    differ = [k for k in sorted(set(before) | set(now)) if before.get(k) != now.get(k)]
+    differ = [k for k in sorted(set(before) | set(now)) if k not in before or k not in now or _common(before[k], now[k]) != before[k]]
     for k in differ:
         print(f"DIFFERS: {k}")
+    added = sorted({f"{key}" for k in set(before) & set(now) for key in _added(before[k], now[k])})
+    if added:
+        print(f"metrics added since (not compared): {', '.join(added)}")
     print(f"{len(now) - len(differ)} of {len(now)} runs bit-identical")
     return 1 if differ else 0
 
