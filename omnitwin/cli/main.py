@@ -19,6 +19,7 @@ from omnitwin.cli.build_model import add_build_model_parser
 from omnitwin.cli.check import add_check_parsers
 from omnitwin.cli.compare import add_compare_parser
 from omnitwin.cli.run import add_run_parser
+from omnitwin.cli.sweep import add_sweep_parser
 from omnitwin.io.paths import OutputPathError
 from omnitwin.scenario.schema import ScenarioError, one_line
 
@@ -34,6 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_compare_parser(sub)
     add_bench_parser(sub)
     add_build_model_parser(sub)
+    add_sweep_parser(sub)
     for command in sub.choices.values():  # `omnitwin run --debug ...` works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser

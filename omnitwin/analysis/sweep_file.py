@@ -1,0 +1,206 @@
+"""Sweep files (TOML): loading, validation and the full-factorial expansion into run specs.
+
+::
+
+    [sweep]
+    scenarios = ["scenarios/paper/two_packages_noise.toml"]  # paths or globs, relative to the current folder
+    engines = ["ideal", "mujoco"]
+    parameter_sets = ["physical"]      # optional; default: each scenario's own
+    seeds = [0, 1, 2, 3]               # or seeds = { first = 0, count = 100 }
+    members = 1                        # ensemble members per seed (1 until the ensemble lands)
+    duration_s = 20.0                  # optional override of every scenario's duration_s
+
+    [sweep.vary]                       # dotted scenario keys; every combination is run
+    "sensing.noise_std_m" = [0.0, 0.1, 0.316]
+    "packages.*.mass_kg" = [2.0, 5.0]
+
+Validated as a scenario is: every error is a ScenarioError naming the sweep file, the key and the
+reason (the CLI prints one line and exits 2). Each varied value is checked against every scenario
+and engine by loading the scenario with it, before any run starts.
+"""
+
+from __future__ import annotations
+
+import glob
+import itertools
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.fields import Field, check_keys, show, validate
+from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
+from omnitwin.sim.executor import RunSpec, load_with_overrides
+
+MAX_RUNS = 1_000_000
+MAX_VALUES = 10_000  # per varied key, and seeds
+RESERVED = {"seed": "sweep.seeds", "parameter_set": "sweep.parameter_sets"}
+
+SWEEP = {
+    "scenarios": Field("strings", "scenario paths or globs", length=1000),
+    "engines": Field("strings", "engines", ["ideal"], length=len(ENGINES)),
+    "parameter_sets": Field("strings", "parameter sets (default: the scenario's own)", length=len(PARAMETER_SETS)),
+    "seeds": Field("table", "seeds"),  # a list or {first, count}: checked by _seeds
+    "members": Field("integer", "ensemble members per seed", 1, lo=1, hi=MAX_VALUES),
+    "duration_s": Field("number", "simulated time of every run [s]", lo=0.0, hi=86400.0, lo_open=True),
+    "vary": Field("table", "[sweep.vary]", {}),
+}
+SEED_RANGE = {
+    "first": Field("integer", "first seed", 0, lo=0, hi=2**63 - 1),
+    "count": Field("integer", "number of seeds", "<required>", lo=1, hi=MAX_VALUES),
+}
+
+
+@dataclass(frozen=True)
+class Sweep:
+    path: Path
+    scenarios: tuple[str, ...]
+    engines: tuple[str, ...]
+    parameter_sets: tuple[str | None, ...]
+    seeds: tuple[int, ...]
+    members: int = 1
+    duration_s: float | None = None
+    vary: dict[str, tuple[Any, ...]] = field(default_factory=dict)
+
+    def combinations(self) -> list[dict[str, Any]]:
+        keys = list(self.vary)
+        return [dict(zip(keys, values, strict=True)) for values in itertools.product(*(self.vary[k] for k in keys))]
+
+    def specs(self, record: bool = False) -> list[RunSpec]:
+        """Every run, in a fixed order: scenario, engine, parameter set, varied values, seed, member."""
+        base = {} if self.duration_s is None else {"duration_s": self.duration_s}
+        out = []
+        for scenario, engine, pset, combo in itertools.product(self.scenarios, self.engines, self.parameter_sets, self.combinations()):
+            for seed, member in itertools.product(self.seeds, range(self.members)):
+                out.append(RunSpec(scenario, engine, pset, seed, member, {**base, **combo}, record))
+        return out
+
+    @property
+    def n_runs(self) -> int:
+        n = len(self.scenarios) * len(self.engines) * len(self.parameter_sets) * len(self.seeds) * self.members
+        for values in self.vary.values():
+            n *= len(values)
+        return n
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Load and validate a sweep file (ScenarioError on the first problem)."""
+    path = Path(path)
+
+    def fail(key: str, reason: str) -> ScenarioError:
+        return ScenarioError(path, key, reason)
+
+    try:
+        data = tomllib.loads(path.read_text("utf-8"))
+    except FileNotFoundError:
+        raise fail("(file)", "no such file") from None
+    except IsADirectoryError:
+        raise fail("(file)", "is a directory, not a sweep file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise fail("(file)", f"cannot be read ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise fail("(file)", f"not valid TOML: {exc}") from None
+    top = validate(data, {"sweep": Field("table", "[sweep]", "<required>")}, "", fail)
+    raw = dict(top["sweep"])
+    check_keys(raw, SWEEP, "sweep.", fail)
+    raw_seeds = raw.pop("seeds", None)
+    values = validate(raw, {k: f for k, f in SWEEP.items() if k != "seeds"}, "sweep.", fail)
+    if "scenarios" not in values or not values["scenarios"]:
+        raise fail("sweep.scenarios", "required: a list of scenario paths or globs")
+    for i, engine in enumerate(values["engines"]):
+        if engine not in ENGINES:
+            raise fail(f"sweep.engines[{i}]", f"unknown engine {show(engine)}; valid: {', '.join(ENGINES)}")
+    psets = values.get("parameter_sets")
+    for i, name in enumerate(psets or ()):
+        if name not in PARAMETER_SETS:
+            raise fail(f"sweep.parameter_sets[{i}]", f"unknown parameter set {show(name)}; valid: {', '.join(PARAMETER_SETS)}")
+    if values["members"] > 1:
+        raise fail("sweep.members", "members > 1 needs the ensemble perturbation, which has not landed; until then vary the seeds")
+    sweep = Sweep(
+        path=path,
+        scenarios=_scenarios(values["scenarios"], fail),
+        engines=_unique(values["engines"], "sweep.engines", fail),
+        parameter_sets=_unique(psets, "sweep.parameter_sets", fail) if psets else (None,),
+        seeds=_seeds(raw_seeds, fail),
+        members=values["members"],
+        duration_s=values.get("duration_s"),
+        vary=_vary(values["vary"], values.get("duration_s"), fail),
+    )
+    if sweep.n_runs > MAX_RUNS:
+        raise fail("sweep", f"{sweep.n_runs} runs; at most {MAX_RUNS}")
+    _check_runs(sweep, fail)
+    return sweep
+
+
+def _unique(items: tuple, key: str, fail) -> tuple:
+    if not items:
+        raise fail(key, "must not be empty")
+    if len(set(items)) != len(items):
+        raise fail(key, f"duplicate entries in {show(list(items))}")
+    return tuple(items)
+
+
+def _scenarios(patterns: tuple[str, ...], fail) -> tuple[str, ...]:
+    found: list[str] = []
+    for i, pattern in enumerate(patterns):
+        matches = sorted(glob.glob(pattern, recursive=True)) if glob.has_magic(pattern) else [pattern]
+        if not matches:
+            raise fail(f"sweep.scenarios[{i}]", f"the glob {show(pattern)} matches no file (paths are relative to the current folder)")
+        for match in matches:
+            if match not in found:
+                found.append(match)
+    return tuple(found)
+
+
+def _seeds(raw: Any, fail) -> tuple[int, ...]:
+    if raw is None:
+        return (0,)
+    if isinstance(raw, dict):
+        rng = validate(raw, SEED_RANGE, "sweep.seeds.", fail)
+        return tuple(range(rng["first"], rng["first"] + rng["count"]))
+    if not isinstance(raw, list) or not raw:
+        raise fail("sweep.seeds", f"expected a list of integers or {{ first = 0, count = N }}, got {show(raw)}")
+    seed = Field("integer", lo=0, hi=2**63 - 1)
+    for i, s in enumerate(raw):
+        validate({"s": s}, {"s": seed}, "", lambda _k, reason, i=i: fail(f"sweep.seeds[{i}]", reason))
+    if len(raw) > MAX_VALUES:
+        raise fail("sweep.seeds", f"at most {MAX_VALUES} seeds, got {len(raw)}")
+    return _unique(tuple(raw), "sweep.seeds", fail)
+
+
+def _vary(table: dict, duration_s: float | None, fail) -> dict[str, tuple[Any, ...]]:
+    out = {}
+    for key, values in table.items():
+        label = f'sweep.vary."{key}"'
+        if key in RESERVED:
+            raise fail(label, f"use {RESERVED[key]} for this key")
+        if key == "duration_s" and duration_s is not None:
+            raise fail(label, "given twice: also sweep.duration_s")
+        if not isinstance(values, list) or not values:
+            raise fail(label, f"expected a non-empty list of values, got {show(values)}")
+        if len(values) > MAX_VALUES:
+            raise fail(label, f"at most {MAX_VALUES} values, got {len(values)}")
+        out[key] = tuple(values)
+    return out
+
+
+def _check_runs(sweep: Sweep, fail) -> None:
+    """Load every scenario for every engine, and with each varied value alone: a bad file, key or
+    value fails here, naming the sweep file, before any run starts."""
+    base = {} if sweep.duration_s is None else {"duration_s": sweep.duration_s}
+    for i, scenario in enumerate(sweep.scenarios):
+        for engine in sweep.engines:
+            try:
+                load_scenario(scenario, engine)
+                if base:
+                    load_with_overrides(scenario, base, engine)
+            except ScenarioError as exc:
+                where = "sweep.duration_s" if base and exc.path == scenario and exc.key == "duration_s" else f"sweep.scenarios[{i}]"
+                raise fail(where, f"{exc} (engine {engine})") from None
+            for key, values in sweep.vary.items():
+                for value in values:
+                    try:
+                        load_with_overrides(scenario, {**base, key: value}, engine)
+                    except ScenarioError as exc:
+                        raise fail(f'sweep.vary."{key}"', f"{show(value)} in {scenario} (engine {engine}): {exc.key}: {exc.reason}") from None

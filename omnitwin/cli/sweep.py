@@ -1,0 +1,80 @@
+"""`omnitwin sweep FILE --out DIR`: every run of a sweep file as one Ray task; results.parquet,
+summary.md and plots in DIR. See omnitwin/analysis/sweep.py and sweeps/*.toml."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+from collections import Counter
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from omnitwin.analysis.sweep import SweepProgress, run_sweep
+from omnitwin.analysis.sweep_file import load_sweep
+from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
+from omnitwin.io.atomic import ensure_writable_dir
+from omnitwin.sim.executor import RunOutcome
+
+_ADDRESS_RE = re.compile(r"auto|[A-Za-z0-9_.-]+:\d{1,5}|ray://[A-Za-z0-9_.-]+:\d{1,5}")
+
+
+def _bar() -> tuple[SweepProgress, Progress]:
+    """A rich progress bar on stderr (only on a terminal): runs done of total, failed, ETA."""
+    console = Console(stderr=True)
+    bar = Progress(
+        TextColumn("sweep"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("runs, {task.fields[failed]} failed"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=console,
+        disable=not console.is_terminal,
+    )
+    counts: Counter[str] = Counter()
+    state: dict[str, int] = {}
+
+    def start(total: int, skipped: int) -> None:
+        state["task"] = bar.add_task("sweep", total=total, completed=skipped, failed=0)
+
+    def update(outcome: RunOutcome) -> None:
+        counts[outcome.status] += 1
+        bar.update(state["task"], advance=1, failed=counts["failed"])
+
+    return SweepProgress(start, update), bar
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    sweep = load_sweep(args.file)  # bad input fails before anything is created
+    if args.address is not None and not _ADDRESS_RE.fullmatch(args.address):
+        raise UsageError(f"--address must be auto or HOST:PORT, got {args.address!r}")
+    workers = args.workers if args.workers is not None else (0 if args.address else os.cpu_count() or 1)
+    if workers == 0 and args.address is None:
+        raise UsageError("--workers 0 (the cluster's CPU count) needs --address")
+    out_dir = ensure_writable_dir(args.out)
+    progress, bar = _bar()
+    with bar:
+        report = run_sweep(sweep, out_dir, workers, args.address, args.resume, args.record, progress=progress)
+    print(
+        f"{report.total} runs ({report.skipped} done before, {report.ran} run now in {report.wall_time_s:.1f} s, {report.failed} failed); "
+        f"wrote {report.results}, " + ", ".join(str(p) for p in report.summary)
+    )
+    if report.failed:
+        print(f"omnitwin: {report.failed} runs failed (status and error in {report.results})", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def add_sweep_parser(sub) -> None:
+    p = sub.add_parser("sweep", help="run a sweep file's runs on Ray (local or a cluster); results.parquet and summary.md")
+    p.add_argument("file", help="sweep file (TOML, see sweeps/)")
+    p.add_argument("--out", required=True, help="output folder: results.parquet, summary.md, plots/, parts/")
+    p.add_argument("--workers", type=non_negative_int("--workers"), help="runs at once (default: the CPU count; with --address: the cluster's)")
+    p.add_argument("--address", help="join a running Ray cluster: auto or HOST:PORT (default: start a local Ray)")
+    p.add_argument("--resume", action="store_true", help="go on in an --out folder that holds rows: skip the runs already written")
+    p.add_argument("--record", action="store_true", help="write a Rerun recording of every run (DIR/recordings/)")
+    p.set_defaults(func=cmd_sweep)

@@ -1,0 +1,271 @@
+"""The one way to run many scenario runs: a list of :class:`RunSpec` in, one :class:`RunOutcome`
+per spec out, on Ray (a local Ray started for the call, or a running cluster) or inline.
+
+A run spec is data only: (scenario path, engine, parameter set, seed, member, overrides, record).
+The worker loads the scenario itself, with the overrides mapped onto the TOML data *before*
+validation (:func:`apply_overrides`), so a varied key is checked exactly as if it were written in
+the file. Sweeps (omnitwin.analysis.sweep), the fault break points and noise seeds
+(omnitwin.analysis.reliability) and the ensemble check all call :func:`run_specs`.
+
+Failures: a run that raises, or kills its worker process, is submitted once more; if the retry
+fails too its outcome is ``failed`` with the error text, and the other runs go on. ``member``
+is carried to the outcome; until the ensemble perturbation lands it changes nothing in the run.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import os
+import socket
+import time
+import tomllib
+import traceback
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import ray
+
+from omnitwin.scenario.limits import check_engine_limits
+from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario
+from omnitwin.sim.runner import Recorder, run_scenario
+
+RETRIES = 1  # a failed run is tried once more before it becomes a failed outcome
+BACKENDS = ("ray", "inline")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run. overrides: dotted scenario keys -> values (``"sensing.noise_std_m"``,
+    ``"packages.*.mass_kg"``, ``"duration_s"``), applied to the TOML data before validation.
+    parameter_set and seed, when given, are overrides of the top-level keys of the same name."""
+
+    scenario: str
+    engine: str = "ideal"
+    parameter_set: str | None = None
+    seed: int | None = None
+    member: int = 0
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    record: bool = False
+
+    def all_overrides(self) -> dict[str, Any]:
+        out = dict(self.overrides)
+        if self.parameter_set is not None:
+            out["parameter_set"] = self.parameter_set
+        if self.seed is not None:
+            out["seed"] = self.seed
+        return out
+
+    @property
+    def run_id(self) -> str:
+        """Stable identity of the run (16 hex digits): the same spec gives the same id in any process."""
+        key = [self.scenario, self.engine, self.parameter_set, self.seed, self.member, sorted(self.overrides.items()), self.record]
+        return hashlib.sha256(json.dumps(key, default=str).encode()).hexdigest()[:16]
+
+
+@dataclass
+class RunOutcome:
+    """What came of one spec. status: ok, diverged (the run stopped on a non-physical state) or
+    failed (it raised or killed its worker, twice). wall_time_s: the task's own time, load included."""
+
+    spec: RunSpec
+    status: str
+    error: str = ""
+    metrics: dict | None = None
+    wall_time_s: float = 0.0
+    node: str = ""
+    host: str = ""
+    attempts: int = 1
+
+
+# -- overrides ---------------------------------------------------------------------------------
+
+
+def _set(node: Any, parts: list[str], value: Any, done: str, key: str, path: Path) -> None:
+    def fail(reason: str) -> ScenarioError:
+        return ScenarioError(path, key, reason)
+
+    part, rest = parts[0], parts[1:]
+    here = f"{done}.{part}" if done else part
+    if isinstance(node, list):
+        if part == "*":
+            if not node:
+                raise fail(f"{done} has no entries for '*' to match")
+            for i in range(len(node)):
+                if rest:
+                    _set(node[i], rest, value, f"{done}[{i}]", key, path)
+                else:
+                    node[i] = copy.deepcopy(value)
+            return
+        if not part.isdigit() or int(part) >= len(node):
+            raise fail(f"{done} is a list of {len(node)}: use '*' or an index 0..{len(node) - 1}, got {part!r}")
+        if rest:
+            _set(node[int(part)], rest, value, f"{done}[{part}]", key, path)
+        else:
+            node[int(part)] = copy.deepcopy(value)
+        return
+    if not isinstance(node, dict):
+        raise fail(f"{done} is a value, not a table")
+    if part == "*":
+        raise fail(f"'*' needs a list of tables, and {done or 'the top level'} is a table")
+    if not rest:
+        node[part] = copy.deepcopy(value)
+        return
+    if part not in node:
+        node[part] = {}  # a table the file leaves out ([sensing] with defaults only)
+    _set(node[part], rest, value, here, key, path)
+
+
+def apply_overrides(data: dict, overrides: Mapping[str, Any], path: str | Path) -> dict:
+    """A copy of the scenario's TOML data with each dotted key set. ``*`` matches every entry of
+    an array of tables (``packages.*.mass_kg``), a number one entry (``packages.0.mass_kg``).
+    A key that cannot be placed raises ScenarioError(path, key, reason); one that can but is not
+    a scenario key is rejected by the scenario's own validation, which lists the valid keys."""
+    out = copy.deepcopy(data)
+    for key, value in overrides.items():
+        parts = key.split(".")
+        if not all(parts):
+            raise ScenarioError(path, key, "empty part in the dotted key")
+        _set(out, parts, value, "", key, Path(path))
+    return out
+
+
+def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: str | None = None) -> Scenario:
+    """load_scenario, with overrides applied to the file's data before validation."""
+    path = Path(path)
+    scenario = load_scenario(path)  # the file itself: readable, TOML, valid
+    if not overrides:
+        if engine is not None:
+            check_engine_limits(scenario, engine)
+        return scenario
+    scenario = parse_scenario(apply_overrides(tomllib.loads(path.read_text("utf-8")), overrides, path), path)
+    if engine is not None:
+        check_engine_limits(scenario, engine)
+    return scenario
+
+
+# -- one run -----------------------------------------------------------------------------------
+
+
+def _where() -> tuple[str, str]:
+    node = ray.get_runtime_context().get_node_id() if ray.is_initialized() else "local"
+    return node, socket.gethostname()
+
+
+def execute_spec(spec: RunSpec, recorders: Callable[[RunSpec, Scenario], tuple[Recorder, ...]] | None = None) -> RunOutcome:
+    """Run one spec in this process. An exception becomes a failed outcome (with its text);
+    recorders, if given and spec.record, makes the run's recorders (the io layer's RerunRecorder)."""
+    start = time.perf_counter()
+    node, host = _where()
+    try:
+        scenario = load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine)
+        chosen = recorders(spec, scenario) if (recorders is not None and spec.record) else ()
+        metrics = run_scenario(scenario, spec.engine, chosen).metrics
+    except Exception as exc:
+        text = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        if os.environ.get("OMNITWIN_DEBUG"):
+            text += "\n" + traceback.format_exc()
+        return RunOutcome(spec, "failed", text, None, time.perf_counter() - start, node, host)
+    status = "diverged" if metrics.get("diverged") else "ok"
+    return RunOutcome(spec, status, metrics.get("aborted") or "", metrics, time.perf_counter() - start, node, host)
+
+
+def _call(task: Callable[[RunSpec], RunOutcome], spec: RunSpec) -> RunOutcome:
+    return task(spec)
+
+
+# -- many runs ---------------------------------------------------------------------------------
+
+Task = Callable[[RunSpec], RunOutcome]
+OnResult = Callable[[RunOutcome], None]
+
+
+def run_specs(
+    specs: Iterable[RunSpec],
+    workers: int = 1,
+    address: str | None = None,
+    *,
+    task: Task = execute_spec,
+    on_result: OnResult | None = None,
+    backend: str = "ray",
+) -> list[RunOutcome]:
+    """Run every spec; return the outcomes in the order of specs, and give each to on_result as
+    soon as it is final (in finishing order), so a caller can write it down before the next.
+
+    workers: runs at once. address: None starts a local Ray for this call (num_cpus = workers,
+    no dashboard, loopback only) and shuts it down after; "auto" or "HOST:PORT" joins a running
+    cluster (workers then caps the runs in flight; 0 means the cluster's CPU count). An already
+    initialised Ray in this process is used as it is. backend "inline" runs in this process, one
+    at a time (no isolation: a run that kills its process kills the caller).
+    task: the function run for each spec (module level, so Ray can send it); default execute_spec.
+    """
+    specs = list(specs)
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; valid: {', '.join(BACKENDS)}")
+    if workers < 0 or (workers == 0 and address is None):
+        raise ValueError(f"workers must be >= 1 (0 only with an address), got {workers}")
+    results: dict[int, RunOutcome] = {}
+
+    def finish(i: int, outcome: RunOutcome) -> None:
+        results[i] = outcome
+        if on_result is not None:
+            on_result(outcome)
+
+    if backend == "inline":
+        for i, spec in enumerate(specs):
+            outcome = task(spec)
+            for attempt in range(RETRIES):
+                if outcome.status != "failed":
+                    break
+                outcome = task(spec)
+                outcome.attempts = attempt + 2
+            finish(i, outcome)
+    elif specs:
+        _run_on_ray(specs, workers, address, task, finish)
+    return [results[i] for i in range(len(specs))]
+
+
+def start_ray(workers: int, address: str | None) -> bool:
+    """Initialise Ray unless it already is; True if this call started (and so must shut down) it."""
+    if ray.is_initialized():
+        return False
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
+    if address is None:
+        ray.init(num_cpus=workers, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False, configure_logging=False)
+    else:
+        ray.init(address=address, log_to_driver=False, configure_logging=False)
+    return True
+
+
+def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: Task, finish: Callable[[int, RunOutcome], None]) -> None:
+    started = start_ray(workers, address)
+    try:
+        remote = ray.remote(_call).options(num_cpus=1, max_retries=0)
+        window = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
+        queue = list(enumerate(specs))[::-1]
+        in_flight: dict[Any, tuple[int, int, float]] = {}  # ref -> (index, attempt, submitted at)
+
+        def submit(i: int, attempt: int) -> None:
+            in_flight[remote.remote(task, specs[i])] = (i, attempt, time.perf_counter())
+
+        while queue or in_flight:
+            while queue and len(in_flight) < window:
+                submit(queue.pop()[0], 1)
+            (ref,), _ = ray.wait(list(in_flight), num_returns=1)
+            i, attempt, submitted = in_flight.pop(ref)
+            try:
+                outcome = ray.get(ref)
+            except Exception as exc:  # the worker died (os._exit, OOM kill, a segfault) or Ray lost the task
+                outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}".rstrip(": "))
+                outcome.wall_time_s = time.perf_counter() - submitted
+            outcome.attempts = attempt
+            if outcome.status == "failed" and attempt <= RETRIES:
+                submit(i, attempt + 1)
+                continue
+            finish(i, outcome)
+    finally:
+        if started:
+            ray.shutdown()
