@@ -1,27 +1,29 @@
 """Fault break points on the twin: how large a fault FSTC + FICA survive.
 
-`python -m omnitwin.analysis.reliability [--engine mujoco] [--params physical] [--out FILE.md]` runs the
-two-package crossing (scenarios/paper/two_packages.toml) under growing faults and prints a
+`python -m omnitwin.analysis.reliability [--engine mujoco] [--params physical] [--workers N] [--address A] [--out FILE.md]`
+runs the two-package crossing (scenarios/paper/two_packages.toml) under growing faults and prints a
 markdown table. A case *survives* when no box collides and every package ends within
 DELIVERY_TOLERANCE_M of its trajectory's end point at t = 20 s. The break point is the largest
-fault that survives (the sweep stops at the first failure, larger values are not tried).
+fault before the first that fails (the table stops there).
+
+Every case is a run spec (scenario overrides as dotted keys) run through the one executor,
+omnitwin.sim.executor.run_specs, as `omnitwin sweep` runs: all sizes at once, on local Ray or a
+cluster; a run that fails counts as not surviving, with its error as the detail.
 """
 
 from __future__ import annotations
 
 import argparse
 import datetime
-from dataclasses import replace
 from pathlib import Path
 
 from omnitwin.io.atomic import write_atomic
-from omnitwin.model.params import parameter_set
-from omnitwin.scenario.load import FaultSpec, Scenario, load_scenario
+from omnitwin.sim.executor import RunOutcome, RunSpec, load_with_overrides, run_specs
 from omnitwin.sim.faults import wheel_faults
-from omnitwin.sim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "scenarios" / "paper" / "two_packages.toml"
+NOISE = ROOT / "scenarios" / "paper" / "two_packages_noise.toml"
 DELIVERY_TOLERANCE_M = 0.3
 
 
@@ -31,26 +33,23 @@ def survives(metrics: dict) -> tuple[bool, str]:
     return ok, f"collisions {metrics['collisions']}, min clearance {metrics['min_clearance_m']:.3f} m, worst final error {worst:.3f} m"
 
 
-def dropout_case(base: Scenario, length_s: float) -> Scenario:
-    drops = tuple((t, length_s) for t in range(2, 20, 2))
-    return replace(base, sensing=replace(base.sensing, dropouts_s=drops, dropout_policy="hold"))
+def dropout_case(length_s: float) -> dict:
+    return {"sensing.dropouts": [[t, length_s] for t in range(2, 20, 2)], "sensing.dropout_policy": "hold"}
 
 
-def latency_case(base: Scenario, latency_s: float) -> Scenario:
-    return replace(base, sensing=replace(base.sensing, rate_hz=25.0, latency_s=latency_s))
+def latency_case(latency_s: float) -> dict:
+    return {"sensing.rate_hz": 25.0, "sensing.latency_s": latency_s}
 
 
-def dead_wheel_case(base: Scenario, per_module: int) -> Scenario:
+def dead_wheel_case(per_module: int) -> dict:
     """per_module dead wheels (1 to 3) in every module along both paths."""
-    scenario = replace(base, faults=FaultSpec(dead_wheel_per_module_along=("P1", "P2")))
-    faults = wheel_faults(scenario)
-    if per_module > 1:
-        dead = faults.dead.copy()
-        modules = sorted(set(int(k) // 3 for k in dead.nonzero()[0]))
-        for m in modules:
-            dead[3 * m : 3 * m + per_module] = True
-        scenario = replace(scenario, faults=FaultSpec(dead_wheels=tuple(int(k) for k in dead.nonzero()[0])))
-    return scenario
+    along = {"faults.dead_wheel_per_module_along": ["P1", "P2"]}
+    if per_module == 1:
+        return along
+    dead = wheel_faults(load_with_overrides(BASE, along)).dead.copy()
+    for m in sorted(set(int(k) // 3 for k in dead.nonzero()[0])):
+        dead[3 * m : 3 * m + per_module] = True
+    return {"faults.dead_wheels": [int(k) for k in dead.nonzero()[0]]}
 
 
 SWEEPS = {
@@ -60,14 +59,21 @@ SWEEPS = {
 }
 
 
-def run_sweeps(engine: str, params_name: str) -> list[dict]:
-    base = load_scenario(BASE)
-    params = parameter_set(params_name)
+def _verdict(outcome: RunOutcome) -> tuple[bool, str]:
+    if outcome.metrics is None:
+        return False, f"run failed: {outcome.error}"
+    return survives(outcome.metrics)
+
+
+def run_sweeps(engine: str, params_name: str, workers: int = 1, address: str | None = None) -> list[dict]:
+    cases = [(name, value) for name, (_, values) in SWEEPS.items() for value in values]
+    specs = [RunSpec(str(BASE), engine, params_name, overrides=SWEEPS[name][0](value)) for name, value in cases]
+    verdicts = dict(zip(cases, (_verdict(o) for o in run_specs(specs, workers, address)), strict=True))
     rows = []
-    for name, (make, values) in SWEEPS.items():
+    for name, (_, values) in SWEEPS.items():
         survived = None
         for value in values:
-            ok, detail = survives(run_scenario(make(base, value), engine, params=params).metrics)
+            ok, detail = verdicts[(name, value)]
             rows.append({"fault": name, "value": value, "survives": ok, "detail": detail})
             if not ok:
                 break
@@ -91,18 +97,19 @@ def markdown(rows: list[dict], engine: str, params_name: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def noise_seed_sweep(engine: str, stds_m: tuple[float, ...] = (0.1**0.5, 0.1), seeds: int = 10) -> str:
+def noise_seed_sweep(engine: str, stds_m: tuple[float, ...] = (0.1**0.5, 0.1), seeds: int = 10, workers: int = 1, address: str | None = None) -> str:
     """Collisions of two_packages_noise for each noise reading (std 0.316 m = variance 0.1 m^2,
     or std 0.1 m) over seeds 0..seeds-1, as markdown."""
-    base = load_scenario(ROOT / "scenarios" / "paper" / "two_packages_noise.toml")
+    specs = [RunSpec(str(NOISE), engine, seed=k, overrides={"sensing.noise_std_m": std}) for std in stds_m for k in range(seeds)]
+    outcomes = run_specs(specs, workers, address)
     lines = [
-        f"two_packages_noise on {engine}, {base.parameter_set} parameters, seeds 0-{seeds - 1}:",
+        f"two_packages_noise on {engine}, {load_with_overrides(NOISE, {}).parameter_set} parameters, seeds 0-{seeds - 1}:",
         "",
         "| noise std [m] | collisions per seed | min clearance [m] |",
         "|---|---|---|",
     ]
-    for std in stds_m:
-        runs = [run_scenario(replace(base, seed=k, sensing=replace(base.sensing, noise_std_m=std)), engine).metrics for k in range(seeds)]
+    for i, std in enumerate(stds_m):
+        runs = [o.metrics or {"collisions": "failed", "min_clearance_m": float("nan")} for o in outcomes[i * seeds : (i + 1) * seeds]]
         clear = [m["min_clearance_m"] for m in runs]
         lines.append(f"| {std:.3f} | {[m['collisions'] for m in runs]} | {min(clear):.3f} to {max(clear):.3f} |")
     return "\n".join(lines) + "\n"
@@ -113,12 +120,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--engine", choices=("ideal", "mujoco"), default="mujoco")
     parser.add_argument("--params", choices=("paper", "physical"), default="physical")
     parser.add_argument("--out")
+    parser.add_argument("--workers", type=int, default=1, help="runs at once (one Ray task each)")
+    parser.add_argument("--address", help="join a running Ray cluster (auto or HOST:PORT) instead of starting a local Ray")
     parser.add_argument("--noise-seeds", action="store_true", help="instead: collisions of the noise scenario over seeds, both noise readings")
     args = parser.parse_args(argv)
     if args.noise_seeds:
-        text = noise_seed_sweep(args.engine)
+        text = noise_seed_sweep(args.engine, workers=args.workers, address=args.address)
     else:
-        text = markdown(run_sweeps(args.engine, args.params), args.engine, args.params)
+        text = markdown(run_sweeps(args.engine, args.params, args.workers, args.address), args.engine, args.params)
     print(text, end="")
     if args.out:
         write_atomic(args.out, text.encode())

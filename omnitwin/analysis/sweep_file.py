@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from omnitwin.model.params import PARAMETER_SETS
-from omnitwin.scenario.fields import Field, check_keys, show, validate
+from omnitwin.scenario.fields import REQUIRED, Field, check_keys, show, validate
 from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
 from omnitwin.sim.executor import RunSpec, load_with_overrides
 
@@ -48,7 +48,7 @@ SWEEP = {
 }
 SEED_RANGE = {
     "first": Field("integer", "first seed", 0, lo=0, hi=2**63 - 1),
-    "count": Field("integer", "number of seeds", "<required>", lo=1, hi=MAX_VALUES),
+    "count": Field("integer", "number of seeds", REQUIRED, lo=1, hi=MAX_VALUES),
 }
 
 
@@ -101,7 +101,7 @@ def load_sweep(path: str | Path) -> Sweep:
         raise fail("(file)", f"cannot be read ({exc})") from None
     except tomllib.TOMLDecodeError as exc:
         raise fail("(file)", f"not valid TOML: {exc}") from None
-    top = validate(data, {"sweep": Field("table", "[sweep]", "<required>")}, "", fail)
+    top = validate(data, {"sweep": Field("table", "[sweep]", REQUIRED)}, "", fail)
     raw = dict(top["sweep"])
     check_keys(raw, SWEEP, "sweep.", fail)
     raw_seeds = raw.pop("seeds", None)

@@ -173,6 +173,13 @@ def execute_spec(spec: RunSpec, recorders: Callable[[RunSpec, Scenario], tuple[R
     return RunOutcome(spec, status, metrics.get("aborted") or "", metrics, time.perf_counter() - start, node, host)
 
 
+def _error_text(exc: BaseException) -> str:
+    """One line: the task's own exception when Ray wraps one, else Ray's (WorkerCrashedError: ...)."""
+    cause = exc.cause if isinstance(exc, ray.exceptions.RayTaskError) and exc.cause is not None else exc
+    first = str(cause).strip().splitlines()[0] if str(cause).strip() else ""
+    return f"{type(cause).__name__}: {first}" if first else type(cause).__name__
+
+
 def _call(task: Callable[[RunSpec], RunOutcome], spec: RunSpec) -> RunOutcome:
     return task(spec)
 
@@ -196,7 +203,7 @@ def run_specs(
     soon as it is final (in finishing order), so a caller can write it down before the next.
 
     workers: runs at once. address: None starts a local Ray for this call (num_cpus = workers,
-    no dashboard, loopback only) and shuts it down after; "auto" or "HOST:PORT" joins a running
+    no dashboard) and shuts it down after; "auto" or "HOST:PORT" joins a running
     cluster (workers then caps the runs in flight; 0 means the cluster's CPU count). An already
     initialised Ray in this process is used as it is. backend "inline" runs in this process, one
     at a time (no isolation: a run that kills its process kills the caller).
@@ -234,7 +241,9 @@ def start_ray(workers: int, address: str | None) -> bool:
         return False
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
     if address is None:
-        ray.init(num_cpus=workers, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False, configure_logging=False)
+        # Ray binds its GCS and raylet to this node's own IP (it maps a loopback address to it), so
+        # the ports are guarded by Ray's token authentication, on by default since 2.5x.
+        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False, configure_logging=False)
     else:
         ray.init(address=address, log_to_driver=False, configure_logging=False)
     return True
@@ -258,9 +267,8 @@ def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: T
             i, attempt, submitted = in_flight.pop(ref)
             try:
                 outcome = ray.get(ref)
-            except Exception as exc:  # the worker died (os._exit, OOM kill, a segfault) or Ray lost the task
-                outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}".rstrip(": "))
-                outcome.wall_time_s = time.perf_counter() - submitted
+            except Exception as exc:  # the task raised outside execute_spec, its worker died (os._exit, OOM, a segfault), or Ray lost it
+                outcome = RunOutcome(specs[i], "failed", _error_text(exc), wall_time_s=time.perf_counter() - submitted)
             outcome.attempts = attempt
             if outcome.status == "failed" and attempt <= RETRIES:
                 submit(i, attempt + 1)
