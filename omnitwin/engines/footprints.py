@@ -1,0 +1,86 @@
+"""Footprint queries for many packages at once: which wheels lie under each, and who owns them.
+
+The batched counterparts of ``Floor.wheels_under`` and ``Floor.wheel_owners`` for the batched
+ideal engine and the batched controller. Wheel sets come as one padded (P, K) array of sorted
+wheel indices (padding = ``n_wheels``, which sorts last) instead of P arrays. The arithmetic per
+package is the floor's, element for element (same subtractions, products and comparisons), so the
+sets and owners are identical to the single-package queries; only the candidate search differs:
+a grid of cells at least one footprint circle across, so every circle meets at most 2 x 2 cells.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from omnitwin.model.floor import Floor
+
+FAR_M = 1e30  # coordinates of the padding wheel: outside every footprint
+
+
+class BatchFootprints:
+    """Padded wheel sets of P footprints on one floor (packages of at most ``max_half_diagonal_m``)."""
+
+    def __init__(self, floor: Floor, max_half_diagonal_m: float) -> None:
+        self.floor = floor
+        self.n_wheels = floor.n_wheels
+        self.wheel_xy = np.concatenate([floor.wheel_xy, [[FAR_M, FAR_M]]])
+        cell = 2.0 * max_half_diagonal_m + 1e-6
+        origin = floor.wheel_xy.min(axis=0) - cell  # one empty cell on every side
+        ij = np.floor((floor.wheel_xy - origin) / cell).astype(np.int64)
+        shape = ij.max(axis=0) + 2
+        flat = ij[:, 0] * shape[1] + ij[:, 1]
+        counts = np.bincount(flat, minlength=int(shape[0] * shape[1]))
+        cells = np.full((len(counts), int(counts.max())), self.n_wheels, dtype=np.int64)
+        order = np.argsort(flat, kind="stable")
+        rank = np.arange(len(order)) - np.repeat(np.cumsum(counts) - counts, counts)
+        cells[flat[order], rank] = order
+        self._cells, self._cell, self._origin, self._shape = cells, cell, origin, shape
+
+    def wheels_under(self, pose_xyyaw: np.ndarray, size_xy: np.ndarray) -> np.ndarray:
+        """(P, K) sorted wheel indices under each of P footprints, padded with n_wheels."""
+        pose = np.asarray(pose_xyyaw, dtype=float).reshape(-1, 3)
+        if len(pose) == 0:
+            return np.zeros((0, 0), dtype=np.int64)
+        half = 0.5 * np.asarray(size_xy, dtype=float).reshape(-1, 2)
+        radius = np.hypot(half[:, 0], half[:, 1])
+        xy = np.nan_to_num(pose[:, :2], nan=0.0, posinf=0.0, neginf=0.0)
+        low = np.floor((xy - radius[:, None] - self._origin) / self._cell).astype(np.int64)
+        i0 = np.clip(low[:, 0], 0, self._shape[0] - 2)
+        j0 = np.clip(low[:, 1], 0, self._shape[1] - 2)
+        ny = int(self._shape[1])
+        quad = np.stack([i0 * ny + j0, (i0 + 1) * ny + j0, i0 * ny + j0 + 1, (i0 + 1) * ny + j0 + 1], axis=1)
+        cand = self._cells[quad].reshape(len(pose), -1)
+        d = self.wheel_xy[cand] - pose[:, None, :2]
+        c = np.array([math.cos(y) for y in pose[:, 2]])[:, None]
+        s = np.array([math.sin(y) for y in pose[:, 2]])[:, None]
+        local_x = c * d[..., 0] + s * d[..., 1]
+        local_y = -s * d[..., 0] + c * d[..., 1]
+        inside = (np.abs(local_x) <= half[:, 0:1]) & (np.abs(local_y) <= half[:, 1:2])
+        sets = np.sort(np.where(inside, cand, self.n_wheels), axis=1)
+        width = int(inside.sum(axis=1).max())
+        return sets[:, :width]
+
+    def owners(self, sets: np.ndarray, centres_xy: np.ndarray, packages_per_member: int) -> np.ndarray:
+        """(B, n_wheels) index (within its member) of the package owning each wheel, -1: none.
+
+        The rule of ``omnitwin.model.geometry.nearest_owner``: the nearest centre wins, the
+        first package on a tie (its loop takes a wheel only at a strictly smaller distance)."""
+        n = packages_per_member
+        count, w = len(sets), self.n_wheels
+        members = count // n if n else 0
+        owner = np.full(members * w, -1, dtype=np.int64)
+        valid = sets < w
+        if not np.any(valid):
+            return owner.reshape(members, w)
+        xy = self.wheel_xy[sets]
+        dist = np.hypot(xy[..., 0] - centres_xy[:, None, 0], xy[..., 1] - centres_xy[:, None, 1])
+        package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
+        key = (package // n) * w + sets[valid]
+        local = package % n
+        order = np.lexsort((local, dist[valid], key))
+        first = np.ones(len(order), dtype=bool)
+        first[1:] = key[order][1:] != key[order][:-1]
+        owner[key[order][first]] = local[order][first]
+        return owner.reshape(members, w)

@@ -1,0 +1,79 @@
+"""run_batch gives every member exactly the run it would have alone (compared with ==)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.batch import run_batch
+from omnitwin.sim.runner import RunResult, run_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+ARRAYS = [f.name for f in dataclasses.fields(RunResult) if f.name not in ("context", "metrics", "aborted", "wall_time_s", "diagnostics")]
+WALL_CLOCK = ("wall_time_s", "real_time_factor")
+
+
+def _members(name: str, duration_s: float) -> list:
+    base = load_scenario(ROOT / "scenarios" / f"{name}.toml").with_overrides(duration_s=duration_s)
+    moved = dataclasses.replace(
+        base,
+        packages=tuple(
+            dataclasses.replace(p, body=dataclasses.replace(p.body, start_xyyaw=(p.body.start_xyyaw[0] + 0.3, p.body.start_xyyaw[1] + 0.2, 0.0)))
+            for p in base.packages
+        ),
+    )
+    return [base, base.with_overrides(seed=7), moved, base.with_overrides(seed=3)]
+
+
+def assert_same_run(batch: RunResult, single: RunResult) -> None:
+    for name in ARRAYS:
+        a, b = getattr(batch, name), getattr(single, name)
+        assert a.dtype == b.dtype and a.shape == b.shape, name
+        assert np.array_equal(a, b, equal_nan=True), name
+    assert batch.diagnostics.keys() == single.diagnostics.keys()
+    for name, value in single.diagnostics.items():
+        assert np.array_equal(batch.diagnostics[name], value), name
+    assert batch.aborted == single.aborted
+    strip = lambda m: {k: v for k, v in m.items() if k not in WALL_CLOCK}  # noqa: E731
+    assert strip(batch.metrics) == strip(single.metrics)
+
+
+@pytest.mark.parametrize(
+    ("name", "duration_s"),
+    [
+        ("paper/four_packages", 6.0),  # several packages + FICA
+        ("paper/two_packages_noise", 4.0),  # camera noise: one generator per member
+        ("paper/static_obstacle", 3.0),
+        ("faults/seized_wheels", 3.0),
+        ("faults/dead_wheel_per_module", 3.0),
+        ("faults/drive_limits", 3.0),
+        ("faults/latency_40ms_25fps", 2.0),
+        ("crowding/crowd_12", 2.0),
+    ],
+)
+def test_batch_members_equal_single_runs(name: str, duration_s: float) -> None:
+    members = _members(name, duration_s)
+    batch = run_batch(members)
+    assert not np.array_equal(batch[0].true_xyyaw, batch[2].true_xyyaw)  # the members differ
+    for scenario, result in zip(members, batch, strict=True):
+        assert_same_run(result, run_scenario(scenario, "ideal"))
+
+
+def test_batch_with_a_parameter_sweep_and_pid() -> None:
+    members = _members("paper/pid_case1", 3.0)[:2]
+    params = [parameter_set("paper"), parameter_set("physical")]
+    batch = run_batch(members, params=params)
+    for scenario, p, result in zip(members, params, batch, strict=True):
+        assert_same_run(result, run_scenario(scenario, "ideal", params=p))
+
+
+def test_batch_refuses_different_floors() -> None:
+    a = load_scenario(ROOT / "scenarios" / "paper" / "two_packages.toml").with_overrides(duration_s=0.1)
+    b = dataclasses.replace(a, floor=dataclasses.replace(a.floor, width_m=12.0))
+    with pytest.raises(ValueError, match="floor"):
+        run_batch([a, b])
