@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from omnitwin.analysis.bench import bench
+from omnitwin.analysis.bench_batch import lane_grid_scenario
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.batch import run_batch
@@ -77,3 +80,25 @@ def test_batch_refuses_different_floors() -> None:
     b = dataclasses.replace(a, floor=dataclasses.replace(a.floor, width_m=12.0))
     with pytest.raises(ValueError, match="floor"):
         run_batch([a, b])
+
+
+def test_bench_writes_the_stable_keys() -> None:
+    """`bench --json` keys that readers rely on (figures only: no timing is asserted)."""
+    scenario = load_scenario(ROOT / "scenarios" / "paper" / "two_packages.toml").with_overrides(duration_s=0.1)
+    report = bench(scenario, record=False, members=2, short_s=0.1, with_scaling=True, scaling_options={"packages": (1, 2), "areas": ((10.0, 10.0),)})
+    assert isinstance(report["twin"]["real_time_factor"], float)
+    assert isinstance(report["ideal"]["real_time_factor"], float)
+    assert report["ideal_batch"]["members"] == 2
+    assert isinstance(report["ideal_batch"]["aggregate_real_time_factor"], float)
+    assert isinstance(report["twin_concurrent"]["speedup"], float)
+    assert isinstance(report["full_floor_ratio"]["ratio"], float)
+    assert [r["packages"] for r in report["scaling"]["packages"]] == [1, 2]
+    assert [r["floor_m"] for r in report["scaling"]["area"]] == [[10.0, 10.0]]
+    json.dumps(report)
+
+
+def test_lane_grid_puts_two_lanes_per_row_when_rows_would_touch() -> None:
+    base = load_scenario(ROOT / "scenarios" / "paper" / "four_packages.toml")
+    s = lane_grid_scenario(base, 24, base.floor)
+    ys = sorted({p.body.start_xyyaw[1] for p in s.packages})
+    assert len(s.packages) == 24 and len(ys) == 12 and min(np.diff(ys)) >= 0.5

@@ -22,6 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from omnitwin.analysis.bench_batch import full_floor_ratio, ideal_batch_figures, scaling, twin_concurrent
 from omnitwin.analysis.report import machine_info as platform_info
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.io.recording import RerunRecorder
@@ -129,7 +130,18 @@ def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: i
     return timers
 
 
-def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers: bool = False) -> dict:
+def bench(
+    scenario: Scenario,
+    record: bool = True,
+    layout: str = "auto",
+    levers: bool = False,
+    members: int = 64,
+    short_s: float = 3.0,
+    with_scaling: bool = False,
+    scaling_options: dict | None = None,
+) -> dict:
+    """Every figure of `omnitwin bench`; short_s [s] is the simulated time of the batch, concurrency,
+    full-floor and scaling rows (each against its reference, measured in this run)."""
 
     params = parameter_set(scenario.parameter_set)
     options = {"layout": layout}
@@ -149,6 +161,13 @@ def bench(scenario: Scenario, record: bool = True, layout: str = "auto", levers:
     report["ideal"] = timed_run(scenario, "ideal", params, record)
     report["mujoco_stage_ms_per_step"] = mujoco_stage_times(scenario, params, options)
     report["ratio_ideal_over_mujoco_speed"] = report["ideal"]["real_time_factor"] / report["mujoco"]["real_time_factor"]
+    report["twin"] = report["mujoco"]  # the stable name; "mujoco" kept for older readers
+    short = scenario.with_overrides(duration_s=min(short_s, scenario.duration_s))
+    report["ideal_batch"] = ideal_batch_figures(short, members)
+    report["twin_concurrent"] = twin_concurrent(short)
+    report["full_floor_ratio"] = full_floor_ratio(scenario, min(short_s, 1.0, scenario.duration_s))
+    if with_scaling:
+        report["scaling"] = scaling(scenario, min(short_s, scenario.duration_s), layout=layout, **(scaling_options or {}))
     if levers:
         report["levers"] = lever_table(scenario, params, record)
     return report
@@ -204,6 +223,21 @@ def format_report(r: dict) -> str:
         "python stages, ms per control step (median): " + ", ".join(f"{k} {v['median']:.3f}" for k, v in m["python_stage_ms_per_control_step"].items()),
         "mujoco stages, ms per physics step (mean): " + ", ".join(f"{k} {v:.3f}" for k, v in r["mujoco_stage_ms_per_step"].items() if v > 0),
     ]
+    b, c, f = r["ideal_batch"], r["twin_concurrent"], r["full_floor_ratio"]
+    lines.append(
+        f"ideal batch: {b['members']} members, aggregate real-time factor {b['aggregate_real_time_factor']:.1f} per core "
+        f"(single run beside it {b['single_real_time_factor']:.1f}: {b['speedup_per_member']:.1f}x per member)"
+    )
+    lines.append(f"twin members on {c['threads']} threads: {c['speedup']:.2f}x the sequential speed")
+    lines.append(f"full floor in MuJoCo: {f['ratio']:.2f}x the window layout's ms per physics step")
+    for row in r.get("scaling", {}).get("packages", []) + r.get("scaling", {}).get("area", []):
+        lines.append(
+            f"  scaling {row['packages']:>2} packages {row['floor_m'][0]:g}x{row['floor_m'][1]:g} m: {row['ms_per_physics_step']:.3f} ms/step, "
+            f"{row['ratio_to_reference']:.2f}x the reference row, real-time factor {row['real_time_factor']:.2f}"
+        )
+    if "scaling" in r:
+        fit = r["scaling"]["fit_reference_normalised"]
+        lines.append(f"  fit: ms/step = {fit['a_ms']:.3f} + {fit['b_ms_per_package']:.4f} x packages")
     for row in r.get("levers", []):
         lines.append(
             f"  lever {row['lever']}: {row['ms_per_physics_step_median']:.3f} ms/physics step, "

@@ -34,6 +34,16 @@ def _count_arg(text: str) -> int:
     return n
 
 
+def _members_arg(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--members must be an integer, got {text!r}") from None
+    if not 1 <= n <= 1024:
+        raise argparse.ArgumentTypeError(f"--members must be between 1 and 1024, got {n}")
+    return n
+
+
 def add_bench_parser(sub) -> None:
     p = sub.add_parser("bench", help="measure the twin's speed (and the ideal engine's) on the four-package scenario")
     p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
@@ -43,6 +53,9 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
     p.add_argument("--no-record", action="store_true")
     p.add_argument("--levers", action="store_true", help="also measure each speed lever alone")
+    p.add_argument("--members", type=_members_arg, default=64, help="ideal batch size (default 64)")
+    p.add_argument("--short", type=positive_float("--short"), default=3.0, help="simulated seconds of the batch, concurrency and scaling rows")
+    p.add_argument("--scaling", action="store_true", help="also the twin's cost against packages (1..24) and floor area")
     p.add_argument("--json", help="write the figures to this file")
     p.set_defaults(func=cmd_bench)
 
@@ -57,7 +70,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
         scenario = scenario.with_overrides(duration_s=args.duration)
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-    report = bench(scenario, record=not args.no_record, layout=args.layout, levers=args.levers)
+    report = bench(
+        scenario, record=not args.no_record, layout=args.layout, levers=args.levers, members=args.members, short_s=args.short, with_scaling=args.scaling
+    )
     print(format_report(report))
     if args.json:
         write_json_atomic(args.json, report)

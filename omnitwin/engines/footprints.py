@@ -10,8 +10,6 @@ a grid of cells at least one footprint circle across, so every circle meets at m
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from omnitwin.model.floor import Floor
@@ -53,8 +51,7 @@ class BatchFootprints:
         quad = np.stack([i0 * ny + j0, (i0 + 1) * ny + j0, i0 * ny + j0 + 1, (i0 + 1) * ny + j0 + 1], axis=1)
         cand = self._cells[quad].reshape(len(pose), -1)
         d = self.wheel_xy[cand] - pose[:, None, :2]
-        c = np.array([math.cos(y) for y in pose[:, 2]])[:, None]
-        s = np.array([math.sin(y) for y in pose[:, 2]])[:, None]
+        c, s = np.cos(pose[:, 2:3]), np.sin(pose[:, 2:3])  # libm's, as math.cos (tests/test_batch.py)
         local_x = c * d[..., 0] + s * d[..., 1]
         local_y = -s * d[..., 0] + c * d[..., 1]
         inside = (np.abs(local_x) <= half[:, 0:1]) & (np.abs(local_y) <= half[:, 1:2])

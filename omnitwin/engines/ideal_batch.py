@@ -100,12 +100,16 @@ class BatchIdealPlant:
         return index[inverse.reshape(-1)]
 
     def _free_wheels(self, under: np.ndarray, voltages: np.ndarray) -> None:
+        """Every wheel through the free 2 x 2 ZOH (gemm columns do not depend on the others),
+        kept only where the wheel is free and driven."""
         free = ~under & self.live
         for k, model in enumerate(self._models):
-            rows = free & (self.model_of == k)[:, None]
-            state = np.stack([self.omega[rows], self.current[rows]])
-            new = model._free_phi @ state + model._free_gamma @ voltages[rows][None]
-            self.omega[rows], self.current[rows] = new[0], new[1]
+            rows = slice(None) if len(self._models) == 1 else self.model_of == k
+            state = np.stack([self.omega[rows].reshape(-1), self.current[rows].reshape(-1)])
+            new = model._free_phi @ state + model._free_gamma @ voltages[rows].reshape(1, -1)
+            shape = self.omega[rows].shape
+            self.omega[rows] = np.where(free[rows], new[0].reshape(shape), self.omega[rows])
+            self.current[rows] = np.where(free[rows], new[1].reshape(shape), self.current[rows])
         if self.any_faults:
             coast = np.array([m._coast_decay for m in self._models])[self.model_of]
             dead_free = ~under & self.dead
