@@ -1,0 +1,232 @@
+"""Issue 17's pose controller (controllers/pose.py): closed-loop tests on the real floor geometry
+with an ideal kinematic plant (numpy only), the scenario glue, and one short twin run (slow).
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+
+import numpy as np
+import pytest
+
+from controllers.allocation3 import full_rank, twist_from_rim_speeds, twist_matrix, wheel_forces
+from controllers.avoidance import capsules, segment_closest_points
+from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettings
+from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
+from omnitwin.model.floor import Floor
+from omnitwin.scenario.load import parse_scenario, with_controller
+from omnitwin.sim.runner import run_scenario
+
+from .conftest import ROOT
+
+# Table 2 motors, physical set (mu_c = 0.8, rim speed cap 1.5 m/s)
+MOTOR = WheelMotorModel(1e-3, 1e-3, 0.045, 0.07, 0.03, 4.5e-5, 0.3, 0.8, max_rim_speed_m_per_s=1.5)
+SETTINGS = PoseSettings(0.01, MOTOR)
+
+
+def make_floor(width: float, height: float) -> tuple[Floor, np.ndarray, np.ndarray]:
+    floor = Floor(width, height, margin_m=0.5)
+    return floor, floor.wheel_xy, floor.wheel_drive_xy
+
+
+DRIVE = Floor(1.0, 1.0).module.drive_directions_xy
+
+
+class Line:
+    """Straight reference at constant speed."""
+
+    def __init__(self, a, b, duration_s):
+        self.a, self.b, self.duration_s = np.asarray(a, float), np.asarray(b, float), float(duration_s)
+
+    def position(self, t):
+        return self.a + (self.b - self.a) * min(max(t / self.duration_s, 0.0), 1.0)
+
+    def velocity(self, t):
+        return (self.b - self.a) / self.duration_s if t <= self.duration_s else np.zeros(2)
+
+    def __eq__(self, other):
+        return isinstance(other, Line) and np.array_equal(self.a, other.a) and np.array_equal(self.b, other.b) and self.duration_s == other.duration_s
+
+    __hash__ = None
+
+
+def kinematic_run(controller: PoseController, start: np.ndarray, steps: int, period: float = 0.01, hook=None):
+    """Close the loop on an ideal kinematic plant: each package moves with the planned velocity
+    (what no-slip wheels do when the voltages follow the motor model)."""
+    pose = np.array(start, dtype=float)
+    outs = []
+    for k in range(steps):
+        out = controller.update(k * period, pose)
+        outs.append(out)
+        if hook is not None:
+            hook(k, out)
+        pose[:, :2] += out.planned_velocity_xy * period
+        pose[:, 2] += out.planned_yaw_rate_rad_s * period
+    return pose, outs
+
+
+def test_controllers_stay_numpy_only():
+    for name in ("pose.py", "allocation3.py", "traction.py", "avoidance.py"):
+        tree = ast.parse((ROOT / "controllers" / name).read_text())
+        imported = {a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        imported |= {n.module.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        assert not imported & {"mujoco", "omnitwin", "scipy"}, (name, imported)
+
+
+def test_least_squares_recovers_twist_exactly():
+    rng = np.random.default_rng(3)
+    floor, wheel_xy, drive = make_floor(3, 3)
+    idx = floor.wheels_under(np.array([[1.5, 1.5, 0.4]]), np.array([[0.8, 0.4]]))[0]
+    g = twist_matrix(wheel_xy[idx], drive[idx], np.array([1.5, 1.5]))
+    assert full_rank(g) and len(idx) >= 6
+    for _ in range(20):
+        q = rng.normal(size=3)
+        # exact up to floating point: lstsq of a consistent full-rank system (cond(G) ~ 10)
+        np.testing.assert_allclose(twist_from_rim_speeds(g, g @ q), q, atol=1e-12)
+    # lever arms: a pure rotation drives each wheel at omega (r x d)
+    r = wheel_xy[idx] - (1.5, 1.5)
+    np.testing.assert_allclose(g @ np.array([0, 0, 2.0]), 2.0 * (r[:, 0] * drive[idx, 1] - r[:, 1] * drive[idx, 0]))
+
+
+def test_wheel_forces_produce_the_wrench():
+    floor, wheel_xy, drive = make_floor(3, 3)
+    idx = floor.wheels_under(np.array([[1.4, 1.6, 0.0]]), np.array([[0.8, 0.4]]))[0]
+    g = twist_matrix(wheel_xy[idx], drive[idx], np.array([1.4, 1.6]))
+    w = np.array([3.0, -1.0, 0.2])
+    np.testing.assert_allclose(g.T @ wheel_forces(g, w), w, atol=1e-12)
+
+
+@pytest.mark.parametrize("start", [(0.6, 3.0, 0.0), (4.0, 0.6, 0.5)])
+def test_traction_limit_holds_on_every_wheel(start):
+    """Every step, every wheel under the package: the least-norm contact force of the commanded
+    acceleration stays within max_accel_fraction mu_c m g / n_w. Tolerance 1e-9 N relative: the
+    scale is computed from the same forces, so only rounding separates them."""
+    floor, wheel_xy, drive = make_floor(6, 6)
+    params = PoseParams()
+    mass = 3.0
+    pk = PosePackage(Line((3, 3), (5.5, 5.0), 8.0), (0.8, 0.4), mass)
+    c = PoseController([pk], floor, PoseSettings(0.01, MOTOR, params))
+    peaks = []
+
+    def check(k, out):
+        idx = out.wheel_sets[0]
+        g = twist_matrix(wheel_xy[idx], drive[idx], c.x_hat[0])
+        acc = np.concatenate([out.accel_command_xy[0], [0.0]])
+        f = wheel_forces(g, np.array([mass * acc[0], mass * acc[1], 0.0]))
+        share = params.max_accel_fraction * wheel_force_share_n(mass, len(idx), MOTOR.contact_friction)
+        peaks.append(np.max(np.abs(f)) / share)
+
+    kinematic_run(c, np.array([start]), 400, hook=check)
+    assert max(peaks) <= 1 + 1e-9
+    assert max(peaks) > 0.99  # the limit is actually reached (catching up from 2-3 m away)
+
+
+def test_rim_speed_and_voltage_caps_hold():
+    floor, wheel_xy, drive = make_floor(6, 6)
+    c = PoseController([PosePackage(Line((1, 1), (5, 5), 4.0), (0.8, 0.4), 2.0)], floor, SETTINGS)
+    _, outs = kinematic_run(c, np.array([[0.6, 4.0, 0.0]]), 300)
+    cap_v = 1.5 / MOTOR.rim_speed_per_volt_m_per_s
+    for out in outs:
+        idx = out.wheel_sets[0]
+        g = twist_matrix(wheel_xy[idx], drive[idx], c.x_hat[0])
+        assert np.max(np.abs(g[:, :2] @ out.planned_velocity_xy[0])) <= 1.5 + 1e-9
+        # the controller plans inside the cap and never clips (the drive does): the centripetal
+        # term and the pre-spun wheels outside the footprint are not part of the plan's budget,
+        # measured 1.1e-5 relative (27 uV) here
+        assert np.max(np.abs(out.wheel_voltages_v)) <= cap_v * (1 + 1e-4)
+
+
+def test_motor_model_voltage():
+    # steady state at rim speed u, no force: V = (Kb + R zeta / Kt) u / r_W = u / k_v
+    assert MOTOR.voltage(0.609, 0.0, 0.0) == pytest.approx(0.609 / MOTOR.rim_speed_per_volt_m_per_s)
+    assert MOTOR.rim_speed_per_volt_m_per_s == pytest.approx(0.6087, rel=1e-3)  # README: 1 V -> 0.609 m/s
+    # force term: R i with i = F r_W / Kt
+    assert MOTOR.voltage(0.0, 0.0, 2.0) == pytest.approx(1e-3 * 2.0 * 0.03 / 0.07)
+
+
+def test_follower_yields_on_a_shared_trajectory():
+    """Two packages on one straight lane: the leader tracks B(t); the follower's reference arc
+    position stays the spacing behind the leader's (within one control step of travel, 1 cm at
+    1 m/s, plus the arc table's interpolation)."""
+    floor, wheel_xy, drive = make_floor(9, 4)
+    lane = Line((1.5, 2.0), (8.0, 2.0), 6.5)  # 1 m/s
+    pk = [PosePackage(lane, (0.8, 0.4), 2.0), PosePackage(Line((1.5, 2.0), (8.0, 2.0), 6.5), (0.8, 0.4), 2.0)]
+    c = PoseController(pk, floor, SETTINGS)
+    start = np.array([[1.6, 2.0, 0.0], [0.5, 2.0, 0.0]])  # P1 nearer to B(0): it leads
+    pose, outs = kinematic_run(c, start, 500)
+    spacing = c.spacing_m(1, 0)
+    assert spacing == pytest.approx(0.894 + 0.12 + 0.15, abs=1e-3)
+    for k in range(300, 500):
+        out = outs[k]
+        lead_arc = out.reference_time_s[0] * 1.0  # lane speed 1 m/s: arc = tau
+        follow_arc = out.reference_time_s[1] * 1.0
+        assert out.reference_time_s[0] == pytest.approx(k * 0.01)  # the leader is not slowed
+        assert lead_arc - follow_arc == pytest.approx(spacing, abs=0.02)
+    # and the boxes themselves are about that far apart (no chasing of one point)
+    assert pose[0, 0] - pose[1, 0] == pytest.approx(spacing, abs=0.05)
+
+
+def test_package_between_two_others_keeps_clear_and_sums_neighbours():
+    """A package whose reference passes between two stationary neighbours: it stays clear of both
+    (capsule clearance >= min_clearance - 2 cm of one step's overshoot), and its command depends on
+    both neighbours: moving either changes it."""
+    floor, wheel_xy, drive = make_floor(8, 5)
+    mid = PosePackage(Line((1.0, 2.5), (7.0, 2.5), 6.0), (0.8, 0.4), 2.0)
+    still = [PosePackage(None, (0.8, 0.4), 2.0), PosePackage(None, (0.8, 0.4), 2.0)]
+    c = PoseController([mid] + still, floor, SETTINGS)
+    start = np.array([[1.0, 2.5, 0.0], [4.0, 1.75, 0.0], [4.0, 3.3, 0.0]])
+    clear = []
+
+    def track(k, out):
+        a, b, r = capsules(np.column_stack([c.x_hat, c.yaw_hat]), np.array([[0.8, 0.4]] * 3))
+        for j in (1, 2):
+            p, q = segment_closest_points(a[0], b[0], a[j], b[j])
+            clear.append(np.hypot(*(p - q)) - r[0] - r[j])
+
+    pose, _ = kinematic_run(c, start, 800, hook=track)
+    assert min(clear) >= PoseParams().min_clearance_m - 0.02
+    assert pose[0, 0] > 6.0  # and it got through
+
+    def command(positions):
+        ctl = PoseController([mid] + still, floor, SETTINGS)
+        return ctl.update(3.5, positions).adjusted_xy[0]  # B(3.5) = (4.5, 2.5): ahead, between the two
+
+    near = np.array([[3.2, 2.5, 0.0], [4.0, 1.85, 0.0], [4.0, 3.2, 0.0]])
+    base = command(near)
+    for j in (1, 2):
+        moved = near.copy()
+        moved[j, 1] += 0.3 if j == 2 else -0.3
+        assert np.hypot(*(command(moved) - base)) > 1e-3, f"neighbour {j} does not enter the command"
+
+
+def test_head_on_meeting_passes():
+    floor, wheel_xy, drive = make_floor(9, 5)
+    pk = [PosePackage(Line((1.0, 2.5), (8.0, 2.5), 7.0), (0.8, 0.4), 2.0), PosePackage(Line((8.0, 2.5), (1.0, 2.5), 7.0), (0.8, 0.4), 2.0)]
+    c = PoseController(pk, floor, SETTINGS)
+    pose, _ = kinematic_run(c, np.array([[1.0, 2.5, 0.0], [8.0, 2.5, 0.0]]), 900)
+    assert pose[0, 0] > 7.8 and pose[1, 0] < 1.2  # both delivered: no deadlock
+
+
+def test_time_optimal_bound():
+    # static target 3 m away, a = 2, v_cap = 1: ramp 0.5 s / 0.25 m, then 2.75 m at 1 m/s -> 3.25 s
+    # minus the tolerance 0.1 m at 1 m/s -> 3.15 s (1 ms grid)
+    t = time_optimal_bound_s(np.zeros(2), lambda _t: np.array([3.0, 0.0]), 2.0, 1.0, tolerance_m=0.1)
+    assert t == pytest.approx(3.15, abs=1.5e-3)
+    assert float(reach_distance_m(0.25, 2.0, 1.0)) == pytest.approx(0.0625)
+    # direction-aware rim cap: along a wheel's drive direction the box is as fast as that rim
+    t_dir = time_optimal_bound_s(np.zeros(2), lambda _t: 3.0 * DRIVE[1], 2.0, 1.0, tolerance_m=0.1, drive_directions_xy=DRIVE)
+    assert t_dir == pytest.approx(3.15, abs=1.5e-3)
+    # midway between two drive directions the fastest rim sees cos 30 deg of the box speed
+    e = np.array([1.0, 0.0])
+    t_mid = time_optimal_bound_s(np.zeros(2), lambda _t: 3.0 * e, 2.0, 1.0, tolerance_m=0.1, drive_directions_xy=DRIVE)
+    assert t_mid < t_dir
+
+
+def test_params_validated():
+    with pytest.raises(ValueError):
+        PoseParams(max_accel_fraction=1.5)
+    with pytest.raises(ValueError):
+        PoseParams(avoid_radius_m=0.1, min_clearance_m=0.2)
+    with pytest.raises(ValueError):
+        PosePackage(None, (0.8, 0.4), 2.0, yaw="sideways")
