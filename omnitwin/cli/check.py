@@ -9,10 +9,11 @@ from pathlib import Path
 
 from omnitwin.analysis.check import default_scenarios, evaluate, expectation_table, format_table, parameter_sets_expected, suggest_expectations
 from omnitwin.cli.args import EXIT_FAILED, UsageError
+from omnitwin.cli.run import add_controller_flag
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS, parameter_set
-from omnitwin.scenario.load import ENGINES, load_scenario
+from omnitwin.scenario.load import ENGINES, load_scenario, with_controller
 from omnitwin.sim.runner import run_scenario
 
 
@@ -22,6 +23,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         raise UsageError("no scenario files given and none found under ./scenarios")
     engines = list(ENGINES) if args.engine == "all" else [args.engine]
     scenarios = [load_scenario(p, engine="mujoco" if "mujoco" in engines else "ideal") for p in paths]
+    if args.controller is not None:
+        scenarios = [with_controller(s, args.controller) for s in scenarios]
     out_dir = ensure_writable_dir(args.out)
     check_json = output_path(out_dir, "check.json")
     rows = []
@@ -63,6 +66,7 @@ def add_check_parsers(sub) -> None:
     check.add_argument("--engine", choices=(*ENGINES, "all"), default="all")
     check.add_argument("--out", default="runs")
     check.add_argument("--params", choices=tuple(PARAMETER_SETS), help="only this parameter set's expectations")
+    add_controller_flag(check)
     check.set_defaults(func=cmd_check)
     suggest = sub.add_parser("suggest-expect", help="run a scenario and print [expect] bounds from what it measures")
     suggest.add_argument("scenario")

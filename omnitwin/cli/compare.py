@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -14,12 +15,13 @@ from omnitwin.analysis.report import machine_info, summary_markdown
 from omnitwin.analysis.verdict import verdict_sentence
 from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
 from omnitwin.cli.progress import Progress
+from omnitwin.cli.run import add_controller_flag
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.limits import check_engine_limits, check_run_size
-from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
+from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario, with_controller
 
 
 def add_compare_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -33,6 +35,7 @@ def add_compare_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--engines", default=",".join(DEFAULT_ENGINES), help="the two engines to compare, reference first (default: ideal,mujoco)")
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
     p.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
+    add_controller_flag(p)
     p.set_defaults(func=cmd_compare)
     return p
 
@@ -55,6 +58,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     else:
         paths = [Path(args.scenario)]
     scenarios = [load_scenario(p).with_overrides(seed=args.seed, duration_s=args.duration) for p in paths]  # bad input fails before any output
+    if args.controller is not None:
+        scenarios = [replace(with_controller(s, args.controller), name=f"{s.name}.{args.controller}") for s in scenarios]
     for s in scenarios:
         if s.control_period_s > s.duration_s:
             raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")

@@ -15,7 +15,8 @@ from omnitwin.io.paths import output_path
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.limits import check_run_size
-from omnitwin.scenario.load import ENGINES, Scenario, load_scenario
+from omnitwin.scenario.load import ENGINES, Scenario, load_scenario, with_controller
+from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
 from omnitwin.sim.runner import run_scenario
 
 
@@ -50,9 +51,13 @@ def run_one(
     record_hz: float,
     quiet: bool = False,
     params: str | None = None,
+    controller: str | None = None,
 ) -> dict:
     scenario = scenario.with_overrides(seed=seed, duration_s=duration)
     stem = f"{scenario.name}.{engine}"
+    if controller is not None:  # every tracked package switched (issue 17): its own file names
+        scenario = with_controller(scenario, controller)
+        stem += f".{controller}"
     if params is not None and params != scenario.parameter_set:
         scenario = replace(scenario, parameter_set=params)
         stem += f".{params}"  # never overwrite the scenario's own-set files
@@ -76,7 +81,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
     check_run_size(scenario.with_overrides(duration_s=duration))
     out_dir = ensure_writable_dir(args.out)
-    metrics = run_one(scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
+    record = not args.no_record
+    metrics = run_one(scenario, args.engine, out_dir, args.seed, args.duration, record, args.record_hz, params=args.params, controller=args.controller)
     if metrics.get("aborted"):
         print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
         return EXIT_FAILED if metrics.get("diverged") else EXIT_INTERRUPTED
@@ -93,4 +99,9 @@ def add_run_parser(sub) -> None:
     run.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
     run.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
     run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
+    add_controller_flag(run)
     run.set_defaults(func=cmd_run)
+
+
+def add_controller_flag(parser) -> None:
+    parser.add_argument("--controller", choices=SWITCHABLE_CONTROLLERS, help="switch every tracked package to this controller (e.g. pose)")

@@ -12,6 +12,7 @@ from dataclasses import fields, replace
 
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
+from controllers.pose import YAW_MODES
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.model.trajectory import NAMED_CURVES
 from omnitwin.scenario.fields import NAME_RULE, REQUIRED, Field
@@ -77,6 +78,7 @@ SENSING = {
     "latency_s": _nonneg("frame age [s]", 60.0),
     "dropouts": Field("pairs", "[start_s, duration_s] camera outages, at most 1000", lo=0.0, hi=DAY_S, length=1000),
     "dropout_policy": Field("choice", "what the controller sees in an outage", choices=DROPOUT_POLICIES, what="policy"),
+    "yaw_noise_std_deg": _nonneg("camera yaw noise, std [deg]", 180.0),
 }
 FAULTS = {
     "dead_wheels": Field("ints", "wheel indices with no drive", length=10**6),
@@ -115,9 +117,11 @@ PACKAGE = {
         length=MAX_CURVE_POINTS,
     ),
     "trajectory_duration_s": Field("number", f"time to run the curve [s] (default: duration_s; mean speed <= {MAX_PACKAGE_SPEED_M_S:g} m/s)", lo=0.1, hi=DAY_S),
-    "controller": Field("choice", "tracking controller", "fstc", choices=tuple(TRACKING_KINDS), what="controller"),
+    "controller": Field("choice", "tracking controller", "fstc", choices=(*TRACKING_KINDS, "pose"), what="controller"),
     "fica": Field("bool", "obstacle avoidance (FICA) on", True),
     "feedforward": Field("bool", "reference velocity feedforward", False),
+    # a string (YAW_MODES) is checked by the loader before this table: the Field is the angle
+    "yaw": Field("number", f"pose yaw target: {' or '.join(map(repr, YAW_MODES))} or an angle [rad] (default 'hold')", lo=-MAX_COORD_M, hi=MAX_COORD_M),
 }
 OBSTACLE = {"name": Field("name", f"{NAME_RULE} (default O1, O2, ...)"), "size_m": _BOX_SIZE, "pose": _POSE}
 PID = {"closed_loop_time_constant_s": _pos("SIMC closed-loop time constant [s]", 100.0, 0.25)}

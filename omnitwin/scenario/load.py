@@ -22,6 +22,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from controllers.fstc import FstcParams
+from controllers.pose import YAW_MODES
 from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
 from omnitwin.model.params import DriveLimits
@@ -55,6 +56,7 @@ from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's
     Scenario,
     ScenarioError,
     SensingSpec,
+    with_controller,
 )
 
 MAX_FILE_BYTES = 16 * 2**20
@@ -190,6 +192,11 @@ def _box(values: dict, prefix: str, pose_key: str, default_name: str, fail: Fail
 
 def _package(entry: dict, i: int, floor: Floor, duration_s: float, fail: Fail) -> PackageSpec:
     prefix = f"packages[{i}]."
+    yaw = entry.get("yaw", "hold")
+    if isinstance(yaw, str):  # a yaw mode; an angle is a number key of PACKAGE
+        if yaw not in YAW_MODES:
+            raise fail(prefix + "yaw", f"unknown yaw mode {show(yaw)}; valid: {', '.join(YAW_MODES)} or an angle in rad")
+        entry = {k: v for k, v in entry.items() if k != "yaw"}
     values = validate(entry, PACKAGE, prefix, fail)
     body = _box(values, prefix, "start", f"P{i + 1}", fail)
     controller = values["controller"]
@@ -198,7 +205,7 @@ def _package(entry: dict, i: int, floor: Floor, duration_s: float, fail: Fail) -
         trajectory = _trajectory(values, prefix, floor, duration_s, fail)
     elif controller != "none":
         raise fail(prefix + "trajectory", f"required for a {controller} package")
-    return PackageSpec(body, controller, trajectory, values["fica"], values["feedforward"])
+    return PackageSpec(body, controller, trajectory, values["fica"], values["feedforward"], yaw=values.get("yaw", yaw))
 
 
 def _trajectory(values: dict, prefix: str, floor: Floor, duration_s: float, fail: Fail) -> BezierTrajectory:

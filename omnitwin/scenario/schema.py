@@ -14,6 +14,7 @@ from omnitwin.model.params import DriveLimits
 from omnitwin.model.trajectory import BezierTrajectory
 
 ENGINES = ("ideal", "mujoco")
+SWITCHABLE_CONTROLLERS = ("fstc", "pid", "pose")  # what with_controller and --controller accept
 
 
 DEFAULT_BOX_SIZE_M = (0.8, 0.4, 0.2)  # length, width, height of a package or obstacle
@@ -41,6 +42,7 @@ class PackageSpec:
     fica: bool
     feedforward: bool
     fed: bool = False  # a slot of the continuous feed: parked until released (omnitwin/feed.py)
+    yaw: str | float = "hold"  # yaw target of a pose package: "hold" (start yaw), "tangent" or an angle [rad]
 
 
 DROPOUT_POLICIES = ("hold", "predict")
@@ -53,6 +55,7 @@ class SensingSpec:
     latency_s: float = 0.0  # age of the frame the controller gets
     dropouts_s: tuple[tuple[float, float], ...] = ()  # (start, duration): no new frame meanwhile
     dropout_policy: str = "hold"  # "hold" the last frame, or "predict" at its constant velocity
+    yaw_noise_std_deg: float = 0.0  # Gaussian, on the measured yaw
 
 
 @dataclass(frozen=True)
@@ -102,3 +105,12 @@ class Scenario:
 
     def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> Scenario:
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
+
+
+def with_controller(scenario: Scenario, controller: str) -> Scenario:
+    """The scenario with every tracked package (one with a trajectory) switched to controller
+    ("fstc", "pid" or "pose"); uncontrolled boxes and feed slots stay as they are."""
+    if controller not in SWITCHABLE_CONTROLLERS:
+        raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
+    packages = tuple(replace(p, controller=controller) if p.trajectory is not None and p.controller != "none" else p for p in scenario.packages)
+    return replace(scenario, packages=packages)

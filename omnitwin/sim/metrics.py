@@ -72,3 +72,78 @@ def package_metrics(
         "final_path_error_m": float(path_error[-1]),
         "max_path_error_after_settle_m": float(path_error[settled].max()) if np.any(settled) else None,
     }
+
+
+# Issue 17: per package, for every controller (registered in scenario/expect.py's PACKAGE_METRICS
+# by the owner of that file). Yaw error is the true yaw against the package's yaw target: the
+# start yaw ("hold", and every fstc / pid / none package), a fixed angle, or the path tangent at
+# the tracked reference point ("tangent", modulo pi: a box is symmetric). delivered: final path
+# error <= DELIVERED_PATH_ERROR_M. path_length_ratio: travelled / planned path length.
+# contact_loss_fraction (twin only): control steps with no roller contact after the first
+# CONTACT_GRACE_S of the run.
+ISSUE17_PACKAGE_METRICS = (
+    "yaw_error_rms_deg",
+    "yaw_error_max_deg",
+    "yaw_error_p95_deg",
+    "delivered",
+    "path_length_ratio",
+    "contact_loss_fraction",
+)
+DELIVERED_PATH_ERROR_M = 0.1
+CONTACT_GRACE_S = 1.0
+
+
+def _wrap(a: np.ndarray, period: float = 2.0 * math.pi) -> np.ndarray:
+    return (a + 0.5 * period) % period - 0.5 * period
+
+
+def tangent_yaw_rad(reference_xy: np.ndarray, polyline: np.ndarray, chunk: int = 4096) -> np.ndarray:
+    """(T,) heading of the path's tangent at the polyline point nearest each reference point."""
+    seg = np.diff(polyline, axis=0)
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    mids = 0.5 * (polyline[1:] + polyline[:-1])
+    out = np.empty(len(reference_xy))
+    for k in range(0, len(reference_xy), chunk):
+        d = np.sum((reference_xy[k : k + chunk, None, :] - mids[None]) ** 2, axis=2)
+        out[k : k + chunk] = heading[np.argmin(d, axis=1)]
+    return out
+
+
+def yaw_error_deg(true_yaw_rad: np.ndarray, target: str | float, reference_xy: np.ndarray, polyline: np.ndarray | None) -> np.ndarray:
+    """(T,) |yaw - target| [deg] for a yaw target "hold", "tangent" or an angle [rad]."""
+    if target == "tangent" and polyline is not None:
+        err = _wrap(true_yaw_rad - tangent_yaw_rad(reference_xy, polyline), math.pi)
+    else:
+        goal = true_yaw_rad[0] if isinstance(target, str) else float(target)
+        err = _wrap(true_yaw_rad - goal)
+    return np.degrees(np.abs(err))
+
+
+def issue17_metrics(
+    t_s: np.ndarray,
+    true_xyyaw: np.ndarray,
+    reference_xy: np.ndarray,
+    yaw_target: str | float,
+    polyline: np.ndarray | None,
+    final_path_error_m: float | None,
+    contact_count: np.ndarray | None,
+) -> dict[str, float | bool | None]:
+    """The ISSUE17_PACKAGE_METRICS of one package from (T,) times, (T, 3) true poses, (T, 2)
+    tracked reference points and, on the twin, (T,) roller contact counts. yaw_target: the
+    package's own for a pose package, "hold" for every other controller."""
+    out: dict[str, float | bool | None] = dict.fromkeys(ISSUE17_PACKAGE_METRICS)
+    if len(t_s) == 0:
+        return out
+    err = yaw_error_deg(np.unwrap(true_xyyaw[:, 2]), yaw_target, reference_xy, polyline)
+    out["yaw_error_rms_deg"] = float(np.sqrt(np.mean(err**2)))
+    out["yaw_error_max_deg"] = float(err.max())
+    out["yaw_error_p95_deg"] = float(np.percentile(err, 95))
+    if polyline is not None and final_path_error_m is not None:
+        out["delivered"] = bool(final_path_error_m <= DELIVERED_PATH_ERROR_M)
+        planned = float(np.sum(np.hypot(*np.diff(polyline, axis=0).T)))
+        travelled = float(np.sum(np.hypot(*np.diff(true_xyyaw[:, :2], axis=0).T)))
+        out["path_length_ratio"] = travelled / planned if planned > 0 else None
+    if contact_count is not None:
+        late = t_s >= t_s[0] + CONTACT_GRACE_S
+        out["contact_loss_fraction"] = float(np.mean(contact_count[late] == 0)) if np.any(late) else 0.0
+    return out

@@ -28,7 +28,8 @@ from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
-from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics
+from omnitwin.sim.metrics import clearance_series, count_intervals, issue17_metrics, package_metrics
+from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.sensing import Camera
 
 
@@ -90,7 +91,9 @@ class RunResult:
     wall_time_s: float = 0.0
 
 
-def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController:
+def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController | PoseController:
+    if uses_pose(scenario):  # issue 17: one PoseController for the whole floor
+        return build_pose_controller(scenario, params)
     configs = [ControllerConfig(p.controller, p.trajectory, (p.body.length_m, p.body.width_m), p.fica, p.feedforward) for p in scenario.packages]
     k_v = params.rim_speed_per_volt_m_per_s
     lag_s = scenario.packages[0].body.mass_kg / params.friction.package_viscous_n_s_per_m if params.friction.package_viscous_n_s_per_m > 0 else 0.0
@@ -391,6 +394,10 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         m["time_without_wheels_s"] = (
             float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
         )
+        contacts = result.diagnostics.get("contact_count")
+        yaw_target = spec.yaw if spec.controller == "pose" else "hold"
+        contact_i = contacts[:, i] if contacts is not None and polyline is not None and not spec.fed else None
+        m.update(issue17_metrics(result.t_s, result.true_xyyaw[:, i], result.reference_xy[:, i], yaw_target, polyline, m["final_path_error_m"], contact_i))
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {

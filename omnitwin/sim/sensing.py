@@ -1,7 +1,9 @@
 """The overhead camera: the only thing controllers see is a package's measured planar pose.
 
 Frames are taken at ``rate_hz`` (every control step when 0) and carry Gaussian noise on x and y
-(standard deviation ``noise_std_m``), drawn once per frame from the run's seeded generator.
+(standard deviation ``noise_std_m``), drawn once per frame from the run's seeded generator, and
+on yaw (``yaw_noise_std_deg``). The yaw noise is drawn only when its std is > 0 and after the xy
+draw of the same frame, so a scenario without it keeps its random stream exactly.
 A controller at time t gets the newest frame taken at or before t - latency_s; before the first
 such frame exists it gets the first frame (the camera saw the start pose).
 
@@ -40,6 +42,8 @@ class Camera:
                 frame = true_xyyaw.copy()
                 if self.spec.noise_std_m > 0:
                     frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
+                if self.spec.yaw_noise_std_deg > 0:
+                    frame[:, 2] += self.rng.normal(0.0, np.radians(self.spec.yaw_noise_std_deg), size=len(frame))
                 self._frames.append((t_s, frame))
             while self._next_frame_s <= t_s + self._eps:
                 self._next_frame_s += self.frame_period_s
