@@ -14,7 +14,8 @@ from omnitwin.sim.runner import run_scenario
 from .conftest import ROOT
 
 # every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
-CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name != "soak")
+# and extra/ (issue 17's pose-controller scenarios, no [expect]: scripts/pose_eval.py, tests/test_pose_controller.py)
+CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name not in ("soak", "extra"))
 CASES = [pytest.param(p, "ideal", id=f"{p.stem}-ideal") for p in CHECKED] + [
     pytest.param(p, "mujoco", id=f"{p.stem}-mujoco", marks=pytest.mark.slow) for p in CHECKED
 ]

@@ -15,7 +15,7 @@ from controllers.avoidance import capsules, segment_closest_points
 from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettings
 from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
 from omnitwin.model.floor import Floor
-from omnitwin.scenario.load import parse_scenario, with_controller
+from omnitwin.scenario.load import load_scenario, parse_scenario, with_controller
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -149,7 +149,7 @@ def test_follower_yields_on_a_shared_trajectory():
     """Two packages on one straight lane: the leader tracks B(t); the follower's reference arc
     position stays the spacing behind the leader's (within one control step of travel, 1 cm at
     1 m/s, plus the arc table's interpolation)."""
-    floor, wheel_xy, drive = make_floor(9, 4)
+    floor, _, _ = make_floor(9, 4)
     lane = Line((1.5, 2.0), (8.0, 2.0), 6.5)  # 1 m/s
     pk = [PosePackage(lane, (0.8, 0.4), 2.0), PosePackage(Line((1.5, 2.0), (8.0, 2.0), 6.5), (0.8, 0.4), 2.0)]
     c = PoseController(pk, floor, SETTINGS)
@@ -171,10 +171,10 @@ def test_package_between_two_others_keeps_clear_and_sums_neighbours():
     """A package whose reference passes between two stationary neighbours: it stays clear of both
     (capsule clearance >= min_clearance - 2 cm of one step's overshoot), and its command depends on
     both neighbours: moving either changes it."""
-    floor, wheel_xy, drive = make_floor(8, 5)
+    floor, _, _ = make_floor(8, 5)
     mid = PosePackage(Line((1.0, 2.5), (7.0, 2.5), 6.0), (0.8, 0.4), 2.0)
     still = [PosePackage(None, (0.8, 0.4), 2.0), PosePackage(None, (0.8, 0.4), 2.0)]
-    c = PoseController([mid] + still, floor, SETTINGS)
+    c = PoseController([mid, *still], floor, SETTINGS)
     start = np.array([[1.0, 2.5, 0.0], [4.0, 1.75, 0.0], [4.0, 3.3, 0.0]])
     clear = []
 
@@ -189,7 +189,7 @@ def test_package_between_two_others_keeps_clear_and_sums_neighbours():
     assert pose[0, 0] > 6.0  # and it got through
 
     def command(positions):
-        ctl = PoseController([mid] + still, floor, SETTINGS)
+        ctl = PoseController([mid, *still], floor, SETTINGS)
         return ctl.update(3.5, positions).adjusted_xy[0]  # B(3.5) = (4.5, 2.5): ahead, between the two
 
     near = np.array([[3.2, 2.5, 0.0], [4.0, 1.85, 0.0], [4.0, 3.2, 0.0]])
@@ -201,7 +201,7 @@ def test_package_between_two_others_keeps_clear_and_sums_neighbours():
 
 
 def test_head_on_meeting_passes():
-    floor, wheel_xy, drive = make_floor(9, 5)
+    floor, _, _ = make_floor(9, 5)
     pk = [PosePackage(Line((1.0, 2.5), (8.0, 2.5), 7.0), (0.8, 0.4), 2.0), PosePackage(Line((8.0, 2.5), (1.0, 2.5), 7.0), (0.8, 0.4), 2.0)]
     c = PoseController(pk, floor, SETTINGS)
     pose, _ = kinematic_run(c, np.array([[1.0, 2.5, 0.0], [8.0, 2.5, 0.0]]), 900)
@@ -230,3 +230,71 @@ def test_params_validated():
         PoseParams(avoid_radius_m=0.1, min_clearance_m=0.2)
     with pytest.raises(ValueError):
         PosePackage(None, (0.8, 0.4), 2.0, yaw="sideways")
+
+
+def test_yaw_is_held_against_a_disturbance_and_a_fixed_angle_is_reached():
+    """Hold: a 0.3 rad kick mid-run is taken out (to 0.5 deg within 1.5 s: yaw gain 3/s, sqrt law
+    far away). Fixed angle: reached from 0 rad while tracking."""
+    floor, _, _ = make_floor(8, 4)
+    pk = [PosePackage(Line((1.0, 1.5), (7.0, 1.5), 6.0), (0.8, 0.4), 2.0), PosePackage(Line((1.0, 2.8), (7.0, 2.8), 6.0), (0.8, 0.4), 2.0, yaw=0.5)]
+    c = PoseController(pk, floor, SETTINGS)
+    pose = np.array([[1.0, 1.5, 0.2], [1.0, 2.8, 0.0]])
+    pose, _ = kinematic_run(c, pose, 200)
+    pose[0, 2] += 0.3
+    pose, outs = kinematic_run_from(c, pose, 200, 350)
+    assert abs(pose[0, 2] - 0.2) < math.radians(0.5)
+    assert abs(pose[1, 2] - 0.5) < math.radians(0.5)
+    assert outs[-1].yaw_reference_rad[0] == pytest.approx(0.2)
+
+
+def kinematic_run_from(controller: PoseController, pose: np.ndarray, first_step: int, steps: int, period: float = 0.01):
+    pose = pose.copy()
+    outs = []
+    for k in range(first_step, first_step + steps):
+        out = controller.update(k * period, pose)
+        outs.append(out)
+        pose[:, :2] += out.planned_velocity_xy * period
+        pose[:, 2] += out.planned_yaw_rate_rad_s * period
+    return pose, outs
+
+
+def test_with_controller_switches_every_tracked_package():
+    s = load_scenario(ROOT / "scenarios" / "paper" / "static_obstacle.toml")
+    pose = with_controller(s, "pose")
+    assert {p.controller for p in pose.packages if p.trajectory is not None} == {"pose"}
+    assert [p.yaw for p in pose.packages] == ["hold"] * len(pose.packages)
+    with pytest.raises(ValueError, match="unknown controller"):
+        with_controller(s, "lqr")
+
+
+TWIN_LINE = {
+    "name": "pose_twin_line",
+    "duration_s": 3.0,
+    "parameter_set": "physical",
+    "floor": {"width_m": 4.0, "height_m": 2.0, "margin_m": 0.4},
+    "packages": [
+        {
+            "start": [0.8, 1.0, 0.3],
+            "trajectory": [[0.8, 1.0], [1.6, 1.2], [2.4, 0.8], [3.2, 1.0]],
+            "trajectory_duration_s": 3.0,
+            "controller": "pose",
+            "mass_kg": 3.0,
+        }
+    ],
+}
+
+
+@pytest.mark.slow
+def test_twin_no_slip_and_yaw_held_in_steady_tracking():
+    """On the twin (physical set): after the first second (start-up, wheels entering), no wheel
+    slips by more than 0.05 m/s and the yaw stays within 3 deg of the start yaw; roller contact
+    is never lost. An S-curve at 1 m/s: lateral and longitudinal accelerations both."""
+    scenario = parse_scenario(TWIN_LINE, ROOT / "pose_twin_line.toml")
+    result = run_scenario(scenario, "mujoco")
+    m = result.metrics["packages"][0]
+    steady = result.t_s >= 1.0
+    slip = result.diagnostics["slip_m_per_s"][steady, 0]
+    assert np.nanmax(slip) <= 0.05, np.nanmax(slip)
+    assert m["yaw_error_max_deg"] <= 3.0
+    assert m["contact_loss_fraction"] == 0.0
+    assert result.metrics["collisions"] == 0
