@@ -16,7 +16,9 @@ from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettin
 from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
 from omnitwin.model.floor import Floor
 from omnitwin.scenario.load import load_scenario, parse_scenario, with_controller
+from omnitwin.scenario.schema import SensingSpec
 from omnitwin.sim.runner import run_scenario
+from omnitwin.sim.sensing import Camera
 
 from .conftest import ROOT
 
@@ -298,3 +300,16 @@ def test_twin_no_slip_and_yaw_held_in_steady_tracking():
     assert m["yaw_error_max_deg"] <= 3.0
     assert m["contact_loss_fraction"] == 0.0
     assert result.metrics["collisions"] == 0
+
+
+def test_camera_yaw_noise_is_drawn_after_xy_and_only_when_asked():
+    """Member-0 bit-identity: without yaw noise the random stream is the one before issue 17;
+    with it, the xy noise of the first frame is unchanged (yaw is drawn after it)."""
+    true = np.array([[1.0, 2.0, 0.3], [3.0, 4.0, -0.2]])
+    plain = Camera(SensingSpec(noise_std_m=0.1), 0.01, np.random.default_rng(7)).measure(0.0, true)
+    reference = true.copy()
+    reference[:, :2] += np.random.default_rng(7).normal(0.0, 0.1, size=(2, 2))
+    np.testing.assert_array_equal(plain, reference)
+    noisy = Camera(SensingSpec(noise_std_m=0.1, yaw_noise_std_deg=2.0), 0.01, np.random.default_rng(7)).measure(0.0, true)
+    np.testing.assert_array_equal(noisy[:, :2], plain[:, :2])
+    assert np.all(noisy[:, 2] != true[:, 2]) and np.all(np.abs(noisy[:, 2] - true[:, 2]) < np.radians(10.0))
