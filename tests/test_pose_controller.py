@@ -16,7 +16,7 @@ from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettin
 from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
 from omnitwin.model.floor import Floor
 from omnitwin.scenario.load import load_scenario, parse_scenario, with_controller
-from omnitwin.scenario.schema import SensingSpec
+from omnitwin.scenario.schema import ScenarioError, SensingSpec
 from omnitwin.sim.runner import run_scenario
 from omnitwin.sim.sensing import Camera
 
@@ -313,3 +313,16 @@ def test_camera_yaw_noise_is_drawn_after_xy_and_only_when_asked():
     noisy = Camera(SensingSpec(noise_std_m=0.1, yaw_noise_std_deg=2.0), 0.01, np.random.default_rng(7)).measure(0.0, true)
     np.testing.assert_array_equal(noisy[:, :2], plain[:, :2])
     assert np.all(noisy[:, 2] != true[:, 2]) and np.all(np.abs(noisy[:, 2] - true[:, 2]) < np.radians(10.0))
+
+
+@pytest.mark.parametrize(("yaw", "reason"), [("sideways", "unknown yaw mode"), (True, "expected a number"), (1e9, "must be")])
+def test_bad_yaw_key_is_one_line_naming_the_key(yaw, reason):
+    data = {**TWIN_LINE, "packages": [{**TWIN_LINE["packages"][0], "yaw": yaw}]}
+    with pytest.raises(ScenarioError, match=rf"packages\[0\]\.yaw: .*{reason}"):
+        parse_scenario(data, ROOT / "bad_yaw.toml")
+
+
+def test_yaw_key_reaches_the_package():
+    for yaw in ("tangent", 0.5, "hold"):
+        data = {**TWIN_LINE, "packages": [{**TWIN_LINE["packages"][0], "yaw": yaw}]}
+        assert parse_scenario(data, ROOT / "yaw.toml").packages[0].yaw == yaw
