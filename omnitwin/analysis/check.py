@@ -1,10 +1,18 @@
-"""Regression check: run scenarios and hold their metrics to the files' [expect] bounds."""
+"""Regression check: hold statistics over an ensemble of members to the files' [expect] bounds.
+
+Ensemble statistics (omnitwin/analysis/bounds.py) are bounded as such; a hand-written bound on a
+plain metric of the metrics file must hold for every member (the row shows the worst member).
+"""
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from omnitwin.analysis.bounds import package_statistics, run_statistics
+from omnitwin.scenario.expect import MEMBERS_KEY, PACKAGE_STATISTICS, RUN_STATISTICS
 from omnitwin.scenario.schema import Scenario
 
 
@@ -13,29 +21,43 @@ class CheckRow:
     scenario: str
     engine: str
     parameter_set: str
-    metric: str  # "collisions" or "P1.convergence_time_s"
+    metric: str  # "collision_rate", "P1.convergence_p90_s", or a plain metric "P1.final_error_m"
     bound: dict
     measured: float | None
     passed: bool
+    members: int = 1  # ensemble size the statistic is over
 
     def as_dict(self) -> dict:
+        measured = self.measured
+        if measured is not None and not math.isfinite(measured):
+            measured = str(measured)  # JSON has no inf
         return {
             "scenario": self.scenario,
             "engine": self.engine,
             "parameter_set": self.parameter_set,
             "metric": self.metric,
             "bound": self.bound,
-            "measured": self.measured,
+            "measured": measured,
+            "members": self.members,
             "passed": self.passed,
         }
 
 
 def _holds(value: float | None, bound: dict) -> bool:
-    if value is None:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
         return False
-    if isinstance(value, bool):
-        value = float(value)
+    value = float(value)
     return ("min" not in bound or value >= bound["min"]) and ("max" not in bound or value <= bound["max"])
+
+
+def _worst(values: list, bound: dict) -> float | None:
+    """The member that most threatens a plain-metric bound (None if any member lacks the metric)."""
+    if any(v is None for v in values):
+        return None
+    values = [float(v) for v in values]
+    if "max" in bound and ("min" not in bound or max(values) > bound["max"]):
+        return max(values)
+    return min(values)
 
 
 def expectation_table(scenario: Scenario, engine: str, parameter_set: str) -> dict | None:
@@ -44,7 +66,8 @@ def expectation_table(scenario: Scenario, engine: str, parameter_set: str) -> di
     if table is None:
         return None
     if parameter_set == scenario.parameter_set:
-        return {k: v for k, v in table.items() if k != "params"}
+        own = {k: v for k, v in table.items() if k != "params"}
+        return own or None
     return table.get("params", {}).get(parameter_set)
 
 
@@ -52,25 +75,46 @@ def parameter_sets_expected(scenario: Scenario, engine: str) -> list[str]:
     table = scenario.expect.get(engine)
     if table is None:
         return []
-    return [scenario.parameter_set] + [p for p in table.get("params", {}) if p != scenario.parameter_set]
+    own = [scenario.parameter_set] if expectation_table(scenario, engine, scenario.parameter_set) else []
+    return own + [p for p in table.get("params", {}) if p != scenario.parameter_set]
+
+
+def table_members(table: dict, default: int = 1) -> int:
+    """The ensemble size a table's bounds are computed for."""
+    return int(table.get(MEMBERS_KEY, default))
+
+
+def evaluate_ensemble(scenario: Scenario, engine: str, members: list[dict], parameter_set: str | None = None) -> list[CheckRow]:
+    """Rows for every bound of the table, over the members' metrics (in member order)."""
+    pset = parameter_set or scenario.parameter_set
+    table = expectation_table(scenario, engine, pset) or {}
+    n = len(members)
+    run_stats = run_statistics(members)
+    rows = []
+
+    def row(metric: str, bound: dict, value) -> None:
+        rows.append(CheckRow(scenario.name, engine, pset, metric, bound, value, _holds(value, bound), n))
+
+    for key, bound in table.items():
+        if key in ("packages", MEMBERS_KEY):
+            continue
+        row(key, bound, run_stats[key] if key in RUN_STATISTICS else _worst([m.get(key) for m in members], bound))
+    for pname, ptable in table.get("packages", {}).items():
+        pstats = package_statistics(members, pname) if any(k in PACKAGE_STATISTICS for k in ptable) else {}
+        for metric, bound in ptable.items():
+            if metric in PACKAGE_STATISTICS:
+                value = pstats[metric]
+            else:
+                value = _worst([next(p for p in m["packages"] if p["name"] == pname).get(metric) for m in members], bound)
+            row(f"{pname}.{metric}", bound, value)
+    if any(m.get("diverged") for m in members) and "diverged_rate" not in table and "diverged" not in table:
+        row("diverged_rate", {"max": 0}, run_stats["diverged_rate"])
+    return rows
 
 
 def evaluate(scenario: Scenario, engine: str, metrics: dict, parameter_set: str | None = None) -> list[CheckRow]:
-    pset = parameter_set or scenario.parameter_set
-    table = expectation_table(scenario, engine, pset) or {}
-    rows = []
-    for key, bound in table.items():
-        if key == "packages":
-            continue
-        rows.append(CheckRow(scenario.name, engine, pset, key, bound, metrics.get(key), _holds(metrics.get(key), bound)))
-    by_name = {p["name"]: p for p in metrics["packages"]}
-    for pname, ptable in table.get("packages", {}).items():
-        for metric, bound in ptable.items():
-            value = by_name[pname].get(metric)
-            rows.append(CheckRow(scenario.name, engine, pset, f"{pname}.{metric}", bound, value, _holds(value, bound)))
-    if metrics.get("diverged"):
-        rows.append(CheckRow(scenario.name, engine, pset, "diverged", {"max": 0}, 1.0, False))
-    return rows
+    """One run's rows: an ensemble of one member."""
+    return evaluate_ensemble(scenario, engine, [metrics], parameter_set)
 
 
 def format_table(rows: list[CheckRow]) -> str:
@@ -80,10 +124,13 @@ def format_table(rows: list[CheckRow]) -> str:
     def fmt_value(v: float | None) -> str:
         return "none" if v is None else f"{float(v):.4g}"
 
-    header = ("scenario", "engine", "params", "metric", "bound", "measured", "result")
-    body = [(r.scenario, r.engine, r.parameter_set, r.metric, fmt_bound(r.bound), fmt_value(r.measured), "pass" if r.passed else "FAIL") for r in rows]
-    widths = [max(len(str(x)) for x in col) for col in zip(header, *body)] if body else [len(h) for h in header]
-    lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths)) for row in [header, *body]]
+    header = ("scenario", "engine", "params", "n", "statistic", "bound", "measured", "result")
+    body = [
+        (r.scenario, r.engine, r.parameter_set, str(r.members), r.metric, fmt_bound(r.bound), fmt_value(r.measured), "pass" if r.passed else "FAIL")
+        for r in rows
+    ]
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *body, strict=True)] if body else [len(h) for h in header]
+    lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths, strict=True)) for row in [header, *body]]
     return "\n".join(lines)
 
 
@@ -91,59 +138,41 @@ def default_scenarios(root: Path) -> list[Path]:
     return sorted(p for p in (root / "scenarios").rglob("*.toml"))
 
 
-# Margins for suggested bounds: room for benign numerical change (BLAS, MuJoCo patch releases),
-# far tighter than a regression anyone would care about.
-TIME_MARGIN_S = 0.15
-ERROR_MARGIN_REL = 0.25
-ERROR_MARGIN_ABS_M = 0.01
-CLEARANCE_KEEP = 0.5
+_HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
 
 
-def suggest_expectations(scenario: Scenario, engine: str, metrics: dict, parameter_set: str, date: str) -> str:
-    """A TOML block of bounds from one measured run: the measured value plus the margins above.
+def strip_expect_blocks(text: str, engine: str | None = None, parameter_set: str | None = None, own_set: str | None = None) -> str:
+    """The file's text without the [expect] tables of one engine and parameter set (engine None:
+    every [expect] table), with the comment lines directly above each removed header."""
+    lines = text.splitlines()
+    headers = [(i, _HEADER.match(line).group(1)) for i, line in enumerate(lines) if _HEADER.match(line)]
 
-    Where the paper makes a claim (FSTC converges within 1 s; no collision), the claim is the
-    bound when the run meets it; when it does not, the bound is the measured value and the line
-    says FINDING, so the disagreement stays visible in the file.
-    """
-    own = parameter_set == scenario.parameter_set
-    head = f"[expect.{engine}]" if own else f"[expect.{engine}.params.{parameter_set}]"
-    lines = [
-        f"# {engine} engine, {parameter_set} parameters: measured {date}. Margins: times +{TIME_MARGIN_S:g} s, errors",
-        f"# +{ERROR_MARGIN_REL:.0%} +{ERROR_MARGIN_ABS_M:g} m, clearance x{CLEARANCE_KEEP:g}: room for benign numerical change only.",
-        head,
-    ]
-    several_bodies = len(scenario.packages) + len(scenario.obstacles) > 1
-    collisions = metrics["collisions"]
-    claim = "paper: no collision" if scenario.path.parent.name == "paper" else "required: FSTC + FICA deliver without collision"
-    if several_bodies and collisions == 0:
-        lines.append(f"collisions = {{ max = 0 }}  # {claim}")
-    elif several_bodies:
-        lines.append(f"collisions = {{ max = {collisions} }}  # FINDING: {claim.split(':')[0]} says none; measured {collisions}")
-    else:
-        lines.append("collisions = { max = 0 }")
-    if metrics["min_clearance_m"] is not None:
-        lines.append(f"min_clearance_m = {{ min = {round(CLEARANCE_KEEP * metrics['min_clearance_m'], 3)} }}  # measured {metrics['min_clearance_m']:.3f}")
-    lines.append("diverged = { max = 0 }")
-    lines.append("warnings = { max = 0 }")
-    fstc_paper_case = scenario.name.startswith("fstc_case")
-    for p in metrics["packages"]:
-        if p.get("rms_error_m") is None:
-            continue
-        sub = f"{head[:-1]}.packages.{p['name']}]"
-        lines += ["", sub]
-        c = p["convergence_time_s"]
-        if c is not None:
-            if fstc_paper_case and c <= 1.0:
-                lines.append(f"convergence_time_s = {{ max = 1.0 }}  # paper: FSTC converges within 1 s; measured {c:.2f}")
-            elif fstc_paper_case:
-                lines.append(f"convergence_time_s = {{ max = {round(c + TIME_MARGIN_S, 2)} }}  # measured {c:.2f}. FINDING: the paper claims 1 s")
-            else:
-                lines.append(f"convergence_time_s = {{ max = {round(c + TIME_MARGIN_S, 2)} }}  # measured {c:.2f}")
-        elif fstc_paper_case:
-            lines.append("# FINDING: does not converge within the run (paper: within 1 s)")
-        for key in ("rms_error_after_settle_m", "final_path_error_m", "path_rms_error_m"):
-            v = p.get(key)
-            if v is not None:
-                lines.append(f"{key} = {{ max = {round(v * (1 + ERROR_MARGIN_REL) + ERROR_MARGIN_ABS_M, 3)} }}  # measured {v:.3f}")
-    return "\n".join(lines) + "\n"
+    def doomed(name: str) -> bool:
+        parts = name.split(".")
+        if parts[0] != "expect":
+            return False
+        if engine is None:
+            return True
+        if len(parts) < 2 or parts[1] != engine:
+            return False
+        if parameter_set == own_set:
+            return len(parts) == 2 or parts[2] == "packages"
+        return len(parts) >= 4 and parts[2] == "params" and parts[3] == parameter_set
+
+    starts = []
+    for i, _ in headers:
+        s = i
+        while s > 0 and lines[s - 1].lstrip().startswith("#"):
+            s -= 1
+        starts.append(s)
+    keep = [True] * len(lines)
+    for j, (_, name) in enumerate(headers):
+        if doomed(name):
+            end = starts[j + 1] if j + 1 < len(headers) else len(lines)
+            for k in range(starts[j], end):
+                keep[k] = False
+    out: list[str] = []
+    for line, k in zip(lines, keep, strict=True):
+        if k and not (line.strip() == "" and out and out[-1].strip() == ""):
+            out.append(line)
+    return "\n".join(out).rstrip("\n") + "\n"

@@ -1,18 +1,51 @@
-"""`omnitwin check` and `omnitwin suggest-expect`: regression against the scenario files' bounds."""
+"""`omnitwin check` and `omnitwin suggest-expect`: ensembles of members against the files' bounds."""
 
 from __future__ import annotations
 
 import argparse
 import datetime
+import json
 import sys
+import time
 from pathlib import Path
 
-from omnitwin.analysis.check import default_scenarios, evaluate, expectation_table, format_table, parameter_sets_expected, suggest_expectations
-from omnitwin.cli.args import EXIT_FAILED, UsageError
+from omnitwin.analysis.bounds import CI_MEMBERS, FIT_MEMBERS, suggest_block
+from omnitwin.analysis.check import (
+    default_scenarios,
+    evaluate_ensemble,
+    expectation_table,
+    format_table,
+    parameter_sets_expected,
+    strip_expect_blocks,
+    table_members,
+)
+from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
-from omnitwin.model.params import PARAMETER_SETS, parameter_set
+from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario
-from omnitwin.sim.runner import run_scenario
+from omnitwin.sim.ensemble import MemberTask, run_members
+
+
+def _positive_int(name: str):
+    parse_non_negative = non_negative_int(name)
+
+    def parse(text: str) -> int:
+        value = parse_non_negative(text)
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {value}")
+        return value
+
+    return parse
+
+
+def _progress(quiet: bool):
+    if quiet:
+        return None
+
+    def done(task: MemberTask, metrics: dict) -> None:
+        print(f"  {task.scenario.name}/{task.engine}/{task.parameter_set} member {task.member}: {metrics['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+
+    return done
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -22,49 +55,92 @@ def cmd_check(args: argparse.Namespace) -> int:
     scenarios = [load_scenario(p) for p in paths]
     out_dir = ensure_writable_dir(args.out)
     engines = list(ENGINES) if args.engine == "all" else [args.engine]
-    rows = []
+    groups = []  # (scenario, engine, parameter set, members)
     for scenario in scenarios:
         for engine in engines:
             for pset in parameter_sets_expected(scenario, engine):
                 if args.params and pset != args.params:
                     continue
-                result = run_scenario(scenario, engine, params=parameter_set(pset))
-                rows.extend(evaluate(scenario, engine, result.metrics, pset))
+                n = args.members or table_members(expectation_table(scenario, engine, pset) or {})
+                groups.append((scenario, engine, pset, list(range(args.first_member, args.first_member + n))))
+    tasks = [MemberTask(s, e, p, k) for s, e, p, ks in groups for k in ks]
+    started = time.perf_counter()
+    metrics = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
+    rows, runs, at = [], [], 0
+    for scenario, engine, pset, ks in groups:
+        members = metrics[at : at + len(ks)]
+        at += len(ks)
+        rows.extend(evaluate_ensemble(scenario, engine, members, pset))
+        table = expectation_table(scenario, engine, pset) or {}
+        runs.append({"scenario": scenario.name, "engine": engine, "parameter_set": pset, "bounds_for_members": table_members(table), "members": members})
     print(format_table(rows))
     if not rows:
         print("omnitwin: error: no [expect] bounds matched: nothing was checked", file=sys.stderr)
-        write_json_atomic(out_dir / "check.json", {"passed": False, "rows": [], "reason": "no expectations matched"})
+        write_json_atomic(out_dir / "check.json", {"passed": False, "rows": [], "runs": [], "reason": "no expectations matched"})
         return EXIT_FAILED
     failed = [r for r in rows if not r.passed]
-    write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows]})
-    print(f"{len(rows) - len(failed)} passed, {len(failed)} failed")
+    write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows], "runs": runs})
+    odd = sorted({f"{r['scenario']}/{r['engine']}/{r['parameter_set']}" for r in runs if len(r["members"]) != r["bounds_for_members"]})
+    if odd:
+        print(f"note: bounds are computed for the ensemble size in each file (`members`); checked with another size: {', '.join(odd)}")
+    print(f"{len(rows) - len(failed)} passed, {len(failed)} failed ({len(tasks)} runs, {time.perf_counter() - started:.0f} s)")
     return EXIT_FAILED if failed else 0
 
 
 def cmd_suggest(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     pset = args.params or scenario.parameter_set
-    metrics = run_scenario(scenario, args.engine, params=parameter_set(pset)).metrics
-    block = suggest_expectations(scenario, args.engine, metrics, pset, datetime.date.today().isoformat())
-    if args.append:
-        if expectation_table(scenario, args.engine, pset) is not None:
-            raise UsageError(f"{args.scenario}: expect.{args.engine} for the {pset} set exists already; remove it to regenerate")
+    n_fit = args.members or FIT_MEMBERS[args.engine]
+    n_ci = args.ci_members or CI_MEMBERS[args.engine]
+    if args.append and expectation_table(scenario, args.engine, pset) is not None:
+        raise UsageError(f"{args.scenario}: expect.{args.engine} for the {pset} set exists already; use --replace to regenerate")
+    if args.members_from:
+        members = json.loads(Path(args.members_from).read_text())["members"]
+    else:
+        tasks = [MemberTask(scenario, args.engine, pset, k) for k in range(args.first_member, args.first_member + n_fit)]
+        members = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
+        out_dir = ensure_writable_dir(args.out)
+        write_json_atomic(
+            out_dir / f"{scenario.name}.{args.engine}.{pset}.members.json",
+            {"scenario": scenario.name, "engine": args.engine, "parameter_set": pset, "members": members},
+        )
+    block = suggest_block(scenario, args.engine, pset, members, n_ci, datetime.date.today().isoformat())
+    if args.append or args.replace or args.clear:
         text = Path(args.scenario).read_text()
+        if args.clear:
+            text = strip_expect_blocks(text)
+        elif args.replace:
+            text = strip_expect_blocks(text, args.engine, pset, scenario.parameter_set)
         write_atomic(args.scenario, (text.rstrip("\n") + "\n\n" + block).encode())
     print(block, end="")
     return 0
 
 
 def add_check_parsers(sub) -> None:
-    check = sub.add_parser("check", help="run scenarios and compare their metrics with the [expect] bounds")
-    check.add_argument("scenarios", nargs="*")
+    check = sub.add_parser("check", help="run ensembles of every scenario and hold their statistics to the [expect] bounds")
+    check.add_argument("scenarios", nargs="*", help="scenario files (default: every file under ./scenarios)")
+    check.add_argument("--all", action="store_true", help="every file under ./scenarios (the default when none is given)")
     check.add_argument("--engine", choices=(*ENGINES, "all"), default="all")
     check.add_argument("--out", default="runs")
     check.add_argument("--params", choices=tuple(PARAMETER_SETS), help="only this parameter set's expectations")
+    check.add_argument("--members", type=_positive_int("--members"), help="ensemble size (default: the size each table's bounds are computed for)")
+    check.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
+    check.add_argument("--workers", type=_positive_int("--workers"), default=1, help="processes running members (default 1)")
+    check.add_argument("--quiet", action="store_true", help="no per-member progress lines")
     check.set_defaults(func=cmd_check)
-    suggest = sub.add_parser("suggest-expect", help="run a scenario and print [expect] bounds from what it measures")
+    suggest = sub.add_parser("suggest-expect", help="run an ensemble of a scenario and print [expect] bounds from it")
     suggest.add_argument("scenario")
     suggest.add_argument("--engine", choices=ENGINES, default="ideal")
     suggest.add_argument("--params", choices=tuple(PARAMETER_SETS))
-    suggest.add_argument("--append", action="store_true", help="append the block to the scenario file")
+    suggest.add_argument("--members", type=_positive_int("--members"), help=f"fitted ensemble size (default {FIT_MEMBERS})")
+    suggest.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
+    suggest.add_argument("--ci-members", type=_positive_int("--ci-members"), help=f"ensemble size the bounds are for (default {CI_MEMBERS})")
+    suggest.add_argument("--workers", type=_positive_int("--workers"), default=1)
+    suggest.add_argument("--out", default="runs/ensembles", help="where the fitted members' metrics are written")
+    suggest.add_argument("--members-from", help="fit on the members of this file (written by an earlier suggest-expect) instead of running")
+    suggest.add_argument("--quiet", action="store_true")
+    mode = suggest.add_mutually_exclusive_group()
+    mode.add_argument("--append", action="store_true", help="append the block to the scenario file")
+    mode.add_argument("--replace", action="store_true", help="replace this engine and set's block in the scenario file")
+    mode.add_argument("--clear", action="store_true", help="remove every [expect] block of the file, then append this one")
     suggest.set_defaults(func=cmd_suggest)

@@ -1,4 +1,10 @@
-"""The metrics an [expect] table may bound: the run loop's metrics file has exactly these keys."""
+"""What an [expect] table may bound.
+
+Ensemble statistics (omnitwin/analysis/bounds.py computes them over the members of an
+ensemble; ``members = N`` in the table is the ensemble size the bounds were computed for), and,
+for hand-written bounds, any key of the run loop's metrics file (then the bound must hold for
+every member).
+"""
 
 from __future__ import annotations
 
@@ -32,6 +38,26 @@ PACKAGE_METRICS = (
     "time_without_wheels_s",
 )
 
+# statistics over an ensemble's members (omnitwin/analysis/bounds.py)
+RUN_STATISTICS = (
+    "collision_rate",  # fraction of members with >= 1 collision
+    "min_clearance_median_m",
+    "min_clearance_min_m",
+    "diverged_rate",
+    "warnings_max",
+)
+PACKAGE_STATISTICS = (
+    "delivery_rate",  # fraction of members with final_path_error_m <= DELIVERY_TOLERANCE_M
+    "convergence_time_median_s",  # a member that never converges counts as +inf
+    "convergence_time_p90_s",
+    "rms_error_after_settle_median_m",
+    "rms_error_after_settle_p90_m",
+    "final_path_error_median_m",
+    "final_path_error_p90_m",
+)
+DELIVERY_TOLERANCE_M = 0.1
+MEMBERS_KEY = "members"  # the ensemble size the table's bounds are computed for
+
 # fail(key, reason) -> the error to raise (it names the file)
 Fail = Callable[[str, str], ScenarioError]
 
@@ -58,7 +84,6 @@ def validate_expect(expect: dict, package_names: set[str], fail: Fail) -> None:
 
 
 def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:
-
     for key, bound in table.items():
         if key == "params" and allow_params:
             if not isinstance(bound, dict):
@@ -69,6 +94,9 @@ def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], pre
                 if not isinstance(ptable, dict):
                     raise fail(f"{prefix}.params.{pset}", "expected a table of bounds")
                 _validate_expect_table(fail, ptable, package_names, f"{prefix}.params.{pset}", allow_params=False)
+        elif key == MEMBERS_KEY:
+            if isinstance(bound, bool) or not isinstance(bound, int) or bound < 1:
+                raise fail(f"{prefix}.{key}", f"expected the ensemble size, an integer >= 1, got {bound!r}")
         elif key == "packages":
             if not isinstance(bound, dict):
                 raise fail(f"{prefix}.packages", "expected a table of package names")
@@ -78,10 +106,11 @@ def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], pre
                 if not isinstance(ptable, dict):
                     raise fail(f"{prefix}.packages.{pname}", "expected a table of bounds")
                 for metric, b in ptable.items():
-                    if metric not in PACKAGE_METRICS:
-                        raise fail(f"{prefix}.packages.{pname}.{metric}", f"unknown package metric; valid: {', '.join(PACKAGE_METRICS)}")
+                    if metric not in PACKAGE_METRICS and metric not in PACKAGE_STATISTICS:
+                        valid = ", ".join(PACKAGE_STATISTICS + PACKAGE_METRICS)
+                        raise fail(f"{prefix}.packages.{pname}.{metric}", f"unknown package metric; valid: {valid}")
                     _validate_bound(fail, b, f"{prefix}.packages.{pname}.{metric}")
         else:
-            if key not in RUN_METRICS:
-                raise fail(f"{prefix}.{key}", f"unknown run metric; valid: {', '.join(RUN_METRICS)}")
+            if key not in RUN_METRICS and key not in RUN_STATISTICS:
+                raise fail(f"{prefix}.{key}", f"unknown run metric; valid: {', '.join(RUN_STATISTICS + RUN_METRICS)}")
             _validate_bound(fail, bound, f"{prefix}.{key}")

@@ -88,6 +88,7 @@ class Scenario:
     limits: DriveLimits = DriveLimits()
     feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
+    member: int = 0  # ensemble member: 0 is the file as written (omnitwin/scenario/members.py)
 
     def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> "Scenario":
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)

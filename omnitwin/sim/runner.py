@@ -19,6 +19,7 @@ from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
@@ -141,7 +142,7 @@ def run_scenario(
     wall_start = time.perf_counter()
     plant = make_plant(scenario, engine, params, plant_options)
     controller = build_controller(scenario, params)
-    camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
+    camera = Camera(scenario.sensing, scenario.control_period_s, camera_rng(scenario.seed, scenario.member))
     drive = Drive(combine_limits(scenario.limits, params.drive), speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
     try:
         for r in recorders:
@@ -343,6 +344,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         "engine": result.context.engine,
         "parameter_set": result.context.params.name,
         "seed": result.context.seed,
+        "member": s.member,
         "sim_time_s": sim_time,
         "wall_time_s": result.wall_time_s,
         "real_time_factor": sim_time / result.wall_time_s if result.wall_time_s > 0 else None,

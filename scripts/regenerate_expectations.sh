@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Regenerate the [expect] blocks of every scenario file (the soak carries none) from ensembles.
+#
+#   scripts/regenerate_expectations.sh [ideal|twin-paper|twin-faults|twin-crowd|all ...]
+#
+# Parts (default: all, in this order; each logs its duration):
+#   ideal        every file, both parameter sets, 32 members (clears each file's old [expect] blocks first)
+#   twin-paper   scenarios/paper/*, twin, both parameter sets, 8 members
+#   twin-faults  scenarios/faults/*, twin, physical set, 8 members
+#   twin-crowd   scenarios/crowding/*, twin, physical set, 8 members (~4 min per member)
+# Bounds are for the CI ensemble sizes (omnitwin/analysis/bounds.py: CI_MEMBERS; ideal 4, twin 2).
+# The fitted members' metrics go to runs/ensembles/*.members.json; REUSE=1 re-derives the bounds
+# from those files without running anything (after a change of the bound rule only: a change of
+# the model needs new runs). WORKERS (default 2) processes run the members.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}"
+WORKERS="${WORKERS:-2}"
+OUT=runs/ensembles
+IDEAL_MEMBERS="${IDEAL_MEMBERS:-32}"
+TWIN_MEMBERS="${TWIN_MEMBERS:-8}"
+parts=("$@")
+[ ${#parts[@]} -eq 0 ] && parts=(all)
+
+suggest() {  # file engine set members mode
+  local file=$1 engine=$2 pset=$3 n=$4 mode=$5 name
+  name=$(basename "$file" .toml)
+  local from=()
+  if [ "${REUSE:-0}" = 1 ] && [ -f "$OUT/$name.$engine.$pset.members.json" ]; then
+    from=(--members-from "$OUT/$name.$engine.$pset.members.json")
+  fi
+  local t0=$SECONDS
+  python -m omnitwin.cli.main suggest-expect "$file" --engine "$engine" --params "$pset" --members "$n" \
+    --workers "$WORKERS" --out "$OUT" --quiet "$mode" "${from[@]}" > /dev/null
+  echo "$(date -u +%H:%M:%S) $name $engine $pset: $n members, $((SECONDS - t0)) s"
+}
+
+part() {  # name, then the commands
+  local label=$1 t0=$SECONDS
+  shift
+  echo "$(date -u +%H:%M:%S) == $label"
+  "$@"
+  echo "$(date -u +%H:%M:%S) == $label done in $((SECONDS - t0)) s"
+}
+
+ideal() {
+  for f in scenarios/paper/*.toml scenarios/faults/*.toml scenarios/crowding/*.toml; do
+    suggest "$f" ideal paper "$IDEAL_MEMBERS" --clear
+    suggest "$f" ideal physical "$IDEAL_MEMBERS" --replace
+  done
+}
+twin_paper() {
+  for f in scenarios/paper/*.toml; do
+    suggest "$f" mujoco paper "$TWIN_MEMBERS" --replace
+    suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace
+  done
+}
+twin_faults() { for f in scenarios/faults/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
+twin_crowd() { for f in scenarios/crowding/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
+
+for p in "${parts[@]}"; do
+  case $p in
+    ideal) part ideal ideal ;;
+    twin-paper) part twin-paper twin_paper ;;
+    twin-faults) part twin-faults twin_faults ;;
+    twin-crowd) part twin-crowd twin_crowd ;;
+    all) part ideal ideal; part twin-paper twin_paper; part twin-faults twin_faults; part twin-crowd twin_crowd ;;
+    *) echo "unknown part $p" >&2; exit 2 ;;
+  esac
+done
