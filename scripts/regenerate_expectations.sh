@@ -5,7 +5,8 @@
 #
 # Parts (default: all, in this order; each logs its duration):
 #   ideal        every file, both parameter sets, 32 members (clears each file's old [expect] blocks first)
-#   twin-paper   scenarios/paper/*, twin, both parameter sets, 8 members
+#   twin-paper   scenarios/paper/*, twin, physical set then paper set, 8 members
+#                (twin-paper-physical, twin-paper-paper: either half alone)
 #   twin-faults  scenarios/faults/*, twin, physical set, 8 members
 #   twin-crowd   scenarios/crowding/*, twin, physical set, 8 members (~4 min per member)
 # Bounds are for the CI ensemble sizes (omnitwin/analysis/bounds.py: CI_MEMBERS; ideal 4, twin 2).
@@ -49,12 +50,9 @@ ideal() {
     suggest "$f" ideal physical "$IDEAL_MEMBERS" --replace
   done
 }
-twin_paper() {
-  for f in scenarios/paper/*.toml; do
-    suggest "$f" mujoco paper "$TWIN_MEMBERS" --replace
-    suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace
-  done
-}
+twin_paper_physical() { for f in scenarios/paper/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
+twin_paper_paper() { for f in scenarios/paper/*.toml; do suggest "$f" mujoco paper "$TWIN_MEMBERS" --replace; done; }
+twin_paper() { twin_paper_physical; twin_paper_paper; }
 twin_faults() { for f in scenarios/faults/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
 twin_crowd() { for f in scenarios/crowding/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
 
@@ -62,6 +60,8 @@ for p in "${parts[@]}"; do
   case $p in
     ideal) part ideal ideal ;;
     twin-paper) part twin-paper twin_paper ;;
+    twin-paper-physical) part twin-paper-physical twin_paper_physical ;;
+    twin-paper-paper) part twin-paper-paper twin_paper_paper ;;
     twin-faults) part twin-faults twin_faults ;;
     twin-crowd) part twin-crowd twin_crowd ;;
     all) part ideal ideal; part twin-paper twin_paper; part twin-faults twin_faults; part twin-crowd twin_crowd ;;

@@ -1,12 +1,13 @@
-"""`omnitwin check` on every paper scenario, and proof that it bites."""
+"""`omnitwin check` over ensembles of members on every scenario, and proof that it bites."""
 
 import json
+import math
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from omnitwin.analysis.check import evaluate
+from omnitwin.analysis.check import evaluate, expectation_table, parameter_sets_expected, table_members
 from omnitwin.cli.main import main
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
@@ -15,28 +16,49 @@ from .conftest import ROOT
 
 # every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
 CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name != "soak")
-CASES = [pytest.param(p, "ideal", id=f"{p.stem}-ideal") for p in CHECKED] + [
-    pytest.param(p, "mujoco", id=f"{p.stem}-mujoco", marks=pytest.mark.slow) for p in CHECKED
-]
+# the fast lane: the single-package paper cases (each member a fraction of a second)
+FAST = {"fstc_case1", "fstc_case2", "pid_case1", "pid_case2"}
+IDEAL_CASES = [pytest.param(p, id=p.stem, marks=() if p.stem in FAST else pytest.mark.slow) for p in CHECKED]
+# the twin in CI: the paper scenarios with the physical set, at the ensemble size their bounds are for
+TWIN_CASES = [pytest.param(p, id=p.stem, marks=pytest.mark.slow) for p in CHECKED if p.parent.name == "paper"]
 
 
-@pytest.mark.parametrize(("path", "engine"), CASES)
-def test_check_holds_every_expectation(path, engine, tmp_path, capsys):
-    code = main(["check", str(path), "--engine", engine, "--out", str(tmp_path)])
+def _check(path, engine, tmp_path, *extra):
+    code = main(["check", str(path), "--engine", engine, "--out", str(tmp_path), "--workers", "2", "--quiet", *extra])
+    return code, json.loads((tmp_path / "check.json").read_text())
+
+
+@pytest.mark.parametrize("path", IDEAL_CASES)
+def test_ideal_ensemble_holds_every_expectation(path, tmp_path, capsys):
+    code, report = _check(path, "ideal", tmp_path)
     out = capsys.readouterr().out
     assert code == 0, out
-    report = json.loads((tmp_path / "check.json").read_text())
     assert report["passed"]
-    # both parameter sets hold bounds for this engine, and each holds more than the run-level ones
     assert {r["parameter_set"] for r in report["rows"]} == {"paper", "physical"}
-    assert len(report["rows"]) >= 8
+    scenario = load_scenario(path)
+    for run in report["runs"]:  # each ensemble has the size its bounds are computed for, members 0..n-1 in order
+        n = table_members(expectation_table(scenario, "ideal", run["parameter_set"]))
+        assert n >= 2 and [m["member"] for m in run["members"]] == list(range(n))
+    assert all(r["members"] >= 2 for r in report["rows"])
+    assert {"collision_rate", f"{scenario.packages[0].body.name}.delivery_rate"} <= {r["metric"] for r in report["rows"]}
+
+
+@pytest.mark.parametrize("path", TWIN_CASES)
+def test_twin_ensemble_holds_every_expectation(path, tmp_path, capsys):
+    scenario = load_scenario(path)
+    assert set(parameter_sets_expected(scenario, "mujoco")) == {"paper", "physical"}
+    code, report = _check(path, "mujoco", tmp_path, "--params", "physical")
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert report["passed"] and len(report["rows"]) >= 8
+    assert [m["member"] for m in report["runs"][0]["members"]] == list(range(table_members(expectation_table(scenario, "mujoco", "physical"))))
 
 
 def test_detuned_fstc_fails_check(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case1.toml").read_text()
     bad = tmp_path / "fstc_detuned.toml"
     bad.write_text(text + "\n[fstc]\nsurface_gain_a_per_s0 = 0.3  # 10x below Table 2\n")
-    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--out", str(tmp_path), "--workers", "2", "--quiet"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "P1." in out
 
@@ -45,20 +67,23 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
     bad = tmp_path / "two_packages_no_fica.toml"
     bad.write_text(text.replace("fica = true", "fica = false"))
-    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--workers", "2", "--quiet"]) == 1
     rows = json.loads((tmp_path / "check.json").read_text())["rows"]
     failed = {r["metric"] for r in rows if not r["passed"]}
-    assert "collisions" in failed
+    assert "collision_rate" in failed
 
 
 def test_tightened_bound_fails_with_the_metric_named(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case2.toml").read_text()
     bad = tmp_path / "tight.toml"
     bad.write_text(text.replace("[expect.ideal.packages.P1]\n", "[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n"))
-    assert main(["check", str(bad), "--engine", "ideal", "--out", str(tmp_path)]) == 1
+    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     line = next(line for line in out.splitlines() if "P1.final_error_m" in line)
     assert "FAIL" in line and "max=0.001" in line
+    header = out.splitlines()[0].split()
+    assert header[:8] == ["scenario", "engine", "params", "n", "statistic", "bound", "measured", "result"]
+    assert line.split()[3] == "2"  # the ensemble size
 
 
 def test_fstc_beats_pid_after_settling_on_both_cases():
@@ -83,18 +108,35 @@ def test_same_seed_is_bit_identical_and_other_seeds_differ():
 
 def test_evaluate_treats_a_missing_metric_as_failure():
     s = load_scenario(ROOT / "scenarios/paper/fstc_case1.toml")
-    metrics = {"collisions": 0, "diverged": False, "packages": [{"name": "P1", "convergence_time_s": None, "rms_error_after_settle_m": 0.0, "final_path_error_m": 0.0, "path_rms_error_m": 0.0}]}
-    rows = evaluate(replace(s), "ideal", metrics)
-    assert not next(r for r in rows if r.metric == "P1.convergence_time_s").passed
+    s = replace(s, expect={"ideal": {"members": 1, "packages": {"P1": {"convergence_time_median_s": {"max": 2.0}, "final_error_m": {"max": 1.0}}}}})
+    metrics = {
+        "collisions": 0,
+        "diverged": False,
+        "packages": [{"name": "P1", "convergence_time_s": None, "rms_error_after_settle_m": 0.0, "final_path_error_m": 0.0}],
+    }
+    rows = {r.metric: r for r in evaluate(s, "ideal", metrics)}
+    assert rows["P1.convergence_time_median_s"].measured == math.inf  # never converges: +inf
+    assert not rows["P1.convergence_time_median_s"].passed
+    assert rows["P1.final_error_m"].measured is None and not rows["P1.final_error_m"].passed
 
 
 def test_run_writes_metrics_json_with_the_documented_keys(tmp_path, capsys):
     assert main(["run", str(ROOT / "scenarios/paper/fstc_case2.toml"), "--engine", "ideal", "--out", str(tmp_path), "--duration", "2", "--no-record"]) == 0
     m = json.loads((tmp_path / "fstc_case2.ideal.metrics.json").read_text())
-    for key in ("scenario", "engine", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "min_clearance_m", "collisions", "warnings"):
+    for key in ("scenario", "engine", "seed", "member", "sim_time_s", "wall_time_s", "real_time_factor", "min_clearance_m", "collisions", "warnings"):
         assert key in m
+    assert m["member"] == 0
     p = m["packages"][0]
-    for key in ("name", "controller", "convergence_time_s", "max_error_after_convergence_m", "rms_error_m", "final_error_m", "path_rms_error_m", "final_path_error_m"):
+    for key in (
+        "name",
+        "controller",
+        "convergence_time_s",
+        "max_error_after_convergence_m",
+        "rms_error_m",
+        "final_error_m",
+        "path_rms_error_m",
+        "final_path_error_m",
+    ):
         assert key in p
     assert m["sim_time_s"] == pytest.approx(2.0)
     assert "fstc_case2" in capsys.readouterr().out

@@ -7,19 +7,22 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, positive_float, seed
+from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, non_negative_int, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_json_atomic
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario
+from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.runner import run_scenario
 
 
 def summary(metrics: dict) -> str:
     lines = [
-        f"{metrics['scenario']} on {metrics['engine']} ({metrics['parameter_set']} parameters, seed {metrics['seed']}): "
+        f"{metrics['scenario']} on {metrics['engine']} ({metrics['parameter_set']} parameters, seed {metrics['seed']}"
+        + (f", member {metrics['member']}" if metrics.get("member") else "")
+        + "): "
         f"{metrics['sim_time_s']:.2f} s simulated in {metrics['wall_time_s']:.2f} s "
         f"({metrics['real_time_factor']:.1f}x real time)",
         f"min clearance {metrics['min_clearance_m'] if metrics['min_clearance_m'] is None else round(metrics['min_clearance_m'], 3)} m, "
@@ -48,9 +51,10 @@ def run_one(
     record_hz: float,
     quiet: bool = False,
     params: str | None = None,
+    member: int = 0,
 ) -> dict:
-    scenario = load_scenario(path).with_overrides(seed=seed, duration_s=duration)
-    stem = f"{scenario.name}.{engine}"
+    scenario = member_scenario(load_scenario(path).with_overrides(seed=seed, duration_s=duration), member)
+    stem = f"{scenario.name}.{engine}" + (f".m{member}" if member else "")
     if params is not None and params != scenario.parameter_set:
         scenario = replace(scenario, parameter_set=params)
         stem += f".{params}"  # never overwrite the scenario's own-set files
@@ -75,7 +79,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if duration < scenario.control_period_s:
         raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
     out_dir = ensure_writable_dir(args.out)
-    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params)
+    metrics = run_one(args.scenario, args.engine, out_dir, args.seed, args.duration, not args.no_record, args.record_hz, params=args.params, member=args.member)
     if metrics.get("aborted"):
         print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
         return EXIT_FAILED if metrics.get("diverged") else EXIT_INTERRUPTED
@@ -92,4 +96,5 @@ def add_run_parser(sub) -> None:
     run.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
     run.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
     run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
+    run.add_argument("--member", type=non_negative_int("--member"), default=0, help="ensemble member: 0 the file as written, k > 0 perturbed (members.py)")
     run.set_defaults(func=cmd_run)

@@ -1,0 +1,168 @@
+"""Ensemble members, the executor, the bound rule, and proof that bounds are not fitted to their own members."""
+
+import json
+import math
+import tomllib
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from omnitwin.analysis.bounds import (
+    ALPHA,
+    order_rank,
+    order_statistic_max,
+    order_statistic_min,
+    percentile,
+    rate_max_bound,
+    rate_min_bound,
+    suggest_block,
+    wilson,
+)
+from omnitwin.analysis.check import evaluate_ensemble, strip_expect_blocks
+from omnitwin.cli.main import main
+from omnitwin.scenario.expect import validate_expect
+from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.members import START_POSITION_SPREAD_M, START_YAW_SPREAD_RAD, camera_rng, member_scenario
+from omnitwin.scenario.schema import ScenarioError
+from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.runner import run_scenario
+
+from .conftest import ROOT
+
+TWO = ROOT / "scenarios/paper/two_packages.toml"
+NOISE = ROOT / "scenarios/paper/two_packages_noise.toml"
+VARYING = ("wall_time_s", "real_time_factor")
+
+
+def _strip(m: dict) -> dict:
+    return {k: v for k, v in m.items() if k not in VARYING}
+
+
+# --- members ------------------------------------------------------------------------------------
+def test_member_zero_is_the_run_as_written_bit_for_bit():
+    s = load_scenario(NOISE).with_overrides(duration_s=2.0)
+    assert member_scenario(s, 0) is s
+    plain, zero = run_scenario(s), run_scenario(member_scenario(s, 0))
+    np.testing.assert_array_equal(plain.true_xyyaw, zero.true_xyyaw)
+    np.testing.assert_array_equal(plain.measured_xyyaw, zero.measured_xyyaw)
+    assert zero.metrics["member"] == 0
+
+
+def test_members_are_deterministic_small_perturbations_with_their_own_noise():
+    s = load_scenario(NOISE)
+    starts = np.array([p.body.start_xyyaw for p in s.packages])
+    seen = []
+    for k in range(1, 20):
+        a, b = member_scenario(s, k), member_scenario(s, k)
+        assert a == b and a.member == k
+        d = np.array([p.body.start_xyyaw for p in a.packages]) - starts
+        assert np.all(np.abs(d[:, :2]) <= START_POSITION_SPREAD_M) and np.all(np.abs(d[:, 2]) <= START_YAW_SPREAD_RAD)
+        assert np.any(d != 0)
+        seen.append(d)
+        assert a.obstacles == s.obstacles and a.seed == s.seed
+    assert len({d.tobytes() for d in seen}) == len(seen)
+    # spread over the whole interval (19 members x 2 packages)
+    assert np.ptp(np.concatenate([d[:, 0] for d in seen])) > START_POSITION_SPREAD_M
+    noise = [camera_rng(s.seed, k).normal(size=4) for k in range(3)]
+    np.testing.assert_array_equal(noise[0], np.random.default_rng(s.seed).normal(size=4))
+    assert not np.array_equal(noise[1], noise[0]) and not np.array_equal(noise[1], noise[2])
+    np.testing.assert_array_equal(camera_rng(s.seed, 2).normal(size=4), noise[2])
+
+
+def test_cli_run_member_writes_its_index(tmp_path, capsys):
+    assert main(["run", str(TWO), "--engine", "ideal", "--member", "5", "--duration", "0.5", "--no-record", "--out", str(tmp_path)]) == 0
+    m = json.loads((tmp_path / "two_packages.ideal.m5.metrics.json").read_text())
+    assert m["member"] == 5 and "member 5" in capsys.readouterr().out
+
+
+def test_executor_orders_by_member_and_any_worker_count_gives_the_same_metrics():
+    s = load_scenario(TWO).with_overrides(duration_s=1.0)
+    tasks = [MemberTask(s, "ideal", "paper", k) for k in (2, 0, 1)]
+    serial, pooled = run_members(tasks, workers=1), run_members(tasks, workers=2)
+    assert [m["member"] for m in serial] == [2, 0, 1] == [m["member"] for m in pooled]
+    assert [_strip(m) for m in serial] == [_strip(m) for m in pooled]
+    assert _strip(serial[0]) != _strip(serial[1])
+
+
+# --- the bound rule -------------------------------------------------------------------------------
+def test_percentiles_and_order_ranks():
+    assert percentile([1.0, 2.0, 3.0, 4.0], 50) == 2.5
+    assert percentile([1.0, 2.0, math.inf, 4.0], 50) == 3.0
+    assert percentile([1.0, 2.0, 3.0, math.inf], 90) == math.inf
+    assert percentile([1.0], 90) == 1.0
+    assert order_rank("p90", 4, upper=True) == 4 and order_rank("median", 4, upper=True) == 3 and order_rank("median", 4, upper=False) == 2
+    assert order_rank("min", 4, upper=False) == 1 and order_rank("p90", 32, upper=True) == 29
+
+
+def test_rate_bounds_cover_the_binomial_sampling_error_of_the_checked_size():
+    lo, hi = wilson(32, 32)
+    assert hi == 1.0 and 0.85 < lo < 0.9
+    # all 32 fitted deliver: 4 members deliver at least j with probability >= 1 - ALPHA at p_lo
+    assert rate_min_bound(32, 32, 4) == 0.25 and rate_min_bound(32, 32, 32) > 0.6
+    assert rate_min_bound(0, 32, 4) == 0.0
+    assert rate_max_bound(32, 32, 4) == 1.0 and rate_max_bound(4, 32, 4) >= 0.5
+    assert rate_max_bound(16, 32, 8) >= 0.75
+
+
+def test_order_statistic_bounds_are_beyond_the_fitted_spread_and_shrink_with_fit_size():
+    rng = np.random.default_rng(0)
+    x8, x32 = list(rng.normal(1.0, 0.1, 8)), list(rng.normal(1.0, 0.1, 32))
+    for x in (x8, x32):
+        assert order_statistic_max(x, 4, 4) > max(x) and order_statistic_min(x, 1, 4) < min(x)
+    assert order_statistic_max(x8, 4, 4) - 1.0 > order_statistic_max(x32, 4, 4) - 1.0  # a smaller fit, a wider sd limit
+    assert order_statistic_max([0.5] * 32, 4, 4) == 0.5  # no spread: the slack is the margin
+    assert order_statistic_max([1.0] * 30 + [math.inf] * 2, 4, 4) is None  # p90 of 4 would be +inf too often
+    assert order_statistic_max([1.0] * 31 + [math.inf], 1, 4) == 1.0  # the minimum of 4 is +inf with p = (1/32)^4 < ALPHA
+    assert (1 / 32) ** 4 < ALPHA
+
+
+def test_strip_expect_blocks_keeps_everything_else():
+    text = TWO.read_text()
+    bare = strip_expect_blocks(text)
+    assert "[expect" not in bare and tomllib.loads(bare)["packages"] == tomllib.loads(text)["packages"]
+    one = tomllib.loads(strip_expect_blocks(text, "ideal", "physical", "paper"))["expect"]
+    assert "params" not in one["ideal"] and "mujoco" in one
+
+
+# --- bounds are not fitted to their own members ---------------------------------------------------
+FIT_M, N_CI = 8, 4  # small, so that it runs in CI; the generated files fit 32 (ideal) and 8 (twin) members
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    """two_packages (two bodies, FICA) on the ideal engine: bounds for N_CI members fitted on members 0..FIT_M-1."""
+    s = load_scenario(TWO)
+    members = run_members([MemberTask(s, "ideal", "paper", k) for k in range(FIT_M)], workers=2)
+    block = suggest_block(s, "ideal", "paper", members, N_CI, "test")
+    expect = tomllib.loads(block)["expect"]
+    validate_expect(expect, {p.body.name for p in s.packages}, lambda key, reason: ScenarioError("block", key, reason))
+    return replace(s, expect=expect), members
+
+
+def _holds_on(scenario, members):
+    rows = evaluate_ensemble(scenario, "ideal", members, "paper")
+    assert len(rows) >= 15
+    return [f"{r.metric}: {r.measured} outside {r.bound}" for r in rows if not r.passed]
+
+
+def test_bounds_hold_on_members_disjoint_from_the_fit(fitted):
+    scenario, fit = fitted
+    fresh = run_members([MemberTask(scenario, "ideal", "paper", k) for k in range(100, 100 + N_CI)], workers=2)
+    assert [m["member"] for m in fresh] == list(range(100, 100 + N_CI))
+    assert not {m["member"] for m in fresh} & {m["member"] for m in fit}
+    assert _holds_on(scenario, fresh) == []
+
+
+def test_a_rounding_level_change_still_passes(fitted):
+    scenario, fit = fitted
+    nudged = replace(
+        scenario,
+        packages=tuple(
+            replace(p, body=replace(p.body, start_xyyaw=(p.body.start_xyyaw[0] + 1e-12, p.body.start_xyyaw[1] + 1e-12, p.body.start_xyyaw[2])))
+            for p in scenario.packages
+        ),
+    )
+    runs = run_members([MemberTask(nudged, "ideal", "paper", k) for k in range(N_CI)], workers=2)
+    assert [_strip(m) for m in runs] != [_strip(m) for m in fit[:N_CI]]  # the change is seen ...
+    assert _holds_on(scenario, runs) == []  # ... and the check still passes
