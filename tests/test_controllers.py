@@ -4,13 +4,15 @@ import math
 
 import numpy as np
 import pytest
-import skfuzzy  # noqa: E402  (test dependency: the independent oracle)
+import skfuzzy
 
 from controllers.allocation import allocate_wheel_voltages
 from controllers.fica import TABLE1_GAIN, FicaParams, collision_candidate, fica_adjust, fica_inference
 from controllers.fstc import FstcParams, fstc_output
 from controllers.fuzzy import triangular_membership
-from omnitwin.model.params import ModuleGeometry
+from omnitwin.model.geometry import nearest_owner
+from omnitwin.model.params import DriveLimits, ModuleGeometry
+from omnitwin.sim.drive import Drive
 
 PI = math.pi
 
@@ -89,9 +91,18 @@ def test_fstc_is_odd_and_monotonic():
 D_PEAK = {"N": 0.0, "M": 0.7, "F": 2.0}
 TH_PEAK = {"BN": -5 * PI / 6, "N": -PI / 6, "P": PI / 6, "BP": 5 * PI / 6}
 TABLE1 = {
-    ("N", "BN"): (0.05, lambda t: PI + t), ("N", "N"): (0.05, lambda t: PI + t), ("N", "P"): (0.05, lambda t: t - PI), ("N", "BP"): (0.05, lambda t: t - PI),
-    ("M", "BN"): (1.0, lambda t: 0.0), ("M", "N"): (0.2, lambda t: PI / 2 + t), ("M", "P"): (0.2, lambda t: PI / 2 + t), ("M", "BP"): (1.0, lambda t: 0.0),
-    ("F", "BN"): (1.0, lambda t: 0.0), ("F", "N"): (1.0, lambda t: 0.0), ("F", "P"): (1.0, lambda t: 0.0), ("F", "BP"): (1.0, lambda t: 0.0),
+    ("N", "BN"): (0.05, lambda t: PI + t),
+    ("N", "N"): (0.05, lambda t: PI + t),
+    ("N", "P"): (0.05, lambda t: t - PI),
+    ("N", "BP"): (0.05, lambda t: t - PI),
+    ("M", "BN"): (1.0, lambda t: 0.0),
+    ("M", "N"): (0.2, lambda t: PI / 2 + t),
+    ("M", "P"): (0.2, lambda t: PI / 2 + t),
+    ("M", "BP"): (1.0, lambda t: 0.0),
+    ("F", "BN"): (1.0, lambda t: 0.0),
+    ("F", "N"): (1.0, lambda t: 0.0),
+    ("F", "P"): (1.0, lambda t: 0.0),
+    ("F", "BP"): (1.0, lambda t: 0.0),
 }
 
 
@@ -127,7 +138,9 @@ def test_eq15_is_a_scaled_rotation():
     g, th, u = rng.uniform(0, 1, 50), rng.uniform(-PI, PI, 50), rng.normal(size=(50, 2))
     out = fica_adjust(g, th, u)
     np.testing.assert_allclose(np.linalg.norm(out, axis=1), g * np.linalg.norm(u, axis=1))
-    np.testing.assert_allclose(np.arctan2(out[:, 1], out[:, 0]), np.arctan2(np.sin(np.arctan2(u[:, 1], u[:, 0]) + th), np.cos(np.arctan2(u[:, 1], u[:, 0]) + th)), atol=1e-9)
+    np.testing.assert_allclose(
+        np.arctan2(out[:, 1], out[:, 0]), np.arctan2(np.sin(np.arctan2(u[:, 1], u[:, 0]) + th), np.cos(np.arctan2(u[:, 1], u[:, 0]) + th)), atol=1e-9
+    )
 
 
 def test_eq9_to_12_collision_candidate():
@@ -143,10 +156,14 @@ def test_allocation_eq16_and_nearest_owner_rule():
     u = np.array([[1.0, 2.0], [-3.0, 0.5]])
     sets = [np.array([0, 1, 2, 3]), np.array([3, 4])]
     centres = np.array([[1.0, 0.0], [4.0, 0.0]])
-    v, owner = allocate_wheel_voltages(u, sets, wheel_drive, wheel_xy, centres)
+    owner = nearest_owner(sets, wheel_xy, centres, len(wheel_xy))
+    v = allocate_wheel_voltages(u, owner, wheel_drive)
     np.testing.assert_array_equal(owner, [0, 0, 0, 1, 1, -1])  # wheel 3 is nearer package 1's centre
     np.testing.assert_allclose(v[:3], d @ u[0])
     np.testing.assert_allclose(v[3:5], d[[0, 1]] @ u[1])
     assert v[5] == 0.0
-    v_clip, _ = allocate_wheel_voltages(u * 100, sets, wheel_drive, wheel_xy, centres, max_voltage_v=12.0)
+    # allocation never limits: only the drive does (omnitwin/sim/drive.py)
+    v_big = allocate_wheel_voltages(u * 100, owner, wheel_drive)
+    np.testing.assert_allclose(v_big, 100 * v)
+    v_clip = Drive(DriveLimits(max_voltage_v=12.0), 0.609, 0.01, len(wheel_xy)).apply(v_big)
     assert np.max(np.abs(v_clip)) == pytest.approx(12.0)

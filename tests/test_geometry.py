@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from omnitwin.model.floor import Floor
-from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams, PackageParams
+from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams
 
 S3 = math.sqrt(3) / 2
 
@@ -50,11 +50,6 @@ def test_motor_params_are_validated(field, bad):
         MotorParams(**{field: bad})
 
 
-def test_package_params_reject_non_positive_mass():
-    with pytest.raises(ValueError, match="mass_kg"):
-        PackageParams(mass_kg=0.0)
-
-
 def test_floor_tiling_pitch_and_count():
     floor = Floor(10.0, 10.0)
     c = floor.module_centres_xy
@@ -79,7 +74,7 @@ def test_wheels_under_matches_brute_force_on_random_poses():
     rng = np.random.default_rng(1)
     poses = np.column_stack([rng.uniform(-0.5, 4.5, 200), rng.uniform(-0.5, 3.5, 200), rng.uniform(-np.pi, np.pi, 200)])
     sizes = np.column_stack([rng.uniform(0.2, 1.5, 200), rng.uniform(0.1, 0.6, 200)])
-    for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes):
+    for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes, strict=False):
         np.testing.assert_array_equal(got, _brute_force_under(floor, pose, size))
 
 

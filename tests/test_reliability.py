@@ -11,8 +11,12 @@ import numpy as np
 import pytest
 
 from omnitwin.cli.main import main
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
-from omnitwin.model.params import PAPER, DriveLimits
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import BoxBody
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL, DriveLimits
 from omnitwin.scenario.load import SensingSpec, load_scenario
 from omnitwin.sim.drive import Drive
 from omnitwin.sim.faults import wheel_faults
@@ -61,10 +65,6 @@ def test_drive_limits_clamp_and_slew():
 
 
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
-    from omnitwin.engines.faults import WheelFaults
-    from omnitwin.engines.plant import BoxBody
-    from omnitwin.model.floor import Floor
-    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -89,7 +89,7 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
     free_dead[0] = True
     plant = IdealPlant(floor, PHYSICAL, [], 0.001, faults=WheelFaults(free_dead, np.zeros_like(free_dead)))
     plant.omega[0] = 20.0
-    plant.step(np.full(floor.n_wheels, 1.0), 0.0002)  # a 1 V command must not reach an open circuit
+    plant.step(np.full(floor.n_wheels, 1.0), 0.001)  # one 1 ms step: a 1 V command must not reach an open circuit
     w = PHYSICAL.wheel
     assert plant.wheel_speeds_rad_s()[0] == pytest.approx(20.0 * math.exp(-0.001 * w.axle_damping_nm_s_per_rad / w.inertia_kg_m2), rel=1e-12)
 
@@ -105,10 +105,6 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
 
 
 def test_a_seized_wheel_brakes_a_package_sliding_over_it():
-    from omnitwin.engines.faults import WheelFaults
-    from omnitwin.engines.plant import BoxBody
-    from omnitwin.model.floor import Floor
-    from omnitwin.model.params import PHYSICAL
 
     floor = Floor(3.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.0, 0.0))
@@ -180,7 +176,9 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
     old.write_text('{"earlier": true}\n')  # an earlier run's output: replaced only by a complete file
     proc = subprocess.Popen(
         [sys.executable, "-m", "omnitwin", "run", str(ROOT / "scenarios/soak/continuous_feed.toml"), "--engine", "ideal", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=ROOT,
     )
     rrd = out / "continuous_feed.ideal.rrd"
     deadline = time.monotonic() + 120
@@ -206,7 +204,6 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
 @pytest.mark.slow
 def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypatch, capsys):
     """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
-    from omnitwin.engines.mujoco.plant import MujocoPlant
 
     monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
 

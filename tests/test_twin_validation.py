@@ -14,8 +14,11 @@ import math
 import numpy as np
 import pytest
 
-from omnitwin.engines.mujoco import build as mjcf
+from omnitwin.engines.faults import WheelFaults
+from omnitwin.engines.mujoco import parts
+from omnitwin.engines.mujoco.cache import compile_cached
 from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.mujoco.window import window_slots_needed
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PHYSICAL, ConveyorParams
@@ -54,7 +57,7 @@ def start_in_steady_state(plant: MujocoPlant, voltages: np.ndarray, v_pkg: np.nd
 
 @pytest.fixture(scope="module")
 def cluster_model():
-    return mjcf.compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
+    return compile_cached(CLUSTER, PHYSICAL, [PACKAGE], [], use_cache=False)
 
 
 def _settled_plant(model, dt: float, settle_s: float = 0.2) -> MujocoPlant:
@@ -74,7 +77,7 @@ def test_steady_speed_matches_noslip_model(cluster_model, direction_deg, dt):
     start_in_steady_state(plant, voltages, v_pred)
     z0 = plant.package_heights_m()[0]
     speeds, heights, yaw_rates = [], [], []
-    for _ in range(int(round(0.3 / dt))):  # 0.3 s, 0.18 m
+    for _ in range(round(0.3 / dt)):  # 0.3 s, 0.18 m
         plant.step(voltages, dt)
         speeds.append(plant.package_velocities()[0])
         heights.append(plant.package_heights_m()[0])
@@ -113,12 +116,12 @@ def test_speed_kept_crossing_modules(dt):
     v_pred = noslip_steady_state(PHYSICAL, floor, wheels, voltages)
     start_in_steady_state(plant, voltages, v_pred)
     speeds = []
-    for _ in range(int(round(2.5 / dt))):  # 2.5 s, 1.5 m: about four module pitches
+    for _ in range(round(2.5 / dt)):  # 2.5 s, 1.5 m: about four module pitches
         plant.step(voltages, dt)
         speeds.append(np.linalg.norm(plant.package_velocities()[0]))
     speeds = np.asarray(speeds)
     # 20 ms moving average: the speed the package keeps, not the judder of one roller hand-over
-    window = int(round(0.02 / dt))
+    window = round(0.02 / dt)
     smooth = np.convolve(speeds, np.ones(window) / window, mode="valid")
     x_end = plant.package_poses()[0, 0]
     print(f"crossing: x {x_end:.3f} m, speed min {smooth.min():.4f} max {smooth.max():.4f} pred {np.linalg.norm(v_pred):.4f}")
@@ -145,8 +148,10 @@ def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0, mask_parked_s
 
 def test_window_layout_matches_the_full_floor():
     """Moving module slots under the package gives the same motion as simulating every module:
-    wheels outside the window are unloaded, so eq. 3-4 with F = 0 (advanced exactly) is all
-    they do. Tolerance: the hand-over copies hub states exactly, so only round-off differs."""
+    wheels outside the window are unloaded, so eq. 3-4 with F = 0 is all they do, advanced with
+    MuJoCo's own one-step map (engines/mujoco/unloaded.py; an exact ZOH differed by 3.7 um here
+    under the discrete integrator). Tolerance: the hand-over copies hub states exactly, so only
+    round-off differs (measured 2e-13 m)."""
     full, _ = _drive_across("full")
     window, used = _drive_across("window")
     assert window.n_slots < full.n_slots and used <= window.n_slots
@@ -168,7 +173,6 @@ def test_masking_parked_slots_never_misses_a_contact():
 
 def test_window_pool_size_covers_a_rotated_package():
     _, used = _drive_across("window", steps=60, yaw=math.pi / 4)
-    from omnitwin.engines.mujoco.plant import window_slots_needed
 
     assert used <= window_slots_needed(Floor(3.0, 1.0), [PACKAGE])
 
@@ -189,7 +193,6 @@ def test_runs_are_deterministic():
 # --- faults, feeds -------------------------------------------------------------------------------
 @pytest.mark.parametrize("layout", ["full", "window"])
 def test_dead_and_seized_wheels(layout):
-    from omnitwin.engines.faults import WheelFaults
 
     floor = Floor(1.8, 1.6)
     dead = np.zeros(floor.n_wheels, bool)
@@ -217,5 +220,5 @@ def test_place_package_parks_off_the_floor_and_returns():
     plant.place_package(0, (0.9, 0.78, 0.3))
     plant.step(np.zeros(CLUSTER.n_wheels), 0.3)
     np.testing.assert_allclose(plant.package_poses()[0], [0.9, 0.78, 0.3], atol=1e-4)
-    assert abs(plant.package_heights_m()[0] - (mjcf.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
+    assert abs(plant.package_heights_m()[0] - (parts.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
     assert plant.warning_count() == 0 and plant.warning_message() is None

@@ -21,6 +21,7 @@ from omnitwin.analysis.check import (
 )
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario
 from omnitwin.sim.ensemble import MemberTask, run_members
@@ -52,9 +53,10 @@ def cmd_check(args: argparse.Namespace) -> int:
     paths = [Path(p) for p in args.scenarios] or default_scenarios(Path.cwd())
     if not paths:
         raise UsageError("no scenario files given and none found under ./scenarios")
-    scenarios = [load_scenario(p) for p in paths]
-    out_dir = ensure_writable_dir(args.out)
     engines = list(ENGINES) if args.engine == "all" else [args.engine]
+    scenarios = [load_scenario(p, engine="mujoco" if "mujoco" in engines else "ideal") for p in paths]
+    out_dir = ensure_writable_dir(args.out)
+    check_json = output_path(out_dir, "check.json")
     groups = []  # (scenario, engine, parameter set, members)
     for scenario in scenarios:
         for engine in engines:
@@ -76,10 +78,10 @@ def cmd_check(args: argparse.Namespace) -> int:
     print(format_table(rows))
     if not rows:
         print("omnitwin: error: no [expect] bounds matched: nothing was checked", file=sys.stderr)
-        write_json_atomic(out_dir / "check.json", {"passed": False, "rows": [], "runs": [], "reason": "no expectations matched"})
+        write_json_atomic(check_json, {"passed": False, "rows": [], "runs": [], "reason": "no expectations matched"})
         return EXIT_FAILED
     failed = [r for r in rows if not r.passed]
-    write_json_atomic(out_dir / "check.json", {"passed": not failed, "rows": [r.as_dict() for r in rows], "runs": runs})
+    write_json_atomic(check_json, {"passed": not failed, "rows": [r.as_dict() for r in rows], "runs": runs})
     odd = sorted({f"{r['scenario']}/{r['engine']}/{r['parameter_set']}" for r in runs if len(r["members"]) != r["bounds_for_members"]})
     if odd:
         print(f"note: bounds are computed for the ensemble size in each file (`members`); checked with another size: {', '.join(odd)}")
@@ -88,7 +90,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_suggest(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, engine=args.engine)
     pset = args.params or scenario.parameter_set
     n_fit = args.members or FIT_MEMBERS[args.engine]
     n_ci = args.ci_members or CI_MEMBERS[args.engine]
@@ -99,9 +101,9 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     else:
         tasks = [MemberTask(scenario, args.engine, pset, k) for k in range(args.first_member, args.first_member + n_fit)]
         members = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
-        out_dir = ensure_writable_dir(args.out)
+        members_json = output_path(ensure_writable_dir(args.out), f"{scenario.name}.{args.engine}.{pset}.members.json")
         write_json_atomic(
-            out_dir / f"{scenario.name}.{args.engine}.{pset}.members.json",
+            members_json,
             {"scenario": scenario.name, "engine": args.engine, "parameter_set": pset, "members": members},
         )
     block = suggest_block(scenario, args.engine, pset, members, n_ci, datetime.date.today().isoformat())

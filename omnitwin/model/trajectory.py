@@ -6,8 +6,17 @@ from dataclasses import dataclass
 from math import comb
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 _BINOMIALS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+# Samples of a planned path. For path-error metrics the chord sag between samples must be far
+# below the 0.1 m delivery tolerance and the 1 mm reporting resolution (a 13 m curve in 2,000
+# samples: 6.7 mm chords, sag < 0.01 mm); for drawing, fault expansion along a path and the
+# loader's on-the-floor check, 400 samples (33 mm chords) are plenty.
+METRIC_POINTS = 2000
+DRAW_POINTS = 400
 
 
 @dataclass(frozen=True)
@@ -55,8 +64,8 @@ class BezierTrajectory:
         v = self._bernstein(self.order - 1, s) @ deriv_points / self.duration_s
         return np.where((t > self.duration_s)[..., None], 0.0, v)
 
-    def polyline(self, n: int = 400) -> np.ndarray:
-        """(n, 2) points along the curve, for path errors and drawing."""
+    def polyline(self, n: int = DRAW_POINTS) -> np.ndarray:
+        """(n, 2) points along the curve, evenly spaced in the curve parameter."""
         return self.at_s(np.linspace(0.0, 1.0, n))
 
     def length_m(self, n: int = 20001) -> float:
@@ -71,8 +80,6 @@ def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.n
     nearest vertex: the nearest vertex is found with a k-d tree, then the two segments that
     meet there are measured exactly. Falls back to all segments for short polylines.
     """
-    from scipy.spatial import cKDTree
-
     p = np.atleast_2d(np.asarray(points_xy, dtype=float))
     line = np.asarray(polyline_xy, dtype=float)
     if len(line) < 64:

@@ -6,19 +6,25 @@ control period. Controllers see only the camera's measured poses.
 
 from __future__ import annotations
 
+import math
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Protocol
+from typing import Protocol
 
 import numpy as np
 
-from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
+from controllers.conveyor import ControllerConfig, ControllerSettings, ControlOutput, ConveyorController, Obstacles
 from controllers.pid import PidParams
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
+from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.model.trajectory import METRIC_POINTS
+from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
@@ -40,16 +46,17 @@ class StepFrame:
     t_s: float
     true_xyyaw: np.ndarray
     measured_xyyaw: np.ndarray
-    control: ControlOutput
+    control: ControlOutput  # what the controllers commanded (control.wheel_voltages_v)
+    applied_v: np.ndarray  # (n_wheels,) what the drive let through to the motors [V]
     wheel_currents_a: np.ndarray
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
 
 
 class Recorder(Protocol):
-    def begin(self, run: "RunContext") -> None: ...
+    def begin(self, run: RunContext) -> None: ...
     def log_step(self, frame: StepFrame) -> None: ...
-    def end(self, result: "RunResult") -> None: ...
+    def end(self, result: RunResult) -> None: ...
 
 
 @dataclass
@@ -77,51 +84,36 @@ class RunResult:
     wheels_under: np.ndarray  # (T, n) number of energised wheels
     clearance_m: np.ndarray  # (T,)
     diagnostics: dict[str, np.ndarray]  # (T, ...) each
+    wheel_ids: np.ndarray  # (T, n, slots) the wheels each package owns (-1: unused slot)
+    commanded_v: np.ndarray  # (T, n, slots) the controllers' voltages on those wheels [V]
+    applied_v: np.ndarray  # (T, n, slots) the drive's output on those wheels [V]
     metrics: dict = field(default_factory=dict)
     aborted: str | None = None
     wall_time_s: float = 0.0
 
 
-def speed_gain(params: ConveyorParams) -> float:
-    """Package speed per wheel volt with no slip and no load: r_W / (Kb + R zeta / Kt) [m/s/V]."""
-    return params.wheel.radius_m * params.no_load_speed_rad_s_per_v()
-
-
 def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController:
     configs = [ControllerConfig(p.controller, p.trajectory, (p.body.length_m, p.body.width_m), p.fica, p.feedforward) for p in scenario.packages]
-    k_v = speed_gain(params)
+    k_v = params.rim_speed_per_volt_m_per_s
     lag_s = scenario.packages[0].body.mass_kg / params.friction.package_viscous_n_s_per_m if params.friction.package_viscous_n_s_per_m > 0 else 0.0
     pid = PidParams.simc(k_v, lag_s, scenario.control_period_s, scenario.pid_closed_loop_time_constant_s)
-    floor = scenario.floor
-    obstacles = scenario.obstacles
-    controller = ConveyorController(
-        configs,
-        scenario.control_period_s,
-        floor.wheels_under,
-        floor.wheel_xy,
-        floor.wheel_drive_xy,
-        k_v,
-        fstc=scenario.fstc,
-        pid=pid,
-        obstacles_xy=np.array([o.start_xyyaw[:2] for o in obstacles]).reshape(-1, 2),
-        obstacle_width_m=np.array([o.width_m for o in obstacles]),
-        max_voltage_v=params.motor.max_voltage_v,
-    )
+    settings = ControllerSettings(scenario.control_period_s, k_v, fstc=scenario.fstc, pid=pid)
+    obstacles = Obstacles(np.array([o.start_xyyaw[:2] for o in scenario.obstacles]).reshape(-1, 2), np.array([o.width_m for o in scenario.obstacles]))
+    controller = ConveyorController(configs, scenario.floor, settings, obstacles)
     for i, p in enumerate(scenario.packages):
         if p.fed:
             controller.release(i)  # parked until the feed releases it
     return controller
 
 
-def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None) -> Plant:
+def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> Plant:
     """The engine's plant. options go to the MuJoCo plant (layout, use_cache: benchmark levers)."""
     bodies = [p.body for p in scenario.packages]
+    faults = wheel_faults(scenario) if faults is None else faults
     if engine == "ideal":
-
-        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=wheel_faults(scenario))
+        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=faults)
     if engine == "mujoco":
-
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=wheel_faults(scenario), **(options or {}))
+        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
     raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
 
 
@@ -134,93 +126,124 @@ def run_scenario(
     stop_requested: Callable[[], bool] | None = None,
     stage_times_s: dict[str, list[float]] | None = None,
     plant_options: dict | None = None,
+    inspect_plant: Callable[[Plant], None] | None = None,
 ) -> RunResult:
     """Run one scenario on one engine. stage_times_s, if given, collects per-control-step wall
-    times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks."""
+    times [s] of each stage (sensing, controllers, logging, recording, physics) for benchmarks;
+    inspect_plant, if given, sees the plant once after the run, before it is closed (benchmarks
+    read MuJoCo's stage timers there)."""
+    check_run_size(scenario)  # before anything is opened: a --duration override may have grown it
     params = params or parameter_set(scenario.parameter_set)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
-    plant = make_plant(scenario, engine, params, plant_options)
+    faults = wheel_faults(scenario)
+    plant = make_plant(scenario, engine, params, plant_options, faults)
     controller = build_controller(scenario, params)
     camera = Camera(scenario.sensing, scenario.control_period_s, camera_rng(scenario.seed, scenario.member))
-    drive = Drive(combine_limits(scenario.limits, params.drive), speed_gain(params), scenario.control_period_s, scenario.floor.n_wheels)
+    drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, scenario.control_period_s, scenario.floor.n_wheels, faults)
+    loop = _RunLoop(scenario, plant, controller, camera, drive, recorders, StageClock(stage_times_s))
     try:
         for r in recorders:
             r.begin(context)
-        period = scenario.control_period_s
-        n_steps = int(round(scenario.duration_s / period))
-        n = len(scenario.packages)
-        log = _Log(n_steps + 1, n)
-        feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
-        memory_mb = []
-        steps_per_minute = int(round(60.0 / period))
-        aborted = None
-        recorded = 0
-        clock = StageClock(stage_times_s)
-        for k in range(n_steps + 1):
-            t = k * period
-            clock.start()
-            if feed is not None:
-                feed.update(t, plant.package_poses(), plant, controller)
-            true = plant.package_poses()
-            cause = _divergence(plant, true, None)
-            if cause is not None:  # before the controllers see it
-                aborted = f"diverged at t = {t:.3f} s: {cause}"
-                break
-            measured = camera.measure(t, true)
-            clock.lap("sensing")
-            control = controller.update(t, measured)
-            control.wheel_voltages_v = drive.apply(control.wheel_voltages_v)
-            clock.lap("controllers")
-            frame = StepFrame(k, t, true, measured, control, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
-            log.record(k, t, true, measured, control, plant.package_velocities(), frame.diagnostics)
-            recorded = k + 1
-            clock.lap("logging")
-            for r in recorders:
-                r.log_step(frame)
-            clock.lap("recording")
-            if feed is not None and k % steps_per_minute == 0:
-                memory_mb.append(_resident_memory_mb())
-            cause = _divergence(plant, true, control)
-            if cause is not None:
-                aborted = f"diverged at t = {t:.3f} s: {cause}"
-                break
-            if k == n_steps or (stop_requested is not None and stop_requested()):
-                if k != n_steps:
-                    aborted = f"interrupted at t = {t:.3f} s"
-                break
-            try:
-                plant.step(control.wheel_voltages_v, period)
-            except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
-                aborted = f"diverged at t = {t:.3f} s: {exc}"
-                break
-            clock.lap("physics")
-            if progress is not None:
-                progress(t + period, scenario.duration_s)
-        if feed is not None:
-            memory_mb.append(_resident_memory_mb())
-        arr = log.trimmed(recorded)
-        sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
-        obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
-        obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
-        clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
-        result = RunResult(
-            context, arr["t"], arr["true"], arr["meas"], arr["ref"], arr["err"], arr["sig"], arr["cmd"], arr["adj"], arr["gain"], arr["defl"], arr["vel"], arr["under"],
-            clearance, arr["diagnostics"], aborted=aborted,
-        )
-        result.wall_time_s = time.perf_counter() - wall_start
-        result.metrics = compute_metrics(result, overlap, plant_warnings=_warning_count(plant))
-        if feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
-            result.metrics["feed"] = feed.metrics(float(result.t_s[-1]))
-            after_first_minute = memory_mb[1:] if len(memory_mb) > 2 else memory_mb[-1:]
-            result.metrics["memory_mb"] = {"samples_per_minute": memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
+        aborted = loop.run(progress, stop_requested)
+        result = _result(context, loop, aborted, wall_start)
         for r in recorders:
             r.end(result)
     finally:
+        if inspect_plant is not None:
+            inspect_plant(plant)
+        plant.close()
         for r in recorders:  # a crash still leaves a valid partial recording
             close = getattr(r, "close", None)
             if close is not None:
                 close()
+    return result
+
+
+class _RunLoop:
+    """One run's control loop: sense, control, drive, log, record, step the plant."""
+
+    def __init__(self, scenario: Scenario, plant: Plant, controller, camera: Camera, drive: Drive, recorders: tuple[Recorder, ...], clock: StageClock) -> None:
+        self.scenario, self.plant, self.controller, self.camera, self.drive = scenario, plant, controller, camera, drive
+        self.recorders, self.clock = recorders, clock
+        self.period = scenario.control_period_s
+        self.n_steps = round(scenario.duration_s / self.period)
+        n = len(scenario.packages)
+        self.log = _Log(self.n_steps + 1, n, wheel_slots_per_package(scenario))
+        self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
+        self.memory_mb: list[float] = []
+        self.steps_per_minute = round(60.0 / self.period)
+        self.recorded = 0
+
+    def run(self, progress: Callable[[float, float], None] | None, stop_requested: Callable[[], bool] | None) -> str | None:
+        """Every control step up to the duration; returns why the run stopped early, or None."""
+        aborted = None
+        for k in range(self.n_steps + 1):
+            t = k * self.period
+            aborted = self._control_step(k, t)
+            if aborted is not None:
+                break
+            if k == self.n_steps or (stop_requested is not None and stop_requested()):
+                if k != self.n_steps:
+                    aborted = f"interrupted at t = {t:.3f} s"
+                break
+            try:
+                self.plant.step(self._applied_v, self.period)
+            except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
+                aborted = f"diverged at t = {t:.3f} s: {exc}"
+                break
+            self.clock.lap("physics")
+            if progress is not None:
+                progress(t + self.period, self.scenario.duration_s)
+        if self.feed is not None:
+            self.memory_mb.append(_resident_memory_mb())
+        return aborted
+
+    def _control_step(self, k: int, t: float) -> str | None:
+        """Sense, control, drive, log and record step k; the divergence cause, or None."""
+        plant, clock = self.plant, self.clock
+        clock.start()
+        if self.feed is not None:
+            self.feed.update(t, plant.package_poses(), plant, self.controller)
+        true = plant.package_poses()
+        cause = _divergence(plant, true, None, self.scenario)
+        if cause is not None:  # before the controllers see it
+            return f"diverged at t = {t:.3f} s: {cause}"
+        measured = self.camera.measure(t, true)
+        clock.lap("sensing")
+        control = self.controller.update(t, measured)
+        applied_v = self._applied_v = self.drive.apply(control.wheel_voltages_v)
+        clock.lap("controllers")
+        frame = StepFrame(k, t, true, measured, control, applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+        self.log.record(k, t, true, measured, control, applied_v, plant.package_velocities(), frame.diagnostics)
+        self.recorded = k + 1
+        clock.lap("logging")
+        for r in self.recorders:
+            r.log_step(frame)
+        clock.lap("recording")
+        if self.feed is not None and k % self.steps_per_minute == 0:
+            self.memory_mb.append(_resident_memory_mb())
+        cause = _divergence(plant, true, applied_v, self.scenario)
+        return None if cause is None else f"diverged at t = {t:.3f} s: {cause}"
+
+
+def _result(context: RunContext, loop: _RunLoop, aborted: str | None, wall_start_s: float) -> RunResult:
+    """The run's logged arrays, clearance and metrics."""
+    scenario = context.scenario
+    n = len(scenario.packages)
+    arr = loop.log.trimmed(loop.recorded)
+    sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
+    obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
+    obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
+    clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
+    series = [arr[key] for key in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")]
+    result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)
+    result.wall_time_s = time.perf_counter() - wall_start_s
+    result.metrics = compute_metrics(result, overlap, plant_warnings=loop.plant.warning_count())
+    if loop.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
+        result.metrics["feed"] = loop.feed.metrics(float(result.t_s[-1]))
+        after_first_minute = loop.memory_mb[1:] if len(loop.memory_mb) > 2 else loop.memory_mb[-1:]
+        result.metrics["memory_mb"] = {"samples_per_minute": loop.memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
     return result
 
 
@@ -242,10 +265,20 @@ class StageClock:
             self._last = now
 
 
+def wheel_slots_per_package(scenario: Scenario) -> int:
+    """An upper bound on the wheels one package can own: every wheel's lattice cell lies within
+    0.21 m of it (a module is 0.36 m across), so the wheels under a footprint of half-diagonal R
+    have their cells inside a disc of radius R + 0.21 m; wheel density is 3 per module area."""
+    module_area_m2 = math.sqrt(3.0) / 2.0 * scenario.floor.module.width_m**2
+    half_diagonal_m = max((0.5 * math.hypot(p.body.length_m, p.body.width_m) for p in scenario.packages), default=0.0)
+    bound = math.ceil(3.0 / module_area_m2 * math.pi * (half_diagonal_m + 0.21) ** 2)
+    return max(1, min(bound, scenario.floor.n_wheels))
+
+
 class _Log:
     """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
 
-    def __init__(self, steps: int, n: int) -> None:
+    def __init__(self, steps: int, n: int, wheel_slots: int) -> None:
         # np.full writes every page now: the resident set is taken at the start, not during the run
         self.a = {
             "t": np.full(steps, 0.0),
@@ -260,12 +293,23 @@ class _Log:
             "defl": np.full((steps, n), 0.0),
             "vel": np.full((steps, n, 2), 0.0),
             "under": np.full((steps, n), 0, dtype=np.int64),
+            # the wheels each package owns, and their commanded and applied voltages [V]
+            # (float32: a voltage log to 1e-7 relative; -1 / 0 pads the unused slots)
+            "wheel_ids": np.full((steps, n, wheel_slots), -1, dtype=np.int32),
+            "commanded_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
+            "applied_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
         }
         self.steps = steps
         self.diagnostics: dict[str, np.ndarray] = {}
 
-    def record(self, k: int, t: float, true, measured, control: ControlOutput, velocity, diagnostics: dict) -> None:
+    def record(self, k: int, t: float, true, measured, control: ControlOutput, applied_v: np.ndarray, velocity, diagnostics: dict) -> None:
         a = self.a
+        slots = a["wheel_ids"].shape[2]
+        for i in range(a["wheel_ids"].shape[1]):
+            owned = np.flatnonzero(control.wheel_owner == i)[:slots]
+            a["wheel_ids"][k, i, : len(owned)] = owned
+            a["commanded_v"][k, i, : len(owned)] = control.wheel_voltages_v[owned]
+            a["applied_v"][k, i, : len(owned)] = applied_v[owned]
         a["t"][k] = t
         a["true"][k] = true
         a["meas"][k] = measured
@@ -301,25 +345,41 @@ def _resident_memory_mb() -> float:
         return float("nan")
 
 
-def _warning_count(plant: Plant) -> int:
-    count = getattr(plant, "warning_count", None)
-    if count is not None:
-        return int(count())
-    return 0
+OFF_FLOOR_MARGIN_M = 5.0  # a package this far beyond the tiled floor (margin included) has left the physics
+MAX_SPEED_M_S = 50.0  # no conveyor moves a box this fast: a faster one is a numerical blow-up
+MAX_VOLTAGE_V = 1e4
 
 
-def _divergence(plant: Plant, true: np.ndarray, control: ControlOutput | None) -> str | None:
+def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None, scenario: Scenario) -> str | None:
+    """None, or why the state is not physical: NaN or inf, a package far off the floor (feed
+    slots parked at their parking pose are exempt), a speed or a voltage beyond physical bounds,
+    or a MuJoCo warning."""
     if not np.all(np.isfinite(true)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
         return f"NaN or inf in the state of package {bad}"
-    if control is not None and not np.all(np.isfinite(control.wheel_voltages_v)):
-        return "NaN or inf in the wheel voltages"
-    warn = getattr(plant, "warning_message", None)
-    if warn is not None:
-        message = warn()
-        if message:
-            return message
-    return None
+    floor, edge = scenario.floor, scenario.floor.margin_m + OFF_FLOOR_MARGIN_M
+    x, y = true[:, 0], true[:, 1]
+    off = (x < -edge) | (x > floor.width_m + edge) | (y < -edge) | (y > floor.height_m + edge)
+    if np.any(off):
+        index = np.arange(len(true))
+        park_x = PARK_ORIGIN_XY[0] - PARK_SPACING_M * index
+        fed = np.array([p.fed for p in scenario.packages], dtype=bool)
+        off &= ~(fed & (np.hypot(x - park_x, y - PARK_ORIGIN_XY[1]) < 1.0))
+        if np.any(off):
+            i = int(np.flatnonzero(off)[0])
+            return f"package {scenario.packages[i].body.name} at ({x[i]:.3g}, {y[i]:.3g}) m is more than {OFF_FLOOR_MARGIN_M:g} m off the floor"
+    with np.errstate(over="ignore", invalid="ignore"):
+        speed = np.hypot(*np.asarray(plant.package_velocities(), dtype=float).reshape(-1, 2).T)
+    if not np.all(speed <= MAX_SPEED_M_S):  # also NaN
+        i = int(np.flatnonzero(~(speed <= MAX_SPEED_M_S))[0])
+        return f"package {scenario.packages[i].body.name} speed {speed[i]:.3g} m/s beyond {MAX_SPEED_M_S:g} m/s"
+    if applied_v is not None:
+        volts = applied_v
+        if not np.all(np.isfinite(volts)):
+            return "NaN or inf in the wheel voltages"
+        if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
+            return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
+    return plant.warning_message()
 
 
 def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int) -> dict:
@@ -327,7 +387,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     sim_time = float(result.t_s[-1]) if len(result.t_s) else 0.0
     packages = []
     for i, spec in enumerate(s.packages):
-        polyline = spec.trajectory.polyline(2000) if spec.trajectory is not None else None
+        polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
         m = {"name": spec.body.name, "controller": spec.controller}
         m.update(package_metrics(result.t_s, result.true_xyyaw[:, i, :2], result.reference_xy[:, i], polyline, s.convergence_tolerance_m, s.settle_time_s))
         yaw = np.unwrap(result.true_xyyaw[:, i, 2])
@@ -336,7 +396,9 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         # slip is undefined (NaN) while no wheel is under the package (parked, or off the floor)
         m["max_slip_m_per_s"] = float(np.nanmax(slip[:, i])) if slip is not None and slip.size and np.any(np.isfinite(slip[:, i])) else None
         no_wheels = result.diagnostics.get("wheels_under_count")
-        m["time_without_wheels_s"] = float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
+        m["time_without_wheels_s"] = (
+            float(np.count_nonzero(no_wheels[:-1, i] == 0) * s.control_period_s) if no_wheels is not None and len(no_wheels) > 1 else 0.0
+        )
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {
