@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Regenerate the [expect] blocks of every scenario file (the soak carries none) from ensembles.
 #
-#   scripts/regenerate_expectations.sh [ideal|twin-paper|twin-faults|twin-crowd|all ...]
+#   scripts/regenerate_expectations.sh [clear|ideal|twin-paper|twin-faults|twin-crowd|all ...]
 #
-# Parts (default: all, in this order; each logs its duration):
-#   ideal        every file, both parameter sets, 32 members (clears each file's old [expect] blocks first)
+# Parts (default: all = ideal twin-paper twin-faults twin-crowd, in this order; each logs its duration;
+# each block replaces the same engine and set's block, so parts may run in any order or alone):
+#   ideal        every file, both parameter sets, 32 members
+#   clear        remove every [expect] block of every file (run it first to drop blocks of another layout)
 #   twin-paper   scenarios/paper/*, twin, physical set then paper set, 8 members
 #                (twin-paper-physical, twin-paper-paper: either half alone)
 #   twin-faults  scenarios/faults/*, twin, physical set, 8 members
@@ -46,8 +48,13 @@ part() {  # name, then the commands
 
 ideal() {
   for f in scenarios/paper/*.toml scenarios/faults/*.toml scenarios/crowding/*.toml; do
-    suggest "$f" ideal paper "$IDEAL_MEMBERS" --clear
+    suggest "$f" ideal paper "$IDEAL_MEMBERS" --replace
     suggest "$f" ideal physical "$IDEAL_MEMBERS" --replace
+  done
+}
+clear_all() {
+  for f in scenarios/paper/*.toml scenarios/faults/*.toml scenarios/crowding/*.toml; do
+    python -c "import sys; from pathlib import Path; from omnitwin.analysis.check import strip_expect_blocks; p = Path(sys.argv[1]); p.write_text(strip_expect_blocks(p.read_text()))" "$f"
   done
 }
 twin_paper_physical() { for f in scenarios/paper/*.toml; do suggest "$f" mujoco physical "$TWIN_MEMBERS" --replace; done; }
@@ -58,6 +65,7 @@ twin_crowd() { for f in scenarios/crowding/*.toml; do suggest "$f" mujoco physic
 
 for p in "${parts[@]}"; do
   case $p in
+    clear) part clear clear_all ;;
     ideal) part ideal ideal ;;
     twin-paper) part twin-paper twin_paper ;;
     twin-paper-physical) part twin-paper-physical twin_paper_physical ;;

@@ -23,14 +23,14 @@ IDEAL_CASES = [pytest.param(p, id=p.stem, marks=() if p.stem in FAST else pytest
 TWIN_CASES = [pytest.param(p, id=p.stem, marks=pytest.mark.slow) for p in CHECKED if p.parent.name == "paper"]
 
 
-def _check(path, engine, tmp_path, *extra):
-    code = main(["check", str(path), "--engine", engine, "--out", str(tmp_path), "--workers", "2", "--quiet", *extra])
+def _check(path, engine, tmp_path, *extra, workers=2):
+    code = main(["check", str(path), "--engine", engine, "--out", str(tmp_path), "--workers", str(workers), "--quiet", *extra])
     return code, json.loads((tmp_path / "check.json").read_text())
 
 
 @pytest.mark.parametrize("path", IDEAL_CASES)
 def test_ideal_ensemble_holds_every_expectation(path, tmp_path, capsys):
-    code, report = _check(path, "ideal", tmp_path)
+    code, report = _check(path, "ideal", tmp_path, workers=1 if path.stem in FAST else 2)  # a pool costs more than it saves on short runs
     out = capsys.readouterr().out
     assert code == 0, out
     assert report["passed"]
@@ -58,7 +58,7 @@ def test_detuned_fstc_fails_check(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case1.toml").read_text()
     bad = tmp_path / "fstc_detuned.toml"
     bad.write_text(text + "\n[fstc]\nsurface_gain_a_per_s0 = 0.3  # 10x below Table 2\n")
-    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--out", str(tmp_path), "--workers", "2", "--quiet"]) == 1
+    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "P1." in out
 
@@ -67,7 +67,7 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
     bad = tmp_path / "two_packages_no_fica.toml"
     bad.write_text(text.replace("fica = true", "fica = false"))
-    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--workers", "2", "--quiet"]) == 1
+    assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     rows = json.loads((tmp_path / "check.json").read_text())["rows"]
     failed = {r["metric"] for r in rows if not r["passed"]}
     assert "collision_rate" in failed

@@ -118,11 +118,19 @@ def test_order_statistic_bounds_are_beyond_the_fitted_spread_and_shrink_with_fit
 
 
 def test_strip_expect_blocks_keeps_everything_else():
-    text = TWO.read_text()
+    text = TWO.read_text().split("\n# ideal engine")[0] + (
+        "\n# a comment of the block\n[expect.ideal]\nmembers = 4\ncollision_rate = { max = 0 }\n"
+        "\n[expect.ideal.packages.P1]\ndelivery_rate = { min = 0.25 }\n"
+        "\n[expect.ideal.params.physical]\ncollision_rate = { max = 0 }\n"
+        "\n# twin\n[expect.mujoco.params.physical]\nmembers = 2\n"
+    )
     bare = strip_expect_blocks(text)
-    assert "[expect" not in bare and tomllib.loads(bare)["packages"] == tomllib.loads(text)["packages"]
+    assert "[expect" not in bare and "a comment of the block" not in bare
+    assert tomllib.loads(bare)["packages"] == tomllib.loads(text)["packages"]
     one = tomllib.loads(strip_expect_blocks(text, "ideal", "physical", "paper"))["expect"]
-    assert "params" not in one["ideal"] and "mujoco" in one
+    assert "params" not in one["ideal"] and one["ideal"]["packages"]["P1"] and "mujoco" in one
+    own = tomllib.loads(strip_expect_blocks(text, "ideal", "paper", "paper"))["expect"]
+    assert set(own["ideal"]) == {"params"} and "mujoco" in own
 
 
 # --- bounds are not fitted to their own members ---------------------------------------------------
