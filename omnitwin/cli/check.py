@@ -40,7 +40,8 @@ def _positive_int(name: str):
 
 
 def _progress(quiet: bool):
-    if quiet:
+    """A line per finished member on stderr, when someone watches (a terminal) and not --quiet."""
+    if quiet or not sys.stderr.isatty():
         return None
 
     def done(task: MemberTask, metrics: dict) -> None:
