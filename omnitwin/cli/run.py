@@ -7,7 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, positive_float, seed
+from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, non_negative_int, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_json_atomic
@@ -16,13 +16,16 @@ from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.load import ENGINES, Scenario, load_scenario, with_controller
+from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
 from omnitwin.sim.runner import run_scenario
 
 
 def summary(metrics: dict) -> str:
     lines = [
-        f"{metrics['scenario']} on {metrics['engine']} ({metrics['parameter_set']} parameters, seed {metrics['seed']}): "
+        f"{metrics['scenario']} on {metrics['engine']} ({metrics['parameter_set']} parameters, seed {metrics['seed']}"
+        + (f", member {metrics['member']}" if metrics.get("member") else "")
+        + "): "
         f"{metrics['sim_time_s']:.2f} s simulated in {metrics['wall_time_s']:.2f} s "
         f"({metrics['real_time_factor']:.1f}x real time)",
         f"min clearance {metrics['min_clearance_m'] if metrics['min_clearance_m'] is None else round(metrics['min_clearance_m'], 3)} m, "
@@ -52,9 +55,10 @@ def run_one(
     quiet: bool = False,
     params: str | None = None,
     controller: str | None = None,
+    member: int = 0,
 ) -> dict:
-    scenario = scenario.with_overrides(seed=seed, duration_s=duration)
-    stem = f"{scenario.name}.{engine}"
+    scenario = member_scenario(scenario.with_overrides(seed=seed, duration_s=duration), member)
+    stem = f"{scenario.name}.{engine}" + (f".m{member}" if member else "")
     if controller is not None:  # every tracked package switched (issue 17): its own file names
         scenario = with_controller(scenario, controller)
         stem += f".{controller}"
@@ -82,7 +86,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     check_run_size(scenario.with_overrides(duration_s=duration))
     out_dir = ensure_writable_dir(args.out)
     record = not args.no_record
-    metrics = run_one(scenario, args.engine, out_dir, args.seed, args.duration, record, args.record_hz, params=args.params, controller=args.controller)
+    metrics = run_one(
+        scenario, args.engine, out_dir, args.seed, args.duration, record, args.record_hz, params=args.params, controller=args.controller, member=args.member
+    )
     if metrics.get("aborted"):
         print(f"omnitwin: run stopped: {metrics['aborted']}", file=sys.stderr)
         return EXIT_FAILED if metrics.get("diverged") else EXIT_INTERRUPTED
@@ -100,6 +106,7 @@ def add_run_parser(sub) -> None:
     run.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
     run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
     add_controller_flag(run)
+    run.add_argument("--member", type=non_negative_int("--member"), default=0, help="ensemble member: 0 the file as written, k > 0 perturbed (members.py)")
     run.set_defaults(func=cmd_run)
 
 

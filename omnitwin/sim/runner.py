@@ -25,6 +25,7 @@ from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.model.trajectory import METRIC_POINTS
 from omnitwin.scenario.limits import check_run_size
+from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
@@ -141,7 +142,7 @@ def run_scenario(
     faults = wheel_faults(scenario)
     plant = make_plant(scenario, engine, params, plant_options, faults)
     controller = build_controller(scenario, params)
-    camera = Camera(scenario.sensing, scenario.control_period_s, np.random.default_rng(scenario.seed))
+    camera = Camera(scenario.sensing, scenario.control_period_s, camera_rng(scenario.seed, scenario.member))
     drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, scenario.control_period_s, scenario.floor.n_wheels, faults)
     loop = _RunLoop(scenario, plant, controller, camera, drive, recorders, StageClock(stage_times_s))
     try:
@@ -412,6 +413,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         "engine": result.context.engine,
         "parameter_set": result.context.params.name,
         "seed": result.context.seed,
+        "member": s.member,
         "sim_time_s": sim_time,
         "wall_time_s": result.wall_time_s,
         "real_time_factor": sim_time / result.wall_time_s if result.wall_time_s > 0 else None,
