@@ -3,7 +3,7 @@
 `python -m omnitwin.analysis.reliability [--engine mujoco] [--params physical] [--workers N] [--address A] [--out FILE.md]`
 runs the two-package crossing (scenarios/paper/two_packages.toml) under growing faults and prints a
 markdown table. A case *survives* when no box collides and every package ends within
-DELIVERY_TOLERANCE_M of its trajectory's end point at t = 20 s. The break point is the largest
+SURVIVAL_TOLERANCE_M of its trajectory's end point at t = 20 s. The break point is the largest
 fault before the first that fails (the table stops there).
 
 Every case is a run spec (scenario overrides as dotted keys) run through the one executor,
@@ -24,12 +24,12 @@ from omnitwin.sim.faults import wheel_faults
 ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "scenarios" / "paper" / "two_packages.toml"
 NOISE = ROOT / "scenarios" / "paper" / "two_packages_noise.toml"
-DELIVERY_TOLERANCE_M = 0.3
+SURVIVAL_TOLERANCE_M = 0.3  # "survives": every package within this of its end point at the end, and no collision
 
 
 def survives(metrics: dict) -> tuple[bool, str]:
     worst = max(p["final_error_m"] for p in metrics["packages"])
-    ok = metrics["collisions"] == 0 and worst <= DELIVERY_TOLERANCE_M and not metrics["diverged"]
+    ok = metrics["collisions"] == 0 and worst <= SURVIVAL_TOLERANCE_M and not metrics["diverged"]
     return ok, f"collisions {metrics['collisions']}, min clearance {metrics['min_clearance_m']:.3f} m, worst final error {worst:.3f} m"
 
 

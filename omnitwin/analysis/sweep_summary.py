@@ -27,8 +27,8 @@ from matplotlib.figure import Figure
 from scipy.stats import binom
 
 from omnitwin.io.atomic import make_temp, publish, write_atomic
+from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 
-DELIVERY_TOLERANCE_M = 0.1
 Z_95 = 1.959963984540054
 UNITS = {"_m": "m", "_kg": "kg", "_s": "s", "_hz": "Hz", "_v": "V", "_rad": "rad", "_m_per_s": "m/s", "_m_per_s2": "m/s²"}
 

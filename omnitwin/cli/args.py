@@ -31,19 +31,39 @@ def positive_float(name: str) -> Callable[[str], float]:
     return parse
 
 
-def non_negative_int(name: str) -> Callable[[str], int]:
-    """An argparse type: an integer >= 0, named in the error."""
+def int_in_range(name: str, lo: int = 0, hi: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer in [lo, hi] (hi None: no upper end), named in the error."""
 
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {value}")
+        if value < lo or (hi is not None and value > hi):
+            raise argparse.ArgumentTypeError(f"{name} must be " + (f">= {lo}" if hi is None else f"between {lo} and {hi}") + f", got {value}")
         return value
 
     return parse
+
+
+def non_negative_int(name: str) -> Callable[[str], int]:
+    """An argparse type: an integer >= 0, named in the error."""
+    return int_in_range(name, 0)
+
+
+def positive_int(name: str) -> Callable[[str], int]:
+    """An argparse type: an integer >= 1, named in the error."""
+    return int_in_range(name, 1)
+
+
+def floor_size(text: str) -> tuple[float, float]:
+    """An argparse type: 'WxH' in metres, both sides finite and > 0."""
+    sides = text.lower().split("x")
+    if len(sides) != 2:
+        raise argparse.ArgumentTypeError(f"--floor must look like WxH in metres (e.g. 10x10), got {text!r}")
+    side = positive_float("--floor side")
+    w, h = (side(s) for s in sides)
+    return w, h
 
 
 seed = non_negative_int("--seed")

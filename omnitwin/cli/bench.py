@@ -3,52 +3,25 @@
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import replace
 from pathlib import Path
 
 from omnitwin.analysis.bench import DEFAULT_SCENARIO, bench, format_report, lane_packages_scenario
-from omnitwin.cli.args import positive_float
+from omnitwin.cli.args import floor_size, int_in_range, positive_float
 from omnitwin.io.atomic import write_json_atomic
 from omnitwin.model.floor import Floor
 from omnitwin.scenario.load import load_scenario
 
-
-def _floor_arg(text: str) -> tuple[float, float]:
-    try:
-        w, h = (float(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--floor must look like 10x10, got {text!r}") from None
-    if not (w > 0 and h > 0 and math.isfinite(w) and math.isfinite(h)):
-        raise argparse.ArgumentTypeError(f"--floor sides must be finite and > 0, got {text!r}")
-    return w, h
-
-
-def _count_arg(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--packages must be an integer, got {text!r}") from None
-    if not 1 <= n <= 16:  # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
-        raise argparse.ArgumentTypeError(f"--packages must be between 1 and 16, got {n}")
-    return n
-
-
-def _members_arg(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--members must be an integer, got {text!r}") from None
-    if not 1 <= n <= 1024:
-        raise argparse.ArgumentTypeError(f"--members must be between 1 and 1024, got {n}")
-    return n
+# lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
+_lane_count = int_in_range("--packages", 1, 16)
+_members_arg = int_in_range("--members", 1, 1024)
 
 
 def add_bench_parser(sub) -> None:
     p = sub.add_parser("bench", help="measure the twin's speed (and the ideal engine's) on the four-package scenario")
     p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
-    p.add_argument("--floor", type=_floor_arg, help="WxH in metres; packages then run on straight lanes")
-    p.add_argument("--packages", type=_count_arg, help="N packages on straight lanes instead of the scenario's")
+    p.add_argument("--floor", type=floor_size, help="WxH in metres; packages then run on straight lanes")
+    p.add_argument("--packages", type=_lane_count, help="N packages on straight lanes instead of the scenario's")
     p.add_argument("--duration", type=positive_float("--duration"))
     p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
     p.add_argument("--no-record", action="store_true")

@@ -5,32 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from omnitwin.cli.args import UsageError, positive_float
+from omnitwin.cli.args import UsageError, floor_size, positive_int
 from omnitwin.engines.mujoco import build
 from omnitwin.engines.mujoco.cache import save_mjb_atomic
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PARAMETER_SETS
-
-_side = positive_float("--floor side")
-
-
-def floor_size(text: str) -> tuple[float, float]:
-    """An argparse type: 'WxH' in metres, both sides finite and > 0."""
-    sides = text.lower().split("x")
-    if len(sides) != 2:
-        raise argparse.ArgumentTypeError(f"--floor must look like WxH in metres (e.g. 1x1), got {text!r}")
-    w, h = (_side(s) for s in sides)
-    return w, h
-
-
-def _slots(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--slots must be an integer, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"--slots must be >= 1, got {n}")
-    return n
 
 
 def add_build_model_parser(sub) -> None:
@@ -38,7 +17,7 @@ def add_build_model_parser(sub) -> None:
     p.add_argument("--floor", type=floor_size, required=True, metavar="WxH", help="floor size in metres, e.g. 2x1.5")
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
     p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable module slots (window)")
-    p.add_argument("--slots", type=_slots, help="window layout: number of module slots (default 1)")
+    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of module slots (default 1)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
     p.set_defaults(func=cmd_build_model)
 

@@ -19,25 +19,13 @@ from omnitwin.analysis.check import (
     strip_expect_blocks,
     table_members,
 )
-from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
+from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int, positive_int
 from omnitwin.cli.run import add_controller_flag
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario, with_controller
 from omnitwin.sim.ensemble import MemberTask, run_members
-
-
-def _positive_int(name: str):
-    parse_non_negative = non_negative_int(name)
-
-    def parse(text: str) -> int:
-        value = parse_non_negative(text)
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {value}")
-        return value
-
-    return parse
 
 
 def _progress(quiet: bool):
@@ -129,9 +117,9 @@ def add_check_parsers(sub) -> None:
     check.add_argument("--engine", choices=(*ENGINES, "all"), default="all")
     check.add_argument("--out", default="runs")
     check.add_argument("--params", choices=tuple(PARAMETER_SETS), help="only this parameter set's expectations")
-    check.add_argument("--members", type=_positive_int("--members"), help="ensemble size (default: the size each table's bounds are computed for)")
+    check.add_argument("--members", type=positive_int("--members"), help="ensemble size (default: the size each table's bounds are computed for)")
     check.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
-    check.add_argument("--workers", type=_positive_int("--workers"), default=1, help="processes running members (default 1)")
+    check.add_argument("--workers", type=positive_int("--workers"), default=1, help="processes running members (default 1)")
     check.add_argument("--quiet", action="store_true", help="no per-member progress lines")
     add_controller_flag(check)
     check.set_defaults(func=cmd_check)
@@ -139,10 +127,10 @@ def add_check_parsers(sub) -> None:
     suggest.add_argument("scenario")
     suggest.add_argument("--engine", choices=ENGINES, default="ideal")
     suggest.add_argument("--params", choices=tuple(PARAMETER_SETS))
-    suggest.add_argument("--members", type=_positive_int("--members"), help=f"fitted ensemble size (default {FIT_MEMBERS})")
+    suggest.add_argument("--members", type=positive_int("--members"), help=f"fitted ensemble size (default {FIT_MEMBERS})")
     suggest.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
-    suggest.add_argument("--ci-members", type=_positive_int("--ci-members"), help=f"ensemble size the bounds are for (default {CI_MEMBERS})")
-    suggest.add_argument("--workers", type=_positive_int("--workers"), default=1)
+    suggest.add_argument("--ci-members", type=positive_int("--ci-members"), help=f"ensemble size the bounds are for (default {CI_MEMBERS})")
+    suggest.add_argument("--workers", type=positive_int("--workers"), default=1)
     suggest.add_argument("--out", default="runs/ensembles", help="where the fitted members' metrics are written")
     suggest.add_argument("--members-from", help="fit on the members of this file (written by an earlier suggest-expect) instead of running")
     suggest.add_argument("--quiet", action="store_true")

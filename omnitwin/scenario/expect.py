@@ -36,6 +36,13 @@ PACKAGE_METRICS = (
     "yaw_drift_rad",
     "max_slip_m_per_s",
     "time_without_wheels_s",
+    # every controller, both engines (omnitwin/sim/metrics.py: yaw_and_delivery_metrics)
+    "yaw_error_rms_deg",
+    "yaw_error_p95_deg",
+    "yaw_error_max_deg",
+    "delivered",
+    "path_length_ratio",
+    "contact_loss_fraction",
 )
 
 # statistics over an ensemble's members (omnitwin/analysis/bounds.py)

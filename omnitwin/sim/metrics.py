@@ -8,7 +8,7 @@ import numpy as np
 
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.trajectory import distance_to_polyline
-from omnitwin.scenario.expect import PACKAGE_METRICS, RUN_METRICS  # noqa: F401
+from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M, PACKAGE_METRICS, RUN_METRICS  # noqa: F401
 
 
 def convergence_time(t_s: np.ndarray, error_m: np.ndarray, tolerance_m: float) -> float | None:
@@ -78,10 +78,10 @@ def package_metrics(
 # by the owner of that file). Yaw error is the true yaw against the package's yaw target: the
 # start yaw ("hold", and every fstc / pid / none package), a fixed angle, or the path tangent at
 # the tracked reference point ("tangent", modulo pi: a box is symmetric). delivered: final path
-# error <= DELIVERED_PATH_ERROR_M. path_length_ratio: travelled / planned path length.
+# error <= DELIVERY_TOLERANCE_M. path_length_ratio: travelled / planned path length.
 # contact_loss_fraction (twin only): control steps with no roller contact after the first
 # CONTACT_GRACE_S of the run.
-ISSUE17_PACKAGE_METRICS = (
+YAW_AND_DELIVERY_METRICS = (
     "yaw_error_rms_deg",
     "yaw_error_max_deg",
     "yaw_error_p95_deg",
@@ -89,7 +89,6 @@ ISSUE17_PACKAGE_METRICS = (
     "path_length_ratio",
     "contact_loss_fraction",
 )
-DELIVERED_PATH_ERROR_M = 0.1
 CONTACT_GRACE_S = 1.0
 
 
@@ -119,7 +118,7 @@ def yaw_error_deg(true_yaw_rad: np.ndarray, target: str | float, reference_xy: n
     return np.degrees(np.abs(err))
 
 
-def issue17_metrics(
+def yaw_and_delivery_metrics(
     t_s: np.ndarray,
     true_xyyaw: np.ndarray,
     reference_xy: np.ndarray,
@@ -128,10 +127,10 @@ def issue17_metrics(
     final_path_error_m: float | None,
     contact_count: np.ndarray | None,
 ) -> dict[str, float | bool | None]:
-    """The ISSUE17_PACKAGE_METRICS of one package from (T,) times, (T, 3) true poses, (T, 2)
+    """The YAW_AND_DELIVERY_METRICS of one package from (T,) times, (T, 3) true poses, (T, 2)
     tracked reference points and, on the twin, (T,) roller contact counts. yaw_target: the
     package's own for a pose package, "hold" for every other controller."""
-    out: dict[str, float | bool | None] = dict.fromkeys(ISSUE17_PACKAGE_METRICS)
+    out: dict[str, float | bool | None] = dict.fromkeys(YAW_AND_DELIVERY_METRICS)
     if len(t_s) == 0:
         return out
     err = yaw_error_deg(np.unwrap(true_xyyaw[:, 2]), yaw_target, reference_xy, polyline)
@@ -139,7 +138,7 @@ def issue17_metrics(
     out["yaw_error_max_deg"] = float(err.max())
     out["yaw_error_p95_deg"] = float(np.percentile(err, 95))
     if polyline is not None and final_path_error_m is not None:
-        out["delivered"] = bool(final_path_error_m <= DELIVERED_PATH_ERROR_M)
+        out["delivered"] = bool(final_path_error_m <= DELIVERY_TOLERANCE_M)
         planned = float(np.sum(np.hypot(*np.diff(polyline, axis=0).T)))
         travelled = float(np.sum(np.hypot(*np.diff(true_xyyaw[:, :2], axis=0).T)))
         out["path_length_ratio"] = travelled / planned if planned > 0 else None

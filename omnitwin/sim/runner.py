@@ -30,7 +30,7 @@ from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
-from omnitwin.sim.metrics import clearance_series, count_intervals, issue17_metrics, package_metrics
+from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics, yaw_and_delivery_metrics
 from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.sensing import Camera
 
@@ -405,7 +405,9 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         contacts = result.diagnostics.get("contact_count")
         yaw_target = spec.yaw if spec.controller == "pose" else "hold"
         contact_i = contacts[:, i] if contacts is not None and polyline is not None and not spec.fed else None
-        m.update(issue17_metrics(result.t_s, result.true_xyyaw[:, i], result.reference_xy[:, i], yaw_target, polyline, m["final_path_error_m"], contact_i))
+        m.update(
+            yaw_and_delivery_metrics(result.t_s, result.true_xyyaw[:, i], result.reference_xy[:, i], yaw_target, polyline, m["final_path_error_m"], contact_i)
+        )
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {
