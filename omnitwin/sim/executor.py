@@ -17,12 +17,14 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import multiprocessing
 import os
 import socket
 import time
 import tomllib
 import traceback
 from collections.abc import Callable, Iterable, Mapping
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -41,7 +43,7 @@ def _ray():
 
 
 RETRIES = 1  # a failed run is tried once more before it becomes a failed outcome
-BACKENDS = ("ray", "inline")
+BACKENDS = ("ray", "process", "inline")
 
 
 @dataclass(frozen=True)
@@ -212,8 +214,10 @@ def run_specs(
     workers: runs at once. address: None starts a local Ray for this call (num_cpus = workers,
     no dashboard) and shuts it down after; "auto" or "HOST:PORT" joins a running
     cluster (workers then caps the runs in flight; 0 means the cluster's CPU count). An already
-    initialised Ray in this process is used as it is. backend "inline" runs in this process, one
-    at a time (no isolation: a run that kills its process kills the caller).
+    initialised Ray in this process is used as it is. backend "process": a pool of `workers`
+    spawned processes on this machine, no Ray and no network port (the ensemble check uses it:
+    starting Ray costs seconds per call); "inline" runs in this process, one at a time (no
+    isolation: a run that kills its process kills the caller). A spec is anything the task takes.
     task: the function run for each spec (module level, so Ray can send it); default execute_spec.
     """
     specs = list(specs)
@@ -228,7 +232,7 @@ def run_specs(
         if on_result is not None:
             on_result(outcome)
 
-    if backend == "inline":
+    if backend == "inline" or (backend == "process" and (workers <= 1 or len(specs) <= 1)):
         for i, spec in enumerate(specs):
             outcome = task(spec)
             for attempt in range(RETRIES):
@@ -237,6 +241,8 @@ def run_specs(
                 outcome = task(spec)
                 outcome.attempts = attempt + 2
             finish(i, outcome)
+    elif backend == "process":
+        _run_on_processes(specs, workers, task, finish)
     elif specs:
         _run_on_ray(specs, workers, address, task, finish)
     return [results[i] for i in range(len(specs))]
@@ -284,3 +290,23 @@ def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: T
     finally:
         if started:
             _ray().shutdown()
+
+
+def _run_on_processes(specs: list[Any], workers: int, task: Task, finish: Callable[[int, RunOutcome], None]) -> None:
+    """The process backend: spawned workers (they share no state with the caller), one retry of a
+    run that raised or killed its worker, results handed to finish as they complete."""
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(workers, len(specs)), mp_context=context) as pool:
+        pending = {pool.submit(_call, task, spec): (i, 1) for i, spec in enumerate(specs)}
+        while pending:
+            future = next(as_completed(pending))
+            i, attempt = pending.pop(future)
+            try:
+                outcome = future.result()
+            except Exception as exc:  # the task raised outside its own guard, or its worker died
+                outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {exc}")
+            outcome.attempts = attempt
+            if outcome.status == "failed" and attempt <= RETRIES:
+                pending[pool.submit(_call, task, specs[i])] = (i, attempt + 1)
+                continue
+            finish(i, outcome)
