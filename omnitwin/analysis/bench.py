@@ -24,6 +24,7 @@ import numpy as np
 
 from omnitwin.analysis.bench_batch import full_floor_ratio, ideal_batch_figures, scaling, twin_concurrent
 from omnitwin.analysis.report import machine_info as platform_info
+from omnitwin.engines.mujoco import build
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
@@ -130,6 +131,23 @@ def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: i
     return timers
 
 
+def integrator_before_after(scenario: Scenario, params, plant_options: dict) -> dict:
+    """The twin's speed with this round's `discrete` integrator and with round 1's `implicitfast`,
+    measured one after the other in this process on the same scenario (the cache key covers the
+    integrator, so each gets its own compiled model; the first run of each pays its load)."""
+    rows = {}
+    for name, value in (("implicitfast", mujoco.mjtIntegrator.mjINT_IMPLICITFAST), ("discrete", mujoco.mjtIntegrator.mjINT_DISCRETE)):
+        chosen = build.INTEGRATOR
+        build.INTEGRATOR = int(value)
+        try:
+            r = timed_run(scenario, "mujoco", params, False, plant_options)
+        finally:
+            build.INTEGRATOR = chosen
+        rows[name] = {"loop_real_time_factor": r["loop_real_time_factor"], "ms_per_physics_step_median": r["ms_per_physics_step"]["median"]}
+    rows["discrete_over_implicitfast_speed"] = rows["discrete"]["loop_real_time_factor"] / rows["implicitfast"]["loop_real_time_factor"]
+    return rows
+
+
 def bench(
     scenario: Scenario,
     record: bool = True,
@@ -166,6 +184,7 @@ def bench(
     report["ideal_batch"] = ideal_batch_figures(short, members)
     report["twin_concurrent"] = twin_concurrent(short)
     report["full_floor_ratio"] = full_floor_ratio(scenario, min(short_s, 1.0, scenario.duration_s))
+    report["integrator"] = integrator_before_after(short, params, options)
     if with_scaling:
         report["scaling"] = scaling(scenario, min(short_s, scenario.duration_s), layout=layout, **(scaling_options or {}))
     if levers:
@@ -230,6 +249,11 @@ def format_report(r: dict) -> str:
     )
     lines.append(f"twin members on {c['threads']} threads: {c['speedup']:.2f}x the sequential speed")
     lines.append(f"full floor in MuJoCo: {f['ratio']:.2f}x the window layout's ms per physics step")
+    g = r["integrator"]
+    lines.append(
+        f"integrator: discrete {g['discrete']['loop_real_time_factor']:.2f}x real time, implicitfast (round 1) "
+        f"{g['implicitfast']['loop_real_time_factor']:.2f}x: discrete at {g['discrete_over_implicitfast_speed']:.2f}x the speed"
+    )
     for row in r.get("scaling", {}).get("packages", []) + r.get("scaling", {}).get("area", []):
         lines.append(
             f"  scaling {row['packages']:>2} packages {row['floor_m'][0]:g}x{row['floor_m'][1]:g} m: {row['ms_per_physics_step']:.3f} ms/step, "
