@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from omnitwin.analysis.bench import bench
+from omnitwin.analysis.bench import bench, lane_packages_scenario
 from omnitwin.analysis.bench_batch import lane_grid_scenario
+from omnitwin.model.floor import Floor
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.batch import run_batch
@@ -84,7 +85,10 @@ def test_batch_refuses_different_floors() -> None:
 
 def test_bench_writes_the_stable_keys() -> None:
     """`bench --json` keys that readers rely on (figures only: no timing is asserted)."""
-    scenario = load_scenario(ROOT / "scenarios" / "paper" / "two_packages.toml").with_overrides(duration_s=0.1)
+    # a 2 x 1.5 m floor: the full-floor row compiles every module, which on the paper's 10 x 10 m
+    # floor takes minutes (a benchmark's business, not a test's)
+    paper = load_scenario(ROOT / "scenarios" / "paper" / "two_packages.toml")
+    scenario = lane_packages_scenario(dataclasses.replace(paper, floor=Floor(2.0, 1.5)), 1).with_overrides(duration_s=0.1)
     report = bench(scenario, record=False, members=2, short_s=0.1, with_scaling=True, scaling_options={"packages": (1, 2), "areas": ((10.0, 10.0),)})
     assert isinstance(report["twin"]["real_time_factor"], float)
     assert isinstance(report["ideal"]["real_time_factor"], float)
