@@ -21,7 +21,7 @@ CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.nam
 FAST = {"fstc_case1", "fstc_case2", "pid_case1", "pid_case2"}
 IDEAL_CASES = [pytest.param(p, id=p.stem, marks=() if p.stem in FAST else pytest.mark.slow) for p in CHECKED]
 # the twin in CI: the paper scenarios with the physical set, at the ensemble size their bounds are for
-TWIN_CASES = [pytest.param(p, id=p.stem, marks=pytest.mark.slow) for p in CHECKED if p.parent.name == "paper"]
+TWIN_CASES = [pytest.param(p, id=p.stem, marks=pytest.mark.slow) for p in CHECKED if p.parent.name in ("paper", "faults")]
 
 
 def _check(path, engine, tmp_path, *extra, workers=2):
@@ -47,7 +47,8 @@ def test_ideal_ensemble_holds_every_expectation(path, tmp_path, capsys):
 @pytest.mark.parametrize("path", TWIN_CASES)
 def test_twin_ensemble_holds_every_expectation(path, tmp_path, capsys):
     scenario = load_scenario(path)
-    assert set(parameter_sets_expected(scenario, "mujoco")) == {"paper", "physical"}
+    # the paper scenarios carry twin bounds for both sets, the fault files for the physical set
+    assert set(parameter_sets_expected(scenario, "mujoco")) == ({"paper", "physical"} if path.parent.name == "paper" else {"physical"})
     code, report = _check(path, "mujoco", tmp_path, "--params", "physical")
     out = capsys.readouterr().out
     assert code == 0, out
