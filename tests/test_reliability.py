@@ -205,7 +205,7 @@ def test_sigterm_mid_run_leaves_valid_files(tmp_path):
 def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypatch, capsys):
     """A NaN velocity makes MuJoCo warn (mjWARN_BADQVEL) and reset; the run loop must stop there."""
 
-    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
+    monkeypatch.chdir(tmp_path)  # MuJoCo's default is to write MUJOCO_LOG.TXT into the working directory
 
     original = MujocoPlant.step
     calls = {"n": 0}
@@ -213,7 +213,7 @@ def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypat
     def poisoned_step(self, voltages, duration_s):
         calls["n"] += 1
         if calls["n"] == 30:  # after 0.3 s
-            self.data.qvel[self._idx.pkg_dof[0]] = math.nan
+            self.data.qvel[self.index.pkg_dof[0]] = math.nan
         original(self, voltages, duration_s)
 
     monkeypatch.setattr(MujocoPlant, "step", poisoned_step)
@@ -223,6 +223,7 @@ def test_a_mujoco_warning_stops_the_twin_with_time_and_cause(tmp_path, monkeypat
     assert metrics["diverged"] is True and metrics["warnings"] >= 1
     assert "t = 0.300 s" in metrics["aborted"] and "mjWARN_BADQVEL" in metrics["aborted"]
     assert "diverged at t = 0.300 s" in capsys.readouterr().err
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()  # the twin counts warnings itself, and writes nothing outside --out
 
 
 @pytest.mark.slow
