@@ -49,7 +49,7 @@ def _write(tmp_path: Path, text: str) -> Path:
         ('parameter_sets = ["heavy"]\n', "sweep.parameter_sets[0]", "unknown parameter set"),
         ("seeds = [0, -1]\n", "sweep.seeds[1]", "expected an integer"),
         ("seeds = { first = 0 }\n", "sweep.seeds.count", "required key is missing"),
-        ("members = 2\n", "sweep.members", "ensemble"),
+        ("members = 0\n", "sweep.members", ">= 1"),
         ("duration_s = -1.0\n", "sweep.duration_s", "must be > 0"),
         ('[sweep.vary]\n"sensing.noise_sd_m" = [0.1]\n', 'sweep.vary."sensing.noise_sd_m"', "unknown key; valid keys: dropout_policy"),
         ('[sweep.vary]\n"packages.*.mass_kg" = [2.0, -5.0]\n', 'sweep.vary."packages.*.mass_kg"', "-5.0 in"),

@@ -7,7 +7,7 @@
     engines = ["ideal", "mujoco"]
     parameter_sets = ["physical"]      # optional; default: each scenario's own
     seeds = [0, 1, 2, 3]               # or seeds = { first = 0, count = 100 }
-    members = 1                        # ensemble members per seed (1 until the ensemble lands)
+    members = 1                        # ensemble members per seed (omnitwin/scenario/members.py)
     duration_s = 20.0                  # optional override of every scenario's duration_s
 
     [sweep.vary]                       # dotted scenario keys; every combination is run
@@ -115,8 +115,6 @@ def load_sweep(path: str | Path) -> Sweep:
     for i, name in enumerate(psets or ()):
         if name not in PARAMETER_SETS:
             raise fail(f"sweep.parameter_sets[{i}]", f"unknown parameter set {show(name)}; valid: {', '.join(PARAMETER_SETS)}")
-    if values["members"] > 1:
-        raise fail("sweep.members", "members > 1 needs the ensemble perturbation, which has not landed; until then vary the seeds")
     sweep = Sweep(
         path=path,
         scenarios=_scenarios(values["scenarios"], fail),

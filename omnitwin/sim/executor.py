@@ -31,6 +31,7 @@ from typing import Any
 
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario
+from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.runner import Recorder, run_scenario
 
 
@@ -170,7 +171,7 @@ def execute_spec(spec: RunSpec, recorders: Callable[[RunSpec, Scenario], tuple[R
     start = time.perf_counter()
     node, host = _where()
     try:
-        scenario = load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine)
+        scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
         chosen = recorders(spec, scenario) if (recorders is not None and spec.record) else ()
         metrics = run_scenario(scenario, spec.engine, chosen).metrics
     except Exception as exc:
