@@ -14,6 +14,7 @@ from omnitwin.analysis.bench_batch import lane_grid_scenario
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.batch import run_batch
 from omnitwin.sim.runner import RunResult, run_scenario
 
@@ -31,7 +32,7 @@ def _members(name: str, duration_s: float) -> list:
             for p in base.packages
         ),
     )
-    return [base, base.with_overrides(seed=7), moved, base.with_overrides(seed=3)]
+    return [base, base.with_overrides(seed=7), moved, base.with_overrides(seed=3), member_scenario(base, 2)]  # member 2: its own noise stream
 
 
 def assert_same_run(batch: RunResult, single: RunResult) -> None:
@@ -95,6 +96,7 @@ def test_bench_writes_the_stable_keys() -> None:
     assert report["ideal_batch"]["members"] == 2
     assert isinstance(report["ideal_batch"]["aggregate_real_time_factor"], float)
     assert isinstance(report["twin_concurrent"]["speedup"], float)
+    assert report["ensemble_batching"]["same_metrics"] is True  # batching the check changes its wall time only
     assert isinstance(report["full_floor_ratio"]["ratio"], float)
     assert [r["packages"] for r in report["scaling"]["packages"]] == [1, 2]
     assert [r["floor_m"] for r in report["scaling"]["area"]] == [[10.0, 10.0]]

@@ -25,7 +25,7 @@ from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.load import load_scenario
 from omnitwin.scenario.members import START_POSITION_SPREAD_M, START_YAW_SPREAD_RAD, camera_rng, member_scenario
 from omnitwin.scenario.schema import ScenarioError
-from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.ensemble import MemberBatch, MemberTask, plan_batches, run_member, run_members
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -83,6 +83,18 @@ def test_executor_orders_by_member_and_any_worker_count_gives_the_same_metrics()
     assert [m["member"] for m in serial] == [2, 0, 1] == [m["member"] for m in pooled]
     assert [_strip(m) for m in serial] == [_strip(m) for m in pooled]
     assert _strip(serial[0]) != _strip(serial[1])
+
+
+def test_ideal_members_are_batched_and_get_exactly_their_single_run_metrics():
+    s = load_scenario(TWO).with_overrides(duration_s=1.0)
+    tasks = [MemberTask(s, "ideal", "paper", 0), MemberTask(s, "mujoco", "physical", 0), MemberTask(s, "ideal", "physical", 3), MemberTask(s, "ideal", "paper", 1)]
+    units, held = plan_batches(tasks, workers=2)
+    batches = [u for u in units if isinstance(u, MemberBatch)]
+    assert [len(b.tasks) for b in batches] == [2, 1]  # 3 ideal members over 2 workers; the twin run alone
+    assert sorted(i for h in held for i in h) == [0, 1, 2, 3]
+    ideal = [t for t in tasks if t.engine == "ideal"]
+    batched = run_members(ideal, workers=1)
+    assert [_strip(m) for m in batched] == [_strip(run_member(t)) for t in ideal]
 
 
 # --- the bound rule -------------------------------------------------------------------------------

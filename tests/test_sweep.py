@@ -138,6 +138,21 @@ def test_failing_runs_become_failed_rows_after_one_retry(tmp_path, monkeypatch):
     assert "5 runs: 3 ok, 0 diverged, 2 failed." in (out / "summary.md").read_text()
 
 
+@pytest.mark.slow
+def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
+    text = HEADER + 'seeds = [0, 1, 2]\nmembers = 2\nduration_s = 1.0\n[sweep.vary]\n"sensing.noise_std_m" = [0.0, 0.1]\n"packages.0.mass_kg" = [2.0, 5.0]\n'
+    sweep = load_sweep(_write(tmp_path, text))
+    tables = {}
+    for batch in (True, False):
+        out = tmp_path / f"out_{batch}"
+        out.mkdir()
+        run_sweep(sweep, out, workers=2, batch=batch)
+        tables[batch] = pq.read_table(out / "results.parquet").to_pylist()
+    timing = ("wall_time_s", "run_wall_time_s", "real_time_factor", "node", "host")
+    batched, alone = ([{k: v for k, v in r.items() if k not in timing} for r in tables[b]] for b in (True, False))
+    assert len(batched) == 24 and batched == alone and all(r["status"] == "ok" for r in batched)
+
+
 def _descendants(pid: int) -> list[int]:
     """Every living process below pid (from /proc): the sweep's Ray processes, which we started."""
     children: dict[int, list[int]] = {}

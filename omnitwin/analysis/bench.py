@@ -22,7 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from omnitwin.analysis.bench_batch import full_floor_ratio, ideal_batch_figures, scaling, twin_concurrent
+from omnitwin.analysis.bench_batch import ensemble_batching, full_floor_ratio, ideal_batch_figures, mujoco_stage_times, scaling, twin_concurrent
 from omnitwin.analysis.report import machine_info as platform_info
 from omnitwin.engines.mujoco import build
 from omnitwin.engines.mujoco.plant import MujocoPlant
@@ -111,26 +111,6 @@ def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_optio
     }
 
 
-def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: int = 2000) -> dict:
-    """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on), over
-    the first ``steps`` physics steps of the scenario run by the ordinary run loop (camera,
-    controllers, drive and all), so the figures describe the same run as every other row."""
-    timers: dict[str, float] = {}
-
-    def read_timers(plant) -> None:
-        timer = plant.data.timer
-        n = max(int(timer[mujoco.mjtTimer.mjTIMER_STEP].number), 1)
-        timers.update({name: 1e3 * float(timer[i].duration) / n for i, name in enumerate(mujoco.mjTIMERSTRING)})
-
-    short = scenario.with_overrides(duration_s=min(scenario.duration_s, steps * scenario.physics_step_s))
-    mujoco.set_mjcb_time(time.perf_counter)
-    try:
-        run_scenario(short, "mujoco", params=params, plant_options=plant_options, inspect_plant=read_timers)
-    finally:
-        mujoco.set_mjcb_time(None)
-    return timers
-
-
 def integrator_before_after(scenario: Scenario, params, plant_options: dict) -> dict:
     """The twin's speed with this round's `discrete` integrator and with round 1's `implicitfast`,
     measured one after the other in this process on the same scenario (the cache key covers the
@@ -182,6 +162,7 @@ def bench(
     report["twin"] = report["mujoco"]  # the stable name; "mujoco" kept for older readers
     short = scenario.with_overrides(duration_s=min(short_s, scenario.duration_s))
     report["ideal_batch"] = ideal_batch_figures(short, members)
+    report["ensemble_batching"] = ensemble_batching(short, min(members, 32))
     report["twin_concurrent"] = twin_concurrent(short)
     report["full_floor_ratio"] = full_floor_ratio(scenario, min(short_s, 1.0, scenario.duration_s))
     report["integrator"] = integrator_before_after(short, params, options)
@@ -247,6 +228,11 @@ def format_report(r: dict) -> str:
         f"ideal batch: {b['members']} members, aggregate real-time factor {b['aggregate_real_time_factor']:.1f} per core "
         f"(single run beside it {b['single_real_time_factor']:.1f}: {b['speedup_per_member']:.1f}x per member)"
     )
+    e = r["ensemble_batching"]
+    lines.append(
+        f"ensemble check, {e['members']} ideal members on one worker: batched {e['speedup']:.1f}x as fast as one at a time "
+        f"({e['batched_s']:.1f} s against {e['one_at_a_time_s']:.1f} s; same metrics: {e['same_metrics']})"
+    )
     lines.append(f"twin members on {c['threads']} threads: {c['speedup']:.2f}x the sequential speed")
     lines.append(f"full floor in MuJoCo: {f['ratio']:.2f}x the window layout's ms per physics step")
     g = r["integrator"]
@@ -257,7 +243,8 @@ def format_report(r: dict) -> str:
     for row in r.get("scaling", {}).get("packages", []) + r.get("scaling", {}).get("area", []):
         lines.append(
             f"  scaling {row['packages']:>2} packages {row['floor_m'][0]:g}x{row['floor_m'][1]:g} m: {row['ms_per_physics_step']:.3f} ms/step, "
-            f"{row['ratio_to_reference']:.2f}x the reference row, real-time factor {row['real_time_factor']:.2f}"
+            f"{row['ratio_to_reference']:.2f}x the reference row, real-time factor {row['real_time_factor']:.2f} "
+            f"(loop only {row['loop_real_time_factor']:.2f}); mujoco ms/step: " + ", ".join(f"{k} {v:.3f}" for k, v in row["mujoco_stage_ms_per_step"].items())
         )
     if "scaling" in r:
         fit = r["scaling"]["fit_reference_normalised"]

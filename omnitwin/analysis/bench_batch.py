@@ -2,6 +2,8 @@
 
 * ideal batch: B members of one scenario (seeds 0..B-1) through ``run_batch``, against one single
   run measured in the same process just before;
+* ensemble members through the check's executor (omnitwin/sim/ensemble.py), batched against one
+  at a time, one worker, same process;
 * concurrent twin members: two members one after the other, then the same two on two threads;
 * scaling of the twin: ms per physics step against packages (straight lanes) and floor area, each
   row right after a fresh measurement of the reference row (10 x 10 m, 4 packages), so slow
@@ -14,16 +16,39 @@ import math
 import time
 from dataclasses import replace
 
+import mujoco
 import numpy as np
 
 from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody
+from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import PackageSpec, Scenario
 from omnitwin.sim.batch import run_batch
+from omnitwin.sim.ensemble import MemberTask, run_members
 from omnitwin.sim.feed import lane_trajectory
 from omnitwin.sim.runner import run_scenario
 
 LANE_GAP_M = 0.5  # closest lane spacing before 0.4 m wide boxes on neighbouring lanes touch
+
+
+def mujoco_stage_times(scenario: Scenario, params, plant_options: dict, steps: int = 2000) -> dict:
+    """Mean ms per physics step of each MuJoCo stage, from mjData.timer (timer callback on), over
+    the first ``steps`` physics steps of the scenario run by the ordinary run loop (camera,
+    controllers, drive and all), so the figures describe the same run as every other row."""
+    timers: dict[str, float] = {}
+
+    def read_timers(plant) -> None:
+        timer = plant.data.timer
+        n = max(int(timer[mujoco.mjtTimer.mjTIMER_STEP].number), 1)
+        timers.update({name: 1e3 * float(timer[i].duration) / n for i, name in enumerate(mujoco.mjTIMERSTRING)})
+
+    short = scenario.with_overrides(duration_s=min(scenario.duration_s, steps * scenario.physics_step_s))
+    mujoco.set_mjcb_time(time.perf_counter)
+    try:
+        run_scenario(short, "mujoco", params=params, plant_options=plant_options, inspect_plant=read_timers)
+    finally:
+        mujoco.set_mjcb_time(None)
+    return timers
 
 
 def ideal_batch_figures(scenario: Scenario, members: int) -> dict:
@@ -47,6 +72,23 @@ def ideal_batch_figures(scenario: Scenario, members: int) -> dict:
         "speedup_per_member": aggregate / (sim / single_wall),
         "stage_ms_per_control_step": {k: 1e3 * float(np.mean(v)) for k, v in stages.items()},
     }
+
+
+def ensemble_batching(scenario: Scenario, members: int) -> dict:
+    """`members` ideal members of the scenario through run_members (one worker), one at a time
+    and then batched; the metrics must agree (the batch changes the wall time only)."""
+    tasks = [MemberTask(scenario, "ideal", scenario.parameter_set, k) for k in range(members)]
+    t0 = time.perf_counter()
+    alone = run_members(tasks, workers=1, batch=False)
+    alone_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    batched = run_members(tasks, workers=1, batch=True)
+    batched_s = time.perf_counter() - t0
+    same = all({k: v for k, v in a.items() if k not in _WALL} == {k: v for k, v in b.items() if k not in _WALL} for a, b in zip(alone, batched, strict=True))
+    return {"members": members, "one_at_a_time_s": alone_s, "batched_s": batched_s, "speedup": alone_s / batched_s, "same_metrics": same}
+
+
+_WALL = ("wall_time_s", "real_time_factor")
 
 
 def twin_concurrent(scenario: Scenario, members: int = 2, threads: int = 2) -> dict:
@@ -110,9 +152,11 @@ def scaling(base: Scenario, duration_s: float, packages=(1, 2, 4, 8, 12, 24), ar
     def measured(scenario: Scenario, label: dict) -> dict:
         ref = _twin_row(reference, layout)
         row = _twin_row(scenario, layout)
+        stages = mujoco_stage_times(scenario, parameter_set(scenario.parameter_set), {"layout": layout}, steps=250)
         return {
             **label,
             **row,
+            "mujoco_stage_ms_per_step": {k: stages[k] for k in ("step", "pos_collision", "col_broadphase", "col_narrowphase", "constraint", "pos_kinematics")},
             "reference_ms_per_physics_step": ref["ms_per_physics_step"],
             "ratio_to_reference": row["ms_per_physics_step"] / ref["ms_per_physics_step"],
         }

@@ -22,6 +22,7 @@ from omnitwin.io.atomic import write_atomic
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.scenario.load import Scenario
 from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec, run_specs
+from omnitwin.sim.spec_batch import execute_unit, plan_spec_batches, unpack
 
 RECORD_HZ = 50.0
 
@@ -61,9 +62,12 @@ def run_sweep(
     record: bool = False,
     task: Task | None = None,
     progress: SweepProgress | None = None,
+    batch: bool = True,
 ) -> SweepReport:
     """Run the sweep into out_dir (an existing folder). A folder that already holds a sweep's rows
-    needs resume=True, which skips the runs already written. task replaces execute_spec (tests)."""
+    needs resume=True, which skips the runs already written. task replaces execute_spec (tests).
+    Unrecorded ideal-engine runs of one scenario file go to the executor in batches
+    (omnitwin/sim/spec_batch.py): the same rows, stepped together; batch=False runs each alone."""
     journal = Journal(out_dir)
     if journal.exists() and not resume:
         raise FileExistsError(f"{out_dir}: holds a sweep's rows already ({journal.parts}); pass --resume to go on, or choose another --out")
@@ -77,16 +81,22 @@ def run_sweep(
     varied = list(sweep.vary)
     failed = 0
 
-    def on_result(outcome: RunOutcome) -> None:
+    def on_result(unit_outcome: RunOutcome) -> None:
         nonlocal failed
-        journal.write(outcome_row(outcome, varied))
-        failed += outcome.status == "failed"
-        progress.update(outcome)
+        for outcome in unpack(unit_outcome):
+            journal.write(outcome_row(outcome, varied))
+            failed += outcome.status == "failed"
+            progress.update(outcome)
 
-    if task is None:
-        task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
+    units: list = list(todo)
+    if task is None and record:
+        task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir)))
+    elif task is None and batch:
+        units, task = plan_spec_batches(todo, workers), execute_unit
+    elif task is None:
+        task = execute_spec
     start = time.perf_counter()
-    run_specs(todo, workers, address, task=task, on_result=on_result)
+    run_specs(units, workers, address, task=task, on_result=on_result)
     wall = time.perf_counter() - start
     table = journal.compact([s.run_id for s in specs])
     summary = write_summary(rows_of(table), varied, out_dir, sweep.path.name)

@@ -147,8 +147,9 @@ def _errorbar(ax, xs, estimates, lows, highs, label: str) -> None:
     finite = [i for i, e in enumerate(estimates) if math.isfinite(e)]
     x = [xs[i] for i in finite]
     e = [estimates[i] for i in finite]
-    lo = [e[j] - (lows[i] if math.isfinite(lows[i]) else e[j]) for j, i in enumerate(finite)]
-    hi = [(highs[i] if math.isfinite(highs[i]) else e[j]) - e[j] for j, i in enumerate(finite)]
+    # clamped at 0: a Wilson bound of a 100 % rate can round to just under the estimate
+    lo = [max(0.0, e[j] - (lows[i] if math.isfinite(lows[i]) else e[j])) for j, i in enumerate(finite)]
+    hi = [max(0.0, (highs[i] if math.isfinite(highs[i]) else e[j]) - e[j]) for j, i in enumerate(finite)]
     ax.errorbar(x, e, yerr=[lo, hi], marker="o", capsize=3, label=label)
 
 

@@ -24,10 +24,12 @@ from controllers.conveyor import BatchConveyorController, Obstacles
 from omnitwin.engines.ideal_batch import BatchIdealPlant
 from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.scenario.limits import check_run_size
+from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.batch_log import BatchLog
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
+from omnitwin.sim.pose import uses_pose
 from omnitwin.sim.runner import MAX_SPEED_M_S, MAX_VOLTAGE_V, OFF_FLOOR_MARGIN_M, RunContext, RunResult, StageClock, _divergence, build_controller, run_scenario
 from omnitwin.sim.sensing import Camera
 
@@ -55,6 +57,12 @@ def run_batch(
     return _IdealBatch(scenarios, params).run(stage_times_s, stop_requested)
 
 
+def can_batch(scenario: Scenario) -> bool:
+    """Whether the ideal batch can step this scenario (with others sharing its floor and timing):
+    packages on the paper's controllers, no continuous feed."""
+    return bool(scenario.packages) and scenario.feed is None and not any(p.fed for p in scenario.packages) and not uses_pose(scenario)
+
+
 def _check_batchable(scenarios: list[Scenario]) -> None:
     first = scenarios[0]
     shared = ("floor", "control_period_s", "ideal_step_s", "duration_s")
@@ -67,6 +75,8 @@ def _check_batchable(scenarios: list[Scenario]) -> None:
             raise ValueError(f"batched runs must have the same numbers of packages and obstacles ({s.name})")
         if s.feed is not None or any(p.fed for p in s.packages):
             raise ValueError(f"{s.name}: a continuous feed cannot be batched; run it alone")
+        if uses_pose(s):
+            raise ValueError(f"{s.name}: the pose controller is not batched; run it alone")
     if not first.packages:
         raise ValueError("a batch needs at least one package per run")
 
@@ -102,7 +112,7 @@ class _IdealBatch:
             [c.settings for c in singles],
             [Obstacles(c.obstacles_xy, c.obstacle_width_m) for c in singles],
         )
-        self.cameras = [Camera(s.sensing, self.period, np.random.default_rng(s.seed)) for s in scenarios]
+        self.cameras = [Camera(s.sensing, self.period, camera_rng(s.seed, s.member)) for s in scenarios]
         w = s0.floor.n_wheels
         self.drives = [
             Drive(combine_limits(s.limits, p.drive), p.rim_speed_per_volt_m_per_s, self.period, w, f) for s, p, f in zip(scenarios, params, faults, strict=True)

@@ -160,7 +160,7 @@ def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: 
 # -- one run -----------------------------------------------------------------------------------
 
 
-def _where() -> tuple[str, str]:
+def where() -> tuple[str, str]:
     node = _ray().get_runtime_context().get_node_id() if _ray().is_initialized() else "local"
     return node, socket.gethostname()
 
@@ -169,7 +169,7 @@ def execute_spec(spec: RunSpec, recorders: Callable[[RunSpec, Scenario], tuple[R
     """Run one spec in this process. An exception becomes a failed outcome (with its text);
     recorders, if given and spec.record, makes the run's recorders (the io layer's RerunRecorder)."""
     start = time.perf_counter()
-    node, host = _where()
+    node, host = where()
     try:
         scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
         chosen = recorders(spec, scenario) if (recorders is not None and spec.record) else ()

@@ -1,0 +1,110 @@
+"""Sweep runs on the ideal engine, stepped together: many RunSpecs as one executor task.
+
+A :class:`SpecBatch` holds ideal-engine specs of one scenario file. Its task loads each spec's
+scenario (overrides and member applied, exactly as :func:`execute_spec` does), groups the loaded
+runs that the batch can step together (same floor, timing and counts: omnitwin/sim/batch.py) and
+steps each group with ``run_batch``, which gives every run exactly the metrics it would get alone
+(tests/test_batch.py). A spec that fails to load is a failed outcome of its own; a group the batch
+refuses runs one by one. So batching changes only the wall time: each outcome's wall_time_s is
+its share of its group's time.
+
+The task returns one RunOutcome whose metrics are ``{"outcomes": [RunOutcome, ...]}`` (one per
+spec, in order); :func:`unpack` turns it back into those. If the task itself dies twice (its
+worker killed), every spec in it becomes a failed outcome carrying that error.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from omnitwin.scenario.members import member_scenario
+from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.batch import can_batch, run_batch
+from omnitwin.sim.executor import RunOutcome, RunSpec, execute_spec, load_with_overrides, where
+
+MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
+TASKS_PER_WORKER = 4  # at least this many batches per worker where runs allow: balance, resume granularity
+
+
+@dataclass(frozen=True)
+class SpecBatch:
+    specs: tuple[RunSpec, ...]
+
+
+def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BATCH_RUNS) -> list[RunSpec | SpecBatch]:
+    """Unrecorded ideal-engine specs of each scenario file in chunks of at most ``size``, and of
+    ceil(n / (TASKS_PER_WORKER x workers)) when that is smaller, so the workers share the runs and a
+    killed sweep loses little; every other spec alone."""
+    groups: dict[str, list[RunSpec]] = {}
+    units: list[RunSpec | SpecBatch] = []
+    for spec in specs:
+        if spec.engine == "ideal" and not spec.record:
+            groups.setdefault(spec.scenario, []).append(spec)
+        else:
+            units.append(spec)
+    for group in groups.values():
+        chunk = max(1, min(size, math.ceil(len(group) / (TASKS_PER_WORKER * max(1, workers)))))
+        units.extend(SpecBatch(tuple(group[i : i + chunk])) for i in range(0, len(group), chunk))
+    return units
+
+
+def _batchable_together(a: Scenario, b: Scenario) -> bool:
+    same = ("floor", "control_period_s", "ideal_step_s", "duration_s")
+    return all(getattr(a, k) == getattr(b, k) for k in same) and len(a.packages) == len(b.packages) and len(a.obstacles) == len(b.obstacles)
+
+
+def _group_outcomes(group: list[tuple[RunSpec, Scenario]], node: str, host: str) -> list[RunOutcome]:
+    start = time.perf_counter()
+    try:
+        results = run_batch([s for _, s in group], "ideal")
+    except Exception:  # the batch refused or failed: each run alone gives each its own outcome
+        return [execute_spec(spec) for spec, _ in group]
+    share = (time.perf_counter() - start) / len(group)
+    out = []
+    for (spec, _), result in zip(group, results, strict=True):
+        status = "diverged" if result.metrics.get("diverged") else "ok"
+        out.append(RunOutcome(spec, status, result.metrics.get("aborted") or "", result.metrics, share, node, host))
+    return out
+
+
+def execute_batch(batch: SpecBatch) -> RunOutcome:
+    """The executor's task for a SpecBatch (module docstring)."""
+    node, host = where()
+    outcomes: dict[int, RunOutcome] = {}
+    groups: list[list[tuple[int, RunSpec, Scenario]]] = []
+    for i, spec in enumerate(batch.specs):
+        start = time.perf_counter()
+        try:
+            scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
+        except Exception as exc:
+            outcomes[i] = RunOutcome(spec, "failed", f"{type(exc).__name__}: {exc}", None, time.perf_counter() - start, node, host)
+            continue
+        if not can_batch(scenario):
+            outcomes[i] = execute_spec(spec)
+            continue
+        home = next((g for g in groups if _batchable_together(g[0][2], scenario)), None)
+        if home is None:
+            groups.append([(i, spec, scenario)])
+        else:
+            home.append((i, spec, scenario))
+    for group in groups:
+        for (i, _, _), outcome in zip(group, _group_outcomes([(spec, s) for _, spec, s in group], node, host), strict=True):
+            outcomes[i] = outcome
+    ordered = [outcomes[i] for i in range(len(batch.specs))]
+    return RunOutcome(batch, "ok", "", {"outcomes": ordered}, sum(o.wall_time_s for o in ordered), node, host)  # type: ignore[arg-type]
+
+
+def execute_unit(unit: RunSpec | SpecBatch) -> RunOutcome:
+    return execute_batch(unit) if isinstance(unit, SpecBatch) else execute_spec(unit)
+
+
+def unpack(outcome: RunOutcome) -> list[RunOutcome]:
+    """The per-spec outcomes of a unit's outcome; a batch that died gives each spec its failure."""
+    if not isinstance(outcome.spec, SpecBatch):
+        return [outcome]
+    if outcome.metrics is None:
+        return [RunOutcome(spec, "failed", outcome.error, None, 0.0, outcome.node, outcome.host, outcome.attempts) for spec in outcome.spec.specs]
+    return list(outcome.metrics["outcomes"])
