@@ -116,6 +116,7 @@ class PosePackage:
     size_xy: tuple[float, float]
     mass_kg: float
     yaw: str | float = "hold"  # "hold" (the start yaw), "tangent" (along the path) or a fixed angle [rad]
+    start_s: float = 0.0  # controller time [s] at which the reference's t = 0 falls (a fed package's release)
 
     def __post_init__(self) -> None:
         if isinstance(self.yaw, str):
@@ -322,13 +323,13 @@ class PoseController:
                 if not self.started[i]:
                     continue
                 if rank == 0:
-                    self.tau[i] = max(self.tau[i], min(t_s, float(self.packages[i].reference.duration_s)))
+                    self.tau[i] = max(self.tau[i], min(t_s - self.packages[i].start_s, float(self.packages[i].reference.duration_s)))
                     continue
                 lead = members[rank - 1]
                 lead_arc = min(lane.arc_at(self.tau[lead]), lane.progress(self.x_hat[lead]))
                 spacing = self.spacing_m(i, lead)
                 room = lane.tau_at(lead_arc - spacing) if lead_arc > spacing else 0.0
-                self.tau[i] = max(self.tau[i], min(t_s, self.tau[i] + T, room))
+                self.tau[i] = max(self.tau[i], min(t_s - self.packages[i].start_s, self.tau[i] + T, room))
         return np.clip((self.tau - tau_prev) / T, 0.0, 1.0)
 
     def _targets(self, meas_xy: np.ndarray, controlled: np.ndarray, tau_rate: np.ndarray) -> _Targets:

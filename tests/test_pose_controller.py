@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import ast
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -326,3 +327,19 @@ def test_yaw_key_reaches_the_package():
     for yaw in ("tangent", 0.5, "hold"):
         data = {**TWIN_LINE, "packages": [{**TWIN_LINE["packages"][0], "yaw": yaw}]}
         assert parse_scenario(data, ROOT / "yaw.toml").packages[0].yaw == yaw
+
+
+def test_pose_runs_the_continuous_feed_and_its_followers_keep_their_spacing():
+    soak = load_scenario(ROOT / "scenarios" / "soak" / "continuous_feed.toml").with_overrides(duration_s=40.0)
+    pose = with_controller(soak, "pose")
+    assert pose.feed.controller == "pose"
+    result = run_scenario(pose, "ideal")
+    feed = result.metrics["feed"]
+    assert feed["released"] >= 12 and feed["delivered"] >= 8 and feed["failed"] == 0  # 3 s releases, 14.7 s lanes at 0.6 m/s
+    assert result.metrics["collisions"] == 0
+
+
+def test_pose_cannot_share_a_floor_with_paper_controllers():
+    data = {**TWIN_LINE, "packages": [TWIN_LINE["packages"][0], {**TWIN_LINE["packages"][0], "start": [2.4, 1.0, 0.0], "controller": "fstc"}]}
+    with pytest.raises(ScenarioError, match=r"packages\[1\]\.controller.*all must be 'pose'"):
+        parse_scenario(data, Path("mixed.toml"))

@@ -100,7 +100,7 @@ FEED = {
     "exit_grace_s": _nonneg("time past the lane's end before a package counts as failed [s]", DAY_S),
     "entry_clearance_m": _nonneg("free radius at the entry before a release [m]", 100.0),
     "exit_tolerance_m": _pos("distance to the exit counted as delivered [m]", 100.0),
-    "controller": Field("choice", "tracking controller of fed packages", choices=("fstc", "pid"), what="controller"),
+    "controller": Field("choice", "tracking controller of fed packages", choices=("fstc", "pid", "pose"), what="controller"),
 }
 FEED_LANE_POINT = Field("vector", "lane end [m]", lo=-MAX_COORD_M, hi=MAX_COORD_M, length=2)
 PACKAGE = {

@@ -133,6 +133,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     _check_placement(floor, labelled, fail)
     if feed is not None:
         packages += _feed_slots(feed, {b.name for _, b, _ in labelled}, len(packages), fail)
+    _check_pose_alone(packages, feed, fail)
     faults = _faults(top["faults"], floor, packages, fail)
     validate_expect(top["expect"], {p.body.name for p in packages}, fail)
     scenario = Scenario(
@@ -298,6 +299,17 @@ def _feed(table: dict, floor: Floor, n_packages: int, fail: Fail) -> FeedSpec:
         raise fail("feed.size_m", f"expected positive length >= width, got {list(size)}")
     lanes = tuple(_lane(lane, i, floor, fail) for i, lane in enumerate(raw_lanes))
     return FeedSpec(lanes=lanes, **values)
+
+
+def _check_pose_alone(packages: list[PackageSpec], feed: FeedSpec | None, fail: Fail) -> None:
+    """One pose controller runs the whole floor: it cannot share it with fstc or pid packages."""
+    kinds = [(f"packages[{i}].controller", p.controller) for i, p in enumerate(packages) if not p.fed and p.controller != "none"]
+    if feed is not None:
+        kinds.append(("feed.controller", feed.controller))
+    if any(k == "pose" for _, k in kinds):
+        other = next(((key, k) for key, k in kinds if k != "pose"), None)
+        if other is not None:
+            raise fail(other[0], f"{other[1]!r} on a floor with pose packages: one pose controller runs every tracked package, so all must be 'pose'")
 
 
 def _feed_slots(feed: FeedSpec, names: set[str], first: int, fail: Fail) -> list[PackageSpec]:

@@ -110,8 +110,9 @@ class Scenario:
 
 def with_controller(scenario: Scenario, controller: str) -> Scenario:
     """The scenario with every tracked package (one with a trajectory) switched to controller
-    ("fstc", "pid" or "pose"); uncontrolled boxes and feed slots stay as they are."""
+    ("fstc", "pid" or "pose"), and the feed's packages too; uncontrolled boxes stay as they are."""
     if controller not in SWITCHABLE_CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
     packages = tuple(replace(p, controller=controller) if p.trajectory is not None and p.controller != "none" else p for p in scenario.packages)
-    return replace(scenario, packages=packages)
+    feed = replace(scenario.feed, controller=controller) if scenario.feed is not None else None
+    return replace(scenario, packages=packages, feed=feed)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controllers.conveyor import ControllerConfig
+from controllers.pose import PosePackage
 from omnitwin.model.geometry import parking_pose
 from omnitwin.model.trajectory import BezierTrajectory
 from omnitwin.scenario.schema import FeedSpec
@@ -86,7 +87,10 @@ class FeedState:
         yaw = math.atan2(end[1] - start[1], end[0] - start[0])
         plant.place_package(slot, (start[0], start[1], yaw))
         ref = ShiftedReference(trajectory, t_s)
-        controller.assign(slot, ControllerConfig(spec.controller, ref, (spec.size_m[0], spec.size_m[1])))
+        if spec.controller == "pose":  # the pose controller keeps its own reference time: it gets the lane and t0
+            controller.assign(slot, PosePackage(trajectory, (spec.size_m[0], spec.size_m[1]), spec.mass_kg, "hold", start_s=t_s))
+        else:
+            controller.assign(slot, ControllerConfig(spec.controller, ref, (spec.size_m[0], spec.size_m[1])))
         self.active[slot] = ref
         self.released += 1
         self._lane += 1

@@ -20,7 +20,7 @@ POSE_COMPATIBLE = ("pose", "none")  # the kinds a pose scenario's packages may h
 
 
 def uses_pose(scenario: Scenario) -> bool:
-    return any(p.controller == "pose" for p in scenario.packages)
+    return any(p.controller == "pose" for p in scenario.packages) or (scenario.feed is not None and scenario.feed.controller == "pose")
 
 
 def wheel_motor_model(scenario: Scenario, params: ConveyorParams) -> WheelMotorModel:
