@@ -87,7 +87,12 @@ def test_executor_orders_by_member_and_any_worker_count_gives_the_same_metrics()
 
 def test_ideal_members_are_batched_and_get_exactly_their_single_run_metrics():
     s = load_scenario(TWO).with_overrides(duration_s=1.0)
-    tasks = [MemberTask(s, "ideal", "paper", 0), MemberTask(s, "mujoco", "physical", 0), MemberTask(s, "ideal", "physical", 3), MemberTask(s, "ideal", "paper", 1)]
+    tasks = [
+        MemberTask(s, "ideal", "paper", 0),
+        MemberTask(s, "mujoco", "physical", 0),
+        MemberTask(s, "ideal", "physical", 3),
+        MemberTask(s, "ideal", "paper", 1),
+    ]
     units, held = plan_batches(tasks, workers=2)
     batches = [u for u in units if isinstance(u, MemberBatch)]
     assert [len(b.tasks) for b in batches] == [2, 1]  # 3 ideal members over 2 workers; the twin run alone

@@ -56,6 +56,7 @@ def _write(tmp_path: Path, text: str) -> Path:
         ('[sweep.vary]\n"packages.7.mass_kg" = [2.0]\n', 'sweep.vary."packages.7.mass_kg"', "a list of 2"),
         ('[sweep.vary]\n"seed" = [1, 2]\n', 'sweep.vary."seed"', "use sweep.seeds"),
         ('[sweep.vary]\n"sensing.noise_std_m" = 0.1\n', 'sweep.vary."sensing.noise_std_m"', "non-empty list"),
+        ('[sweep.vary]\n"controller" = ["pose", "lqr"]\n', 'sweep.vary."controller"', "'lqr' in"),
     ],
 )
 def test_bad_sweep_file_is_one_line_exit_2(tmp_path, capsys, body, key, reason):
@@ -87,6 +88,19 @@ def test_overrides_map_dotted_keys_before_validation():
     assert s.sensing.noise_std_m == 0.05 and [p.body.mass_kg for p in s.packages] == [5.0, 5.0]
     assert [p.fica for p in s.packages] == [True, False] and s.duration_s == 1.0
     assert load_with_overrides(NOISE, {"limits.max_voltage_v": 12.0}).limits.max_voltage_v == 12.0  # a table the file leaves out
+
+
+def test_the_controller_key_switches_every_tracked_package():
+    pose = load_with_overrides(NOISE, {"controller": "pose", "duration_s": 1.0})
+    assert {p.controller for p in pose.packages} == {"pose"}
+    outcome = execute_spec(RunSpec(str(NOISE), "ideal", overrides={"controller": "pose", "duration_s": 0.5}))
+    assert outcome.status == "ok" and {p["controller"] for p in outcome.metrics["packages"]} == {"pose"}
+
+
+def test_sweep_controller_flag_is_given_once(tmp_path, capsys):
+    path = _write(tmp_path, HEADER + '[sweep.vary]\n"controller" = ["fstc", "pose"]\n')
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out"), "--controller", "pose"]) == 2
+    assert "give the controller once" in capsys.readouterr().err
 
 
 def test_expansion_is_the_full_factorial(tmp_path):
@@ -181,7 +195,8 @@ def _kill(pids: list[int]) -> None:
 
 @pytest.mark.slow
 def test_sigkill_then_resume_loses_no_finished_run_and_repeats_none(tmp_path):
-    path = _write(tmp_path, HEADER + "seeds = { first = 0, count = 12 }\nduration_s = 2.0\n")
+    # 40 ideal runs on 2 workers go as batches of 16, 16 and 8 (omnitwin/sim/spec_batch.py)
+    path = _write(tmp_path, HEADER + "seeds = { first = 0, count = 40 }\nduration_s = 2.0\n")
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "omnitwin.cli.main", "sweep", str(path), "--out", str(out), "--workers", "2"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -196,15 +211,15 @@ def test_sigkill_then_resume_loses_no_finished_run_and_repeats_none(tmp_path):
         _kill(_descendants(proc.pid) if proc.poll() is None else [])
     _kill(below)  # the killed sweep's Ray processes (by pid)
     before = {p.name: p.stat().st_mtime_ns for p in (out / "parts").glob("*.parquet")}
-    assert 3 <= len(before) < 12, "the kill came too late to test resuming"
+    assert 3 <= len(before) < 40, "the kill came too late to test resuming"
     assert not (out / "results.parquet").exists()
     resumed = subprocess.run([*cmd, "--resume"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"({len(before)} done before, {12 - len(before)} run now" in resumed.stdout
+    assert f"({len(before)} done before, {40 - len(before)} run now" in resumed.stdout
     after = {p.name: p.stat().st_mtime_ns for p in (out / "parts").glob("*.parquet")}
     assert {k: after[k] for k in before} == before  # no finished run repeated
     rows = pq.read_table(out / "results.parquet").to_pylist()
-    assert sorted(r["seed"] for r in rows) == list(range(12)) and all(r["status"] == "ok" for r in rows)
+    assert sorted(r["seed"] for r in rows) == list(range(40)) and all(r["status"] == "ok" for r in rows)
     again = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert again.returncode == 2 and "--resume" in again.stderr  # a folder with rows needs --resume
 

@@ -13,6 +13,7 @@
     [sweep.vary]                       # dotted scenario keys; every combination is run
     "sensing.noise_std_m" = [0.0, 0.1, 0.316]
     "packages.*.mass_kg" = [2.0, 5.0]
+    "controller" = ["fstc", "pose"]    # not a scenario key: every tracked package (and a feed) switched
 
 Validated as a scenario is: every error is a ScenarioError naming the sweep file, the key and the
 reason (the CLI prints one line and exits 2). Each varied value is checked against every scenario
@@ -127,7 +128,7 @@ def load_sweep(path: str | Path) -> Sweep:
     )
     if sweep.n_runs > MAX_RUNS:
         raise fail("sweep", f"{sweep.n_runs} runs; at most {MAX_RUNS}")
-    _check_runs(sweep, fail)
+    check_runs(sweep)
     return sweep
 
 
@@ -183,9 +184,13 @@ def _vary(table: dict, duration_s: float | None, fail) -> dict[str, tuple[Any, .
     return out
 
 
-def _check_runs(sweep: Sweep, fail) -> None:
+def check_runs(sweep: Sweep) -> None:
     """Load every scenario for every engine, and with each varied value alone: a bad file, key or
     value fails here, naming the sweep file, before any run starts."""
+
+    def fail(key: str, reason: str) -> ScenarioError:
+        return ScenarioError(sweep.path, key, reason)
+
     base = {} if sweep.duration_s is None else {"duration_s": sweep.duration_s}
     for i, scenario in enumerate(sweep.scenarios):
         for engine in sweep.engines:

@@ -8,15 +8,17 @@ import os
 import re
 import sys
 from collections import Counter
+from dataclasses import replace
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from omnitwin.analysis.sweep import SweepProgress, run_sweep
-from omnitwin.analysis.sweep_file import load_sweep
+from omnitwin.analysis.sweep_file import check_runs, load_sweep
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
+from omnitwin.cli.run import add_controller_flag
 from omnitwin.io.atomic import ensure_writable_dir
-from omnitwin.sim.executor import RunOutcome
+from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
 
 _ADDRESS_RE = re.compile(r"auto|[A-Za-z0-9_.-]+:\d{1,5}|ray://[A-Za-z0-9_.-]+:\d{1,5}")
 
@@ -50,6 +52,11 @@ def _bar() -> tuple[SweepProgress, Progress]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     sweep = load_sweep(args.file)  # bad input fails before anything is created
+    if args.controller is not None:
+        if CONTROLLER_KEY in sweep.vary:
+            raise UsageError(f'--controller and sweep.vary."{CONTROLLER_KEY}" in {args.file}: give the controller once')
+        sweep = replace(sweep, vary={CONTROLLER_KEY: (args.controller,), **sweep.vary})
+        check_runs(sweep)
     if args.address is not None and not _ADDRESS_RE.fullmatch(args.address):
         raise UsageError(f"--address must be auto or HOST:PORT, got {args.address!r}")
     workers = args.workers if args.workers is not None else (0 if args.address else os.cpu_count() or 1)
@@ -77,4 +84,5 @@ def add_sweep_parser(sub) -> None:
     p.add_argument("--address", help="join a running Ray cluster: auto or HOST:PORT (default: start a local Ray)")
     p.add_argument("--resume", action="store_true", help="go on in an --out folder that holds rows: skip the runs already written")
     p.add_argument("--record", action="store_true", help="write a Rerun recording of every run (DIR/recordings/)")
+    add_controller_flag(p)
     p.set_defaults(func=cmd_sweep)

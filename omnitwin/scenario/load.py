@@ -133,7 +133,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     _check_placement(floor, labelled, fail)
     if feed is not None:
         packages += _feed_slots(feed, {b.name for _, b, _ in labelled}, len(packages), fail)
-    _check_pose_alone(packages, feed, fail)
+    check_pose_alone(packages, feed, fail)
     faults = _faults(top["faults"], floor, packages, fail)
     validate_expect(top["expect"], {p.body.name for p in packages}, fail)
     scenario = Scenario(
@@ -301,7 +301,7 @@ def _feed(table: dict, floor: Floor, n_packages: int, fail: Fail) -> FeedSpec:
     return FeedSpec(lanes=lanes, **values)
 
 
-def _check_pose_alone(packages: list[PackageSpec], feed: FeedSpec | None, fail: Fail) -> None:
+def check_pose_alone(packages: list[PackageSpec], feed: FeedSpec | None, fail: Fail) -> None:
     """One pose controller runs the whole floor: it cannot share it with fstc or pid packages."""
     kinds = [(f"packages[{i}].controller", p.controller) for i, p in enumerate(packages) if not p.fed and p.controller != "none"]
     if feed is not None:

@@ -30,8 +30,9 @@ from pathlib import Path
 from typing import Any
 
 from omnitwin.scenario.limits import check_engine_limits
-from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario
+from omnitwin.scenario.load import Scenario, ScenarioError, check_pose_alone, load_scenario, parse_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
+from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
 from omnitwin.sim.runner import Recorder, run_scenario
 
 
@@ -143,15 +144,26 @@ def apply_overrides(data: dict, overrides: Mapping[str, Any], path: str | Path) 
     return out
 
 
+CONTROLLER_KEY = "controller"  # not a scenario key: switches every tracked package (scenario.schema.with_controller)
+
+
 def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: str | None = None) -> Scenario:
-    """load_scenario, with overrides applied to the file's data before validation."""
+    """load_scenario, with overrides applied to the file's data before validation. The key
+    "controller" (fstc, pid or pose) switches every tracked package and the feed afterwards."""
     path = Path(path)
+    overrides = dict(overrides)
+    controller = overrides.pop(CONTROLLER_KEY, None)
     scenario = load_scenario(path)  # the file itself: readable, TOML, valid
-    if not overrides:
-        if engine is not None:
-            check_engine_limits(scenario, engine)
-        return scenario
-    scenario = parse_scenario(apply_overrides(tomllib.loads(path.read_text("utf-8")), overrides, path), path)
+    if overrides:
+        scenario = parse_scenario(apply_overrides(tomllib.loads(path.read_text("utf-8")), overrides, path), path)
+    if controller is not None:
+        if controller not in SWITCHABLE_CONTROLLERS:
+            raise ScenarioError(path, CONTROLLER_KEY, f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
+        try:
+            scenario = with_controller(scenario, controller)
+            check_pose_alone(list(scenario.packages), scenario.feed, lambda key, reason: ScenarioError(path, key, reason))
+        except ValueError as exc:
+            raise ScenarioError(path, CONTROLLER_KEY, str(exc)) from None
     if engine is not None:
         check_engine_limits(scenario, engine)
     return scenario

@@ -26,7 +26,7 @@ from omnitwin.sim.batch import can_batch, run_batch
 from omnitwin.sim.executor import RunOutcome, RunSpec, execute_spec, load_with_overrides, where
 
 MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
-TASKS_PER_WORKER = 4  # at least this many batches per worker where runs allow: balance, resume granularity
+CLUSTER_SPREAD = 4  # tasks a group is at least cut into when the worker count is the cluster's (workers 0)
 
 
 @dataclass(frozen=True)
@@ -36,8 +36,9 @@ class SpecBatch:
 
 def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BATCH_RUNS) -> list[RunSpec | SpecBatch]:
     """Unrecorded ideal-engine specs of each scenario file in chunks of at most ``size``, and of
-    ceil(n / (TASKS_PER_WORKER x workers)) when that is smaller, so the workers share the runs and a
-    killed sweep loses little; every other spec alone."""
+    ceil(n / workers) when that is smaller, so every worker gets a share (workers 0, a cluster's
+    own count: CLUSTER_SPREAD shares at least); every other spec alone. Chunks do not shrink with
+    more workers than needed: a smaller batch is a slower one per run (README, Sweeps)."""
     groups: dict[str, list[RunSpec]] = {}
     units: list[RunSpec | SpecBatch] = []
     for spec in specs:
@@ -46,7 +47,7 @@ def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BA
         else:
             units.append(spec)
     for group in groups.values():
-        chunk = max(1, min(size, math.ceil(len(group) / (TASKS_PER_WORKER * max(1, workers)))))
+        chunk = max(1, min(size, math.ceil(len(group) / (workers if workers > 0 else CLUSTER_SPREAD))))
         units.extend(SpecBatch(tuple(group[i : i + chunk])) for i in range(0, len(group), chunk))
     return units
 
