@@ -44,6 +44,11 @@ def _ray():
     return ray
 
 
+def ray_module():
+    """The ray module (imported on first use), for callers that manage a Ray they started."""
+    return _ray()
+
+
 RETRIES = 1  # a failed run is tried once more before it becomes a failed outcome
 BACKENDS = ("ray", "process", "inline")
 
