@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -491,6 +492,29 @@ def test_double_ctrl_c_exits_130(tmp_path):
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     assert not list(out.glob("*.tmp")) and (out / "hostile.ideal.metrics.json").exists()
+
+
+CTRL_C_DURING_IMPORTS = """
+import builtins, runpy
+real_import = builtins.__import__
+def interrupted(name, *args, **kwargs):
+    if name == "omnitwin.cli" and args and args[2] and "main" in args[2]:
+        raise KeyboardInterrupt  # as a Ctrl-C lands while the command's modules load
+    return real_import(name, *args, **kwargs)
+builtins.__import__ = interrupted
+from omnitwin.cli.entry import entry_point
+entry_point()
+"""
+
+
+def test_ctrl_c_while_the_modules_load_is_exit_130_and_one_line():
+    proc = subprocess.run([sys.executable, "-c", CTRL_C_DURING_IMPORTS], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 130 and proc.stderr == "omnitwin: interrupted\n", proc.stderr
+
+
+def test_the_console_script_enters_through_the_guard():
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts["omnitwin"] == "omnitwin.cli.entry:entry_point"
 
 
 def test_kill_9_leftovers_are_cleared_by_the_next_run(tmp_path, capsys):
