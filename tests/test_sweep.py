@@ -14,12 +14,14 @@ import pytest
 import ray
 from ray.cluster_utils import Cluster
 
+from omnitwin.analysis.reliability import dead_wheel_case, dropout_case, latency_case
 from omnitwin.analysis.sweep import run_sweep
 from omnitwin.analysis.sweep_file import load_sweep
 from omnitwin.analysis.sweep_summary import quantile_ci, wilson
 from omnitwin.cli.main import main
 from omnitwin.scenario.load import ScenarioError
 from omnitwin.sim.executor import RunSpec, execute_spec, load_with_overrides
+from omnitwin.sim.spec_batch import run_specs_batched
 
 from .conftest import ROOT
 
@@ -165,6 +167,20 @@ def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
     timing = ("wall_time_s", "run_wall_time_s", "real_time_factor", "node", "host")
     batched, alone = ([{k: v for k, v in r.items() if k not in timing} for r in tables[b]] for b in (True, False))
     assert len(batched) == 24 and batched == alone and all(r["status"] == "ok" for r in batched)
+
+
+@pytest.mark.slow
+def test_reliability_cases_batched_equal_each_run_alone():
+    two = str(ROOT / "scenarios" / "paper" / "two_packages.toml")
+    cases = [dead_wheel_case(1), latency_case(0.04), dropout_case(0.1), {}]
+    specs = [RunSpec(two, "ideal", "physical", overrides={**c, "duration_s": 2.0}) for c in cases]
+    batched = run_specs_batched(specs, workers=1)
+    timing = ("wall_time_s", "real_time_factor")
+    assert [o.spec for o in batched] == specs
+    for spec, outcome in zip(specs, batched, strict=True):
+        alone = execute_spec(spec)
+        assert outcome.status == alone.status == "ok"
+        assert {k: v for k, v in outcome.metrics.items() if k not in timing} == {k: v for k, v in alone.metrics.items() if k not in timing}
 
 
 def _descendants(pid: int) -> list[int]:

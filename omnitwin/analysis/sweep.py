@@ -22,7 +22,7 @@ from omnitwin.io.atomic import write_atomic
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.scenario.load import Scenario
 from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec, run_specs
-from omnitwin.sim.spec_batch import execute_unit, plan_spec_batches, unpack
+from omnitwin.sim.spec_batch import run_specs_batched
 
 RECORD_HZ = 50.0
 
@@ -81,22 +81,19 @@ def run_sweep(
     varied = list(sweep.vary)
     failed = 0
 
-    def on_result(unit_outcome: RunOutcome) -> None:
+    def on_result(outcome: RunOutcome) -> None:
         nonlocal failed
-        for outcome in unpack(unit_outcome):
-            journal.write(outcome_row(outcome, varied))
-            failed += outcome.status == "failed"
-            progress.update(outcome)
+        journal.write(outcome_row(outcome, varied))
+        failed += outcome.status == "failed"
+        progress.update(outcome)
 
-    units: list = list(todo)
-    if task is None and record:
-        task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir)))
-    elif task is None and batch:
-        units, task = plan_spec_batches(todo, workers), execute_unit
-    elif task is None:
-        task = execute_spec
     start = time.perf_counter()
-    run_specs(units, workers, address, task=task, on_result=on_result)
+    if task is None and batch and not record:
+        run_specs_batched(todo, workers, address, on_result=on_result)
+    else:
+        if task is None:
+            task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
+        run_specs(todo, workers, address, task=task, on_result=on_result)
     wall = time.perf_counter() - start
     table = journal.compact([s.run_id for s in specs])
     summary = write_summary(rows_of(table), varied, out_dir, sweep.path.name)

@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.batch import can_batch, run_batch
-from omnitwin.sim.executor import RunOutcome, RunSpec, execute_spec, load_with_overrides, where
+from omnitwin.sim.executor import OnResult, RunOutcome, RunSpec, execute_spec, load_with_overrides, run_specs, where
 
 MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
 CLUSTER_SPREAD = 4  # tasks a group is at least cut into when the worker count is the cluster's (workers 0)
@@ -109,3 +109,18 @@ def unpack(outcome: RunOutcome) -> list[RunOutcome]:
     if outcome.metrics is None:
         return [RunOutcome(spec, "failed", outcome.error, None, 0.0, outcome.node, outcome.host, outcome.attempts) for spec in outcome.spec.specs]
     return list(outcome.metrics["outcomes"])
+
+
+def run_specs_batched(specs: Iterable[RunSpec], workers: int = 1, address: str | None = None, on_result: OnResult | None = None) -> list[RunOutcome]:
+    """run_specs with the ideal-engine runs batched: one outcome per spec, in the order of specs;
+    on_result sees each spec's outcome as its task finishes."""
+    specs = list(specs)
+
+    def finished(unit_outcome: RunOutcome) -> None:
+        if on_result is not None:
+            for outcome in unpack(unit_outcome):
+                on_result(outcome)
+
+    units = plan_spec_batches(specs, workers)
+    by_id = {o.spec.run_id: o for unit in run_specs(units, workers, address, task=execute_unit, on_result=finished) for o in unpack(unit)}
+    return [by_id[s.run_id] for s in specs]
