@@ -196,7 +196,7 @@ class ConveyorController:
 
 # -- many runs at once ------------------------------------------------------------------------------
 class BatchFloorQuery(Protocol):
-    """Footprint queries over P = B x n packages (``omnitwin.engines.footprints.BatchFootprints``)."""
+    """Footprint queries over P = B x n packages (``omnitwin.model.footprints.BatchFootprints``)."""
 
     n_wheels: int
 

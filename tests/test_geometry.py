@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from omnitwin.model.floor import Floor
+from omnitwin.model.geometry import nearest_owner
 from omnitwin.model.params import PAPER, PHYSICAL, ModuleGeometry, MotorParams
 
 S3 = math.sqrt(3) / 2
@@ -75,10 +76,35 @@ def test_wheels_under_matches_brute_force_on_random_poses():
     poses = np.column_stack([rng.uniform(-0.5, 4.5, 200), rng.uniform(-0.5, 3.5, 200), rng.uniform(-np.pi, np.pi, 200)])
     sizes = np.column_stack([rng.uniform(0.2, 1.5, 200), rng.uniform(0.1, 0.6, 200)])
     for got, pose, size in zip(floor.wheels_under(poses, sizes), poses, sizes, strict=False):
-        np.testing.assert_array_equal(got, _brute_force_under(floor, pose, size))
+        expected = _brute_force_under(floor, pose, size)
+        np.testing.assert_array_equal(got, expected)  # all 200 in one vectorised query
+        np.testing.assert_array_equal(floor.wheels_under_one(tuple(pose), tuple(size)), expected)  # the per-package reference
+        np.testing.assert_array_equal(floor.wheels_under(pose[None], size[None])[0], expected)  # alone, with its own index
 
 
 def test_a_default_package_covers_several_modules():
     floor = Floor(10.0, 10.0)
     counts = [len(w) for w in floor.wheels_under(np.array([[5.0, 5.0, a] for a in np.linspace(0, np.pi, 7)]), np.array([[0.8, 0.4]] * 7))]
     assert min(counts) >= 5 and max(counts) <= 14
+
+
+def _owner_loop(wheel_sets, wheel_xy, centres_xy, n_wheels):
+    """The owner rule as a loop over packages (a later package takes a wheel only when nearer)."""
+    owner, best = np.full(n_wheels, -1, dtype=np.int64), np.full(n_wheels, np.inf)
+    for p, idx in enumerate(wheel_sets):
+        dist = np.hypot(*(wheel_xy[idx] - centres_xy[p]).T)
+        take = dist < best[idx]
+        owner[idx[take]], best[idx[take]] = p, dist[take]
+    return owner
+
+
+def test_nearest_owner_is_the_loop_rule_ties_included():
+    rng = np.random.default_rng(0)
+    wheel_xy = rng.uniform(0, 3, (300, 2))
+    for trial in range(500):
+        n = int(rng.integers(1, 6))
+        sets = [np.sort(rng.choice(300, int(rng.integers(0, 40)), replace=False)) for _ in range(n)]
+        centres = rng.uniform(0, 3, (n, 2))
+        if trial % 3 == 0:
+            centres[-1] = centres[0]  # exact ties: the first package keeps the wheel
+        np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 300), _owner_loop(sets, wheel_xy, centres, 300))

@@ -21,10 +21,10 @@ from __future__ import annotations
 import numpy as np
 
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.engines.footprints import BatchFootprints
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
+from omnitwin.model.footprints import BatchFootprints
 from omnitwin.model.params import ConveyorParams
 
 GRAVITY_M_S2 = 9.81  # as IdealPlant

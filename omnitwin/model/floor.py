@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from omnitwin.model.footprints import BatchFootprints
 from omnitwin.model.geometry import nearest_owner
 from omnitwin.model.params import ModuleGeometry
 
@@ -63,6 +64,7 @@ class Floor:
         starts = np.searchsorted(flat[order], np.arange(self._grid_shape[0] * self._grid_shape[1] + 1))
         object.__setattr__(self, "_grid_order", order)
         object.__setattr__(self, "_grid_starts", starts)
+        object.__setattr__(self, "_footprint_index", {})
 
     module_centres_xy: np.ndarray = field(init=False, repr=False, compare=False)
     wheel_xy: np.ndarray = field(init=False, repr=False, compare=False)
@@ -74,6 +76,7 @@ class Floor:
     _grid_shape: tuple = field(init=False, repr=False, compare=False)
     _grid_order: np.ndarray = field(init=False, repr=False, compare=False)
     _grid_starts: np.ndarray = field(init=False, repr=False, compare=False)
+    _footprint_index: dict = field(init=False, repr=False, compare=False)  # largest half-diagonal [m] -> BatchFootprints
 
     @property
     def n_modules(self) -> int:
@@ -111,21 +114,31 @@ class Floor:
         """Indices of the wheels whose contact point lies inside each package footprint.
 
         pose_xyyaw: (n, 3) planar poses [m, m, rad]; size_xy: (n, 2) footprint length and width [m].
-        Returns n sorted index arrays.
+        Returns n sorted index arrays. One vectorised query for all n (omnitwin/model/footprints.py,
+        the same arithmetic as wheels_under_one per package: tests/test_floor.py compares them).
         """
         pose_xyyaw = np.atleast_2d(np.asarray(pose_xyyaw, dtype=float))
         size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))
-        out = []
-        for (x, y, yaw), (length, width) in zip(pose_xyyaw, size_xy, strict=False):
-            half = 0.5 * np.array([length, width])
-            cand = self._candidates(x, y, float(np.hypot(*half)))
-            d = self.wheel_xy[cand] - (x, y)
-            c, s = math.cos(yaw), math.sin(yaw)
-            local_x = c * d[:, 0] + s * d[:, 1]
-            local_y = -s * d[:, 0] + c * d[:, 1]
-            inside = (np.abs(local_x) <= half[0]) & (np.abs(local_y) <= half[1])
-            out.append(np.sort(cand[inside]))
-        return out
+        if len(pose_xyyaw) == 0:
+            return []
+        reach = float(np.max(np.hypot(0.5 * size_xy[:, 0], 0.5 * size_xy[:, 1])))
+        index = self._footprint_index.get(reach)
+        if index is None:
+            index = self._footprint_index[reach] = BatchFootprints(self, reach)
+        sets = index.wheels_under(pose_xyyaw, size_xy)
+        return [row[row < self.n_wheels] for row in sets]
+
+    def wheels_under_one(self, pose_xyyaw: tuple[float, float, float], size_xy: tuple[float, float]) -> np.ndarray:
+        """The wheels under one footprint, through the floor's own cell grid (the reference query)."""
+        (x, y, yaw), (length, width) = pose_xyyaw, size_xy
+        half = 0.5 * np.array([length, width])
+        cand = self._candidates(x, y, float(np.hypot(*half)))
+        d = self.wheel_xy[cand] - (x, y)
+        c, s = math.cos(yaw), math.sin(yaw)
+        local_x = c * d[:, 0] + s * d[:, 1]
+        local_y = -s * d[:, 0] + c * d[:, 1]
+        inside = (np.abs(local_x) <= half[0]) & (np.abs(local_y) <= half[1])
+        return np.sort(cand[inside])
 
     def wheel_owners(self, wheel_sets: list[np.ndarray], centres_xy: np.ndarray) -> np.ndarray:
         """(n_wheels,) package index owning each wheel (-1: none): the rule of

@@ -70,14 +70,20 @@ def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
     """(n_wheels,) index of the package each wheel belongs to (-1: none); a wheel in two sets
-    goes to the package whose centre is nearer."""
+    goes to the package whose centre is nearer, the first package on a tie (a NaN distance never
+    owns). One vectorised pass: the distances are the per-package ones, element for element."""
     owner = np.full(n_wheels, -1, dtype=np.int64)
-    best = np.full(n_wheels, np.inf)
-    for p, idx in enumerate(wheel_sets):
-        if len(idx) == 0:
-            continue
-        dist = np.hypot(*(wheel_xy[idx] - centres_xy[p]).T)
-        take = dist < best[idx]
-        owner[idx[take]] = p
-        best[idx[take]] = dist[take]
+    lengths = [len(idx) for idx in wheel_sets]
+    if not any(lengths):
+        return owner
+    wheels = np.concatenate(wheel_sets).astype(np.int64, copy=False)
+    package = np.repeat(np.arange(len(wheel_sets)), lengths)
+    d = wheel_xy[wheels] - np.asarray(centres_xy, dtype=float)[package]
+    dist = np.hypot(d[:, 0], d[:, 1])
+    keep = ~np.isnan(dist)
+    wheels, package, dist = wheels[keep], package[keep], dist[keep]
+    order = np.lexsort((package, dist, wheels))  # by wheel, then nearest, then first package
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = wheels[order][1:] != wheels[order][:-1]
+    owner[wheels[order][first]] = package[order][first]
     return owner

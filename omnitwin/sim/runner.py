@@ -226,7 +226,8 @@ class _RunLoop:
         clock.lap("recording")
         if self.feed is not None and k % self.steps_per_minute == 0:
             self.memory_mb.append(_resident_memory_mb())
-        cause = _divergence(plant, true, applied_v, self.scenario)
+        # the state and the plant's warnings passed above and have not changed since: the voltages remain
+        cause = _voltage_divergence(applied_v)
         return None if cause is None else f"diverged at t = {t:.3f} s: {cause}"
 
 
@@ -308,8 +309,10 @@ class _Log:
     def record(self, k: int, t: float, true, measured, control: ControlOutput, applied_v: np.ndarray, velocity, diagnostics: dict) -> None:
         a = self.a
         slots = a["wheel_ids"].shape[2]
+        owner = control.wheel_owner
+        any_owned = np.flatnonzero(owner >= 0)  # ascending: each package's slice below stays ascending
         for i in range(a["wheel_ids"].shape[1]):
-            owned = np.flatnonzero(control.wheel_owner == i)[:slots]
+            owned = any_owned[owner[any_owned] == i][:slots]
             a["wheel_ids"][k, i, : len(owned)] = owned
             a["commanded_v"][k, i, : len(owned)] = control.wheel_voltages_v[owned]
             a["applied_v"][k, i, : len(owned)] = applied_v[owned]
@@ -377,12 +380,19 @@ def _divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None, sc
         i = int(np.flatnonzero(~(speed <= MAX_SPEED_M_S))[0])
         return f"package {scenario.packages[i].body.name} speed {speed[i]:.3g} m/s beyond {MAX_SPEED_M_S:g} m/s"
     if applied_v is not None:
-        volts = applied_v
-        if not np.all(np.isfinite(volts)):
-            return "NaN or inf in the wheel voltages"
-        if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
-            return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
+        cause = _voltage_divergence(applied_v)
+        if cause is not None:
+            return cause
     return plant.warning_message()
+
+
+def _voltage_divergence(volts: np.ndarray) -> str | None:
+    """None, or why the applied wheel voltages [V] are not physical (NaN, inf, beyond MAX_VOLTAGE_V)."""
+    if not np.all(np.isfinite(volts)):
+        return "NaN or inf in the wheel voltages"
+    if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
+        return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
+    return None
 
 
 def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int) -> dict:

@@ -1,7 +1,7 @@
 """Footprint queries for many packages at once: which wheels lie under each, and who owns them.
 
-The batched counterparts of ``Floor.wheels_under`` and ``Floor.wheel_owners`` for the batched
-ideal engine and the batched controller. Wheel sets come as one padded (P, K) array of sorted
+The footprint index of a floor: ``Floor.wheels_under`` answers through it (one vectorised query
+for all packages), and the batched ideal engine and controller use it directly. Wheel sets come as one padded (P, K) array of sorted
 wheel indices (padding = ``n_wheels``, which sorts last) instead of P arrays. The arithmetic per
 package is the floor's, element for element (same subtractions, products and comparisons), so the
 sets and owners are identical to the single-package queries; only the candidate search differs:
@@ -10,11 +10,16 @@ a grid of cells at least one footprint circle across, so every circle meets at m
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from omnitwin.model.floor import Floor
+if TYPE_CHECKING:  # Floor builds its own index: a runtime import would be a cycle
+    from omnitwin.model.floor import Floor
 
 FAR_M = 1e30  # coordinates of the padding wheel: outside every footprint
+_QUAD_DI = np.array([0, 1, 0, 1], dtype=np.int64)
+_QUAD_DJ = np.array([0, 0, 1, 1], dtype=np.int64)
 
 
 class BatchFootprints:
@@ -43,12 +48,12 @@ class BatchFootprints:
             return np.zeros((0, 0), dtype=np.int64)
         half = 0.5 * np.asarray(size_xy, dtype=float).reshape(-1, 2)
         radius = np.hypot(half[:, 0], half[:, 1])
-        xy = np.nan_to_num(pose[:, :2], nan=0.0, posinf=0.0, neginf=0.0)
+        xy = np.where(np.isfinite(pose[:, :2]), pose[:, :2], 0.0)  # a diverged pose searches cell 0 (and finds nothing)
         low = np.floor((xy - radius[:, None] - self._origin) / self._cell).astype(np.int64)
-        i0 = np.clip(low[:, 0], 0, self._shape[0] - 2)
-        j0 = np.clip(low[:, 1], 0, self._shape[1] - 2)
+        i0 = np.minimum(np.maximum(low[:, 0:1], 0), self._shape[0] - 2)  # (P, 1)
+        j0 = np.minimum(np.maximum(low[:, 1:2], 0), self._shape[1] - 2)
         ny = int(self._shape[1])
-        quad = np.stack([i0 * ny + j0, (i0 + 1) * ny + j0, i0 * ny + j0 + 1, (i0 + 1) * ny + j0 + 1], axis=1)
+        quad = (i0 + _QUAD_DI) * ny + j0 + _QUAD_DJ  # the cells (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)
         cand = self._cells[quad].reshape(len(pose), -1)
         d = self.wheel_xy[cand] - pose[:, None, :2]
         c, s = np.cos(pose[:, 2:3]), np.sin(pose[:, 2:3])  # libm's, as math.cos (tests/test_batch.py)
