@@ -89,7 +89,7 @@ def summary(data: dict) -> dict:
     ratios, never = [], 0
     for k, p in tracked:
         bound = data["bounds_s"][k].get(p["name"])
-        if bound is None:
+        if not bound:  # None: unreachable in the horizon; 0: the start is already within tolerance
             continue
         if p.get("convergence_time_s") is None:
             never += 1
