@@ -6,7 +6,8 @@
 Every tracked package of each file (and a feed's packages) is switched to each controller
 (scenario.schema.with_controller) and run as ensemble members 0..N-1 (omnitwin/scenario/members.py)
 through the check's executor, with the physical parameter set (or --params). The members' metrics
-go to OUT/<scenario>.<engine>.<controller>.<set>.json (reused when present: delete to rerun); the
+go to OUT/<scenario>.<engine>.<controller>.<set>.json (reused when it holds at least N members,
+its first N taken; delete it to rerun); the
 table has, per scenario and controller, over the N members:
 
 * collision rate (members with any overlap) and delivery rate (packages with final path error
@@ -61,8 +62,11 @@ def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, 
     if duration is not None:
         base = base.with_overrides(duration_s=min(duration, base.duration_s))
     file = out / f"{base.name}.{engine}.{controller}.{pset}.json"
-    if file.exists():
-        return json.loads(file.read_text())
+    if file.exists():  # reused: its first `members` members (a smaller table on the same runs)
+        data = json.loads(file.read_text())
+        if len(data["members"]) >= members and data["duration_s"] == base.duration_s:
+            data["members"], data["bounds_s"] = data["members"][:members], data["bounds_s"][:members]
+            return data
     scenario = with_controller(base, controller)
     params = parameter_set(pset)
     metrics = run_members([MemberTask(scenario, engine, pset, k) for k in range(members)], workers=workers)

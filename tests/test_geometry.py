@@ -108,3 +108,25 @@ def test_nearest_owner_is_the_loop_rule_ties_included():
         if trial % 3 == 0:
             centres[-1] = centres[0]  # exact ties: the first package keeps the wheel
         np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 300), _owner_loop(sets, wheel_xy, centres, 300))
+
+
+def test_wheels_under_edge_cases_one_query():
+    floor = Floor(4.0, 3.0)
+    size = np.array([[0.8, 0.4]] * 4)
+    poses = np.array([[2.0, 1.5, 0.3], [np.nan, 1.0, 0.0], [np.inf, 1.0, 0.0], [1e300, 1.0, 0.0]])
+    sets = floor.wheels_under(poses, size)  # pytest turns a numpy warning into a failure here
+    np.testing.assert_array_equal(sets[0], _brute_force_under(floor, poses[0], size[0]))
+    assert [len(s) for s in sets[1:]] == [0, 0, 0]  # a diverged pose has no wheels under it
+    assert floor.wheels_under(np.zeros((0, 3)), np.zeros((0, 2))) == []
+    tiny = floor.wheels_under(np.array([[2.0, 1.5, 0.0]]), np.array([[1e-3, 1e-3]]))  # no grid of millions of cells
+    np.testing.assert_array_equal(tiny[0], _brute_force_under(floor, (2.0, 1.5, 0.0), (1e-3, 1e-3)))
+    with pytest.raises(ValueError, match="2 poses and 1 sizes"):
+        floor.wheels_under(poses[:2], size[:1])
+
+
+def test_nearest_owner_ignores_non_finite_distances():
+    wheel_xy = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+    sets = [np.array([0, 1]), np.array([1, 2]), np.array([2])]
+    centres = np.array([[np.nan, 0.0], [np.inf, 0.0], [2.0, 0.0]])
+    np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 3), _owner_loop(sets, wheel_xy, centres, 3))
+    np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 3), [-1, -1, 2])

@@ -19,9 +19,11 @@ from omnitwin.analysis.sweep import run_sweep
 from omnitwin.analysis.sweep_file import load_sweep
 from omnitwin.analysis.sweep_summary import quantile_ci, wilson
 from omnitwin.cli.main import main
-from omnitwin.scenario.load import ScenarioError
+from omnitwin.scenario.limits import run_log_bytes
+from omnitwin.scenario.load import ScenarioError, load_scenario
+from omnitwin.sim.batch import BATCH_LOG_BUDGET_BYTES
 from omnitwin.sim.executor import RunSpec, execute_spec, load_with_overrides
-from omnitwin.sim.spec_batch import run_specs_batched
+from omnitwin.sim.spec_batch import SpecBatch, plan_spec_batches, run_specs_batched
 
 from .conftest import ROOT
 
@@ -167,6 +169,35 @@ def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
     timing = ("wall_time_s", "run_wall_time_s", "real_time_factor", "node", "host")
     batched, alone = ([{k: v for k, v in r.items() if k not in timing} for r in tables[b]] for b in (True, False))
     assert len(batched) == 24 and batched == alone and all(r["status"] == "ok" for r in batched)
+
+
+def test_a_spec_batch_steps_its_runs_together_and_each_gets_its_own_row(monkeypatch):
+    import omnitwin.sim.spec_batch as spec_batch  # noqa: PLC0415  (to count the batch's calls)
+
+    calls = []
+    real = spec_batch.run_batch
+    monkeypatch.setattr(spec_batch, "run_batch", lambda scenarios, engine: calls.append(len(scenarios)) or real(scenarios, engine))
+    noise = {"duration_s": 1.0, "sensing.noise_std_m": 0.1}
+    specs = [RunSpec(str(NOISE), "ideal", seed=k, member=m, overrides=noise) for k in (0, 1) for m in (0, 2)]
+    specs.append(RunSpec(str(NOISE), "ideal", overrides={**noise, "controller": "pose"}))  # not batchable: alone
+    specs.append(RunSpec(str(NOISE), "ideal", overrides={**noise, "duration_s": 0.5}))  # another batch key
+    outcome = spec_batch.execute_batch(spec_batch.SpecBatch(tuple(specs)))
+    assert sorted(calls) == [1, 4]  # the four 1 s runs as one batch, the 0.5 s run in its own
+    timing = ("wall_time_s", "real_time_factor")
+    for spec, got in zip(specs, spec_batch.unpack(outcome), strict=True):
+        alone = execute_spec(spec)
+        assert got.spec == spec and got.status == alone.status == "ok"
+        assert {k: v for k, v in got.metrics.items() if k not in timing} == {k: v for k, v in alone.metrics.items() if k not in timing}
+
+
+def test_sweep_plan_keeps_pose_runs_alone_and_batches_within_the_log_budget():
+    specs = [RunSpec(str(NOISE), "ideal", seed=k) for k in range(40)] + [RunSpec(str(NOISE), "ideal", overrides={"controller": "pose"})]
+    units = plan_spec_batches(specs, workers=2)
+    assert [len(u.specs) if isinstance(u, SpecBatch) else 1 for u in units] == [16, 16, 8, 1]  # the pose run alone
+    hour = [RunSpec(str(NOISE), "ideal", seed=k, overrides={"duration_s": 36_000.0}) for k in range(16)]
+    per_run = run_log_bytes(load_scenario(NOISE).with_overrides(duration_s=36_000.0))  # 3.6e6 steps x 2 packages
+    sizes = [len(u.specs) for u in plan_spec_batches(hour, workers=1)]
+    assert sum(sizes) == 16 and max(sizes) * per_run <= BATCH_LOG_BUDGET_BYTES < 16 * per_run
 
 
 @pytest.mark.slow

@@ -119,6 +119,8 @@ class Floor:
         """
         pose_xyyaw = np.atleast_2d(np.asarray(pose_xyyaw, dtype=float))
         size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))
+        if len(size_xy) != len(pose_xyyaw):
+            raise ValueError(f"{len(pose_xyyaw)} poses and {len(size_xy)} sizes")
         if len(pose_xyyaw) == 0:
             return []
         reach = float(np.max(np.hypot(0.5 * size_xy[:, 0], 0.5 * size_xy[:, 1])))
@@ -127,6 +129,11 @@ class Floor:
             index = self._footprint_index[reach] = BatchFootprints(self, reach)
         sets = index.wheels_under(pose_xyyaw, size_xy)
         return [row[row < self.n_wheels] for row in sets]
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state["_footprint_index"] = {}  # rebuilt on first use: not sent with every pickled scenario
+        return state
 
     def wheels_under_one(self, pose_xyyaw: tuple[float, float, float], size_xy: tuple[float, float]) -> np.ndarray:
         """The wheels under one footprint, through the floor's own cell grid (the reference query)."""

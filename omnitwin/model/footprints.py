@@ -10,6 +10,7 @@ a grid of cells at least one footprint circle across, so every circle meets at m
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -20,16 +21,16 @@ if TYPE_CHECKING:  # Floor builds its own index: a runtime import would be a cyc
 FAR_M = 1e30  # coordinates of the padding wheel: outside every footprint
 _QUAD_DI = np.array([0, 1, 0, 1], dtype=np.int64)
 _QUAD_DJ = np.array([0, 0, 1, 1], dtype=np.int64)
+MIN_CELL_M = 0.5  # tiny boxes must not make a grid of millions of cells (each holds a few modules then)
 
 
 class BatchFootprints:
     """Padded wheel sets of P footprints on one floor (packages of at most ``max_half_diagonal_m``)."""
 
     def __init__(self, floor: Floor, max_half_diagonal_m: float) -> None:
-        self.floor = floor
         self.n_wheels = floor.n_wheels
         self.wheel_xy = np.concatenate([floor.wheel_xy, [[FAR_M, FAR_M]]])
-        cell = 2.0 * max_half_diagonal_m + 1e-6
+        cell = max(2.0 * max_half_diagonal_m + 1e-6, MIN_CELL_M)  # >= one footprint circle across
         origin = floor.wheel_xy.min(axis=0) - cell  # one empty cell on every side
         ij = np.floor((floor.wheel_xy - origin) / cell).astype(np.int64)
         shape = ij.max(axis=0) + 2
@@ -44,22 +45,29 @@ class BatchFootprints:
     def wheels_under(self, pose_xyyaw: np.ndarray, size_xy: np.ndarray) -> np.ndarray:
         """(P, K) sorted wheel indices under each of P footprints, padded with n_wheels."""
         pose = np.asarray(pose_xyyaw, dtype=float).reshape(-1, 3)
+        half = 0.5 * np.asarray(size_xy, dtype=float).reshape(-1, 2)
+        if len(half) != len(pose):
+            raise ValueError(f"{len(pose)} poses and {len(half)} sizes")
         if len(pose) == 0:
             return np.zeros((0, 0), dtype=np.int64)
-        half = 0.5 * np.asarray(size_xy, dtype=float).reshape(-1, 2)
         radius = np.hypot(half[:, 0], half[:, 1])
-        xy = np.where(np.isfinite(pose[:, :2]), pose[:, :2], 0.0)  # a diverged pose searches cell 0 (and finds nothing)
+        # a pose that is not finite, or beyond any floor, has no wheels under it: it searches cell 0
+        # and its inside test is masked off (no cast or inf arithmetic warns)
+        finite = np.all(np.isfinite(pose), axis=1) & np.all(np.abs(pose[:, :2]) < FAR_M, axis=1)
+        xy = np.where(finite[:, None], pose[:, :2], 0.0)
         low = np.floor((xy - radius[:, None] - self._origin) / self._cell).astype(np.int64)
         i0 = np.minimum(np.maximum(low[:, 0:1], 0), self._shape[0] - 2)  # (P, 1)
         j0 = np.minimum(np.maximum(low[:, 1:2], 0), self._shape[1] - 2)
         ny = int(self._shape[1])
         quad = (i0 + _QUAD_DI) * ny + j0 + _QUAD_DJ  # the cells (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)
         cand = self._cells[quad].reshape(len(pose), -1)
-        d = self.wheel_xy[cand] - pose[:, None, :2]
-        c, s = np.cos(pose[:, 2:3]), np.sin(pose[:, 2:3])  # libm's, as math.cos (tests/test_batch.py)
+        d = self.wheel_xy[cand] - np.where(finite[:, None], pose[:, :2], 0.0)[:, None, :]
+        yaw = np.where(finite, pose[:, 2], 0.0)
+        c = np.array([math.cos(a) for a in yaw])[:, None]  # libm's, as the per-package query always had
+        s = np.array([math.sin(a) for a in yaw])[:, None]
         local_x = c * d[..., 0] + s * d[..., 1]
         local_y = -s * d[..., 0] + c * d[..., 1]
-        inside = (np.abs(local_x) <= half[:, 0:1]) & (np.abs(local_y) <= half[:, 1:2])
+        inside = (np.abs(local_x) <= half[:, 0:1]) & (np.abs(local_y) <= half[:, 1:2]) & finite[:, None]
         sets = np.sort(np.where(inside, cand, self.n_wheels), axis=1)
         width = int(inside.sum(axis=1).max())
         return sets[:, :width]
@@ -78,6 +86,7 @@ class BatchFootprints:
             return owner.reshape(members, w)
         xy = self.wheel_xy[sets]
         dist = np.hypot(xy[..., 0] - centres_xy[:, None, 0], xy[..., 1] - centres_xy[:, None, 1])
+        valid &= dist < np.inf  # NaN and inf never own a wheel, as in nearest_owner
         package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
         key = (package // n) * w + sets[valid]
         local = package % n

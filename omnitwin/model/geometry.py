@@ -70,8 +70,8 @@ def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
     """(n_wheels,) index of the package each wheel belongs to (-1: none); a wheel in two sets
-    goes to the package whose centre is nearer, the first package on a tie (a NaN distance never
-    owns). One vectorised pass: the distances are the per-package ones, element for element."""
+    goes to the package whose centre is nearer, the first package on a tie (a NaN or infinite
+    distance never owns). One vectorised pass: the distances are the per-package ones, element for element."""
     owner = np.full(n_wheels, -1, dtype=np.int64)
     lengths = [len(idx) for idx in wheel_sets]
     if not any(lengths):
@@ -80,7 +80,7 @@ def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy
     package = np.repeat(np.arange(len(wheel_sets)), lengths)
     d = wheel_xy[wheels] - np.asarray(centres_xy, dtype=float)[package]
     dist = np.hypot(d[:, 0], d[:, 1])
-    keep = ~np.isnan(dist)
+    keep = dist < np.inf  # NaN and inf never own a wheel (the loop's "nearer than the best so far")
     wheels, package, dist = wheels[keep], package[keep], dist[keep]
     order = np.lexsort((package, dist, wheels))  # by wheel, then nearest, then first package
     first = np.ones(len(order), dtype=bool)

@@ -23,7 +23,7 @@ import numpy as np
 from controllers.conveyor import BatchConveyorController, Obstacles
 from omnitwin.engines.ideal_batch import BatchIdealPlant
 from omnitwin.model.params import ConveyorParams, parameter_set
-from omnitwin.scenario.limits import check_run_size
+from omnitwin.scenario.limits import check_run_size, run_log_bytes
 from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.batch_log import BatchLog
@@ -57,28 +57,38 @@ def run_batch(
     return _IdealBatch(scenarios, params).run(stage_times_s, stop_requested)
 
 
+BATCH_LOG_BUDGET_BYTES = 2 * 2**30  # the run logs of one batch together: one run's own limit (MAX_RUN_LOG_BYTES)
+
+
 def can_batch(scenario: Scenario) -> bool:
-    """Whether the ideal batch can step this scenario (with others sharing its floor and timing):
+    """Whether the ideal batch can step this scenario (with others of the same batch_key):
     packages on the paper's controllers, no continuous feed."""
     return bool(scenario.packages) and scenario.feed is None and not any(p.fed for p in scenario.packages) and not uses_pose(scenario)
 
 
+def batch_key(scenario: Scenario) -> tuple:
+    """What the members of one batch must share: floor, timing, numbers of packages and obstacles."""
+    s = scenario
+    return (s.floor, s.control_period_s, s.ideal_step_s, s.duration_s, len(s.packages), len(s.obstacles))
+
+
+def members_per_batch(scenario: Scenario, wanted: int) -> int:
+    """At most `wanted` members of this scenario, and no more than fit BATCH_LOG_BUDGET_BYTES."""
+    return max(1, min(wanted, int(BATCH_LOG_BUDGET_BYTES // max(run_log_bytes(scenario), 1.0))))
+
+
 def _check_batchable(scenarios: list[Scenario]) -> None:
-    first = scenarios[0]
-    shared = ("floor", "control_period_s", "ideal_step_s", "duration_s")
+    key = batch_key(scenarios[0])
+    names = ("floor", "control period", "ideal step", "duration", "number of packages", "number of obstacles")
     for s in scenarios:
         check_run_size(s)
-        for name in shared:
-            if getattr(s, name) != getattr(first, name):
-                raise ValueError(f"batched runs must share {name}: {s.name} has {getattr(s, name)!r}, {first.name} {getattr(first, name)!r}")
-        if len(s.packages) != len(first.packages) or len(s.obstacles) != len(first.obstacles):
-            raise ValueError(f"batched runs must have the same numbers of packages and obstacles ({s.name})")
-        if s.feed is not None or any(p.fed for p in s.packages):
-            raise ValueError(f"{s.name}: a continuous feed cannot be batched; run it alone")
-        if uses_pose(s):
-            raise ValueError(f"{s.name}: the pose controller is not batched; run it alone")
-    if not first.packages:
-        raise ValueError("a batch needs at least one package per run")
+        for name, mine, first in zip(names, batch_key(s), key, strict=True):
+            if mine != first:
+                raise ValueError(f"batched runs must share the {name}: {s.name} has {mine!r}, {scenarios[0].name} {first!r}")
+        if not can_batch(s):
+            raise ValueError(f"{s.name}: a continuous feed, a pose controller or a run without packages is not batched; run it alone")
+    if sum(run_log_bytes(s) for s in scenarios) > BATCH_LOG_BUDGET_BYTES:
+        raise ValueError(f"{len(scenarios)} run logs exceed the batch's {BATCH_LOG_BUDGET_BYTES / 2**30:g} GiB; batch fewer (members_per_batch)")
 
 
 class _MemberView:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.batch import can_batch, run_batch
+from omnitwin.sim.batch import can_batch, members_per_batch, run_batch
 from omnitwin.sim.executor import RunOutcome, run_specs
 from omnitwin.sim.runner import run_scenario
 
@@ -79,8 +79,8 @@ def _task_outcome(task: MemberTask | MemberBatch) -> RunOutcome:
 
 def plan_batches(tasks: Sequence[MemberTask], workers: int, batch: bool = True) -> tuple[list[MemberTask | MemberBatch], list[list[int]]]:
     """The work units, and for each the indices of the tasks it holds: the ideal-engine members of
-    each batchable scenario in ceil(n / workers) sized chunks (at most MAX_BATCH_MEMBERS), so every
-    worker gets a share; every other task alone. Members of one scenario share its floor, package
+    each batchable scenario in ceil(n / workers) sized chunks (at most MAX_BATCH_MEMBERS, and what
+    fits the batch's log budget), so every worker gets a share; every other task alone. Members of one scenario share its floor, package
     count and timing, as a batch requires."""
     groups: dict[int, list[int]] = {}
     units: list[MemberTask | MemberBatch] = []
@@ -92,7 +92,7 @@ def plan_batches(tasks: Sequence[MemberTask], workers: int, batch: bool = True) 
             units.append(t)
             indices.append([i])
     for group in groups.values():
-        size = min(MAX_BATCH_MEMBERS, math.ceil(len(group) / max(1, workers)))
+        size = members_per_batch(tasks[group[0]].scenario, min(MAX_BATCH_MEMBERS, math.ceil(len(group) / max(1, workers))))
         for at in range(0, len(group), size):
             chunk = group[at : at + size]
             units.append(MemberBatch(tuple(tasks[i] for i in chunk)))
@@ -121,9 +121,11 @@ def run_members(tasks: Sequence[MemberTask], workers: int = 1, done: Callable[[M
 
     units, indices = plan_batches(tasks, workers, batch)
     outcomes = run_specs(units, workers, task=_task_outcome, on_result=finished, backend="process")
-    failed = [o for o in outcomes if o.metrics is None]
+    failed = [(held, o) for held, o in zip(indices, outcomes, strict=True) if o.metrics is None]
     if failed:
-        raise RuntimeError(f"{len(failed)} of {len(outcomes)} runs failed; first: {failed[0].error}")
+        lost = sum(len(held) for held, _ in failed)
+        first = tasks[failed[0][0][0]]
+        raise RuntimeError(f"{lost} of {len(tasks)} members failed; first: {first.scenario.name} member {first.member}: {failed[0][1].error}")
     metrics: list[dict] = [{} for _ in tasks]
     for held, outcome in zip(indices, outcomes, strict=True):
         for i, (_, m) in zip(held, _unit_metrics(outcome), strict=True):

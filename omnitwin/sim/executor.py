@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from omnitwin.scenario.limits import check_engine_limits
-from omnitwin.scenario.load import Scenario, ScenarioError, check_pose_alone, load_scenario, parse_scenario, with_controller
+from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
 from omnitwin.sim.runner import Recorder, run_scenario
@@ -164,11 +164,7 @@ def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: 
     if controller is not None:
         if controller not in SWITCHABLE_CONTROLLERS:
             raise ScenarioError(path, CONTROLLER_KEY, f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
-        try:
-            scenario = with_controller(scenario, controller)
-            check_pose_alone(list(scenario.packages), scenario.feed, lambda key, reason: ScenarioError(path, key, reason))
-        except ValueError as exc:
-            raise ScenarioError(path, CONTROLLER_KEY, str(exc)) from None
+        scenario = with_controller(scenario, controller)  # every tracked package and the feed: no mix is left
     if engine is not None:
         check_engine_limits(scenario, engine)
     return scenario

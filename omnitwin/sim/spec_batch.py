@@ -2,11 +2,12 @@
 
 A :class:`SpecBatch` holds ideal-engine specs of one scenario file. Its task loads each spec's
 scenario (overrides and member applied, exactly as :func:`execute_spec` does), groups the loaded
-runs that the batch can step together (same floor, timing and counts: omnitwin/sim/batch.py) and
-steps each group with ``run_batch``, which gives every run exactly the metrics it would get alone
-(tests/test_batch.py). A spec that fails to load is a failed outcome of its own; a group the batch
-refuses runs one by one. So batching changes only the wall time: each outcome's wall_time_s is
-its share of its group's time.
+runs by ``batch_key`` (same floor, timing and counts: omnitwin/sim/batch.py) and steps each group
+with ``run_batch``, which gives every run exactly the metrics it would get alone
+(tests/test_batch.py). A spec that fails to load, or fails alone, is tried once more, as the
+executor tries a failed task once more; a run the batch cannot take (a feed, a pose controller)
+runs alone. So batching changes only the wall time: each outcome's wall_time_s is its share of
+its group's time.
 
 The task returns one RunOutcome whose metrics are ``{"outcomes": [RunOutcome, ...]}`` (one per
 spec, in order); :func:`unpack` turns it back into those. If the task itself dies twice (its
@@ -20,10 +21,21 @@ import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+from omnitwin.scenario.load import load_scenario
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.batch import can_batch, run_batch
-from omnitwin.sim.executor import OnResult, RunOutcome, RunSpec, execute_spec, load_with_overrides, run_specs, where
+from omnitwin.sim.batch import batch_key, can_batch, members_per_batch, run_batch
+from omnitwin.sim.executor import (
+    CONTROLLER_KEY,
+    RETRIES,
+    OnResult,
+    RunOutcome,
+    RunSpec,
+    execute_spec,
+    load_with_overrides,
+    run_specs,
+    where,
+)
 
 MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
 CLUSTER_SPREAD = 4  # tasks a group is at least cut into when the worker count is the cluster's (workers 0)
@@ -34,35 +46,61 @@ class SpecBatch:
     specs: tuple[RunSpec, ...]
 
 
+def _batchable_file(path: str, controller: str | None, duration_s: float | None) -> Scenario | None:
+    """The file's scenario (with the runs' duration) if its ideal runs can be batched: no feed, no
+    pose controller, written or asked for with the controller key; else None."""
+    if controller == "pose":
+        return None
+    try:
+        scenario = load_scenario(path)
+        if duration_s is not None:
+            scenario = scenario.with_overrides(duration_s=duration_s)
+    except Exception:  # a bad file or duration fails in its own runs, with its own error
+        return None
+    return scenario if can_batch(scenario) else None
+
+
 def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BATCH_RUNS) -> list[RunSpec | SpecBatch]:
-    """Unrecorded ideal-engine specs of each scenario file in chunks of at most ``size``, and of
+    """Unrecorded ideal-engine specs of each batchable scenario file (per controller key and
+    duration) in chunks of at most ``size`` and of what fits the batch's log budget, and of
     ceil(n / workers) when that is smaller, so every worker gets a share (workers 0, a cluster's
     own count: CLUSTER_SPREAD shares at least); every other spec alone. Chunks do not shrink with
     more workers than needed: a smaller batch is a slower one per run (README, Sweeps)."""
-    groups: dict[str, list[RunSpec]] = {}
+    groups: dict[tuple, list[RunSpec]] = {}
     units: list[RunSpec | SpecBatch] = []
     for spec in specs:
         if spec.engine == "ideal" and not spec.record:
-            groups.setdefault(spec.scenario, []).append(spec)
+            groups.setdefault((spec.scenario, spec.overrides.get(CONTROLLER_KEY), spec.overrides.get("duration_s")), []).append(spec)
         else:
             units.append(spec)
-    for group in groups.values():
-        chunk = max(1, min(size, math.ceil(len(group) / (workers if workers > 0 else CLUSTER_SPREAD))))
+    for (path, controller, duration_s), group in groups.items():
+        scenario = _batchable_file(path, controller, duration_s)
+        if scenario is None:
+            units.extend(group)
+            continue
+        chunk = min(size, math.ceil(len(group) / (workers if workers > 0 else CLUSTER_SPREAD)))
+        chunk = members_per_batch(scenario, max(1, chunk))
         units.extend(SpecBatch(tuple(group[i : i + chunk])) for i in range(0, len(group), chunk))
     return units
 
 
-def _batchable_together(a: Scenario, b: Scenario) -> bool:
-    same = ("floor", "control_period_s", "ideal_step_s", "duration_s")
-    return all(getattr(a, k) == getattr(b, k) for k in same) and len(a.packages) == len(b.packages) and len(a.obstacles) == len(b.obstacles)
+def _alone(spec: RunSpec) -> RunOutcome:
+    """execute_spec with the executor's one retry of a failed run."""
+    outcome = execute_spec(spec)
+    for attempt in range(RETRIES):
+        if outcome.status != "failed":
+            break
+        outcome = execute_spec(spec)
+        outcome.attempts = attempt + 2
+    return outcome
 
 
 def _group_outcomes(group: list[tuple[RunSpec, Scenario]], node: str, host: str) -> list[RunOutcome]:
     start = time.perf_counter()
     try:
         results = run_batch([s for _, s in group], "ideal")
-    except Exception:  # the batch refused or failed: each run alone gives each its own outcome
-        return [execute_spec(spec) for spec, _ in group]
+    except ValueError:  # the batch refused these runs (its checks come before any step): each alone
+        return [_alone(spec) for spec, _ in group]
     share = (time.perf_counter() - start) / len(group)
     out = []
     for (spec, _), result in zip(group, results, strict=True):
@@ -75,23 +113,18 @@ def execute_batch(batch: SpecBatch) -> RunOutcome:
     """The executor's task for a SpecBatch (module docstring)."""
     node, host = where()
     outcomes: dict[int, RunOutcome] = {}
-    groups: list[list[tuple[int, RunSpec, Scenario]]] = []
+    groups: dict[tuple, list[tuple[int, RunSpec, Scenario]]] = {}
     for i, spec in enumerate(batch.specs):
-        start = time.perf_counter()
         try:
             scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
-        except Exception as exc:
-            outcomes[i] = RunOutcome(spec, "failed", f"{type(exc).__name__}: {exc}", None, time.perf_counter() - start, node, host)
+        except Exception:
+            outcomes[i] = _alone(spec)  # fails again, with execute_spec's error text and retry
             continue
-        if not can_batch(scenario):
-            outcomes[i] = execute_spec(spec)
-            continue
-        home = next((g for g in groups if _batchable_together(g[0][2], scenario)), None)
-        if home is None:
-            groups.append([(i, spec, scenario)])
+        if can_batch(scenario):
+            groups.setdefault(batch_key(scenario), []).append((i, spec, scenario))
         else:
-            home.append((i, spec, scenario))
-    for group in groups:
+            outcomes[i] = _alone(spec)
+    for group in groups.values():
         for (i, _, _), outcome in zip(group, _group_outcomes([(spec, s) for _, spec, s in group], node, host), strict=True):
             outcomes[i] = outcome
     ordered = [outcomes[i] for i in range(len(batch.specs))]
