@@ -203,6 +203,17 @@ def _error_text(exc: BaseException) -> str:
     return f"{type(cause).__name__}: {first}" if first else type(cause).__name__
 
 
+def with_retry(task: Callable[[Any], RunOutcome], spec: Any) -> RunOutcome:
+    """task(spec), tried once more (RETRIES) if its outcome is failed; attempts counts the tries."""
+    outcome = task(spec)
+    for attempt in range(RETRIES):
+        if outcome.status != "failed":
+            break
+        outcome = task(spec)
+        outcome.attempts = attempt + 2
+    return outcome
+
+
 def _call(task: Callable[[RunSpec], RunOutcome], spec: RunSpec) -> RunOutcome:
     return task(spec)
 
@@ -248,13 +259,7 @@ def run_specs(
 
     if backend == "inline" or (backend == "process" and (workers <= 1 or len(specs) <= 1)):
         for i, spec in enumerate(specs):
-            outcome = task(spec)
-            for attempt in range(RETRIES):
-                if outcome.status != "failed":
-                    break
-                outcome = task(spec)
-                outcome.attempts = attempt + 2
-            finish(i, outcome)
+            finish(i, with_retry(task, spec))
     elif backend == "process":
         _run_on_processes(specs, workers, task, finish)
     elif specs:

@@ -27,7 +27,6 @@ from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.batch import batch_key, can_batch, members_per_batch, run_batch
 from omnitwin.sim.executor import (
     CONTROLLER_KEY,
-    RETRIES,
     OnResult,
     RunOutcome,
     RunSpec,
@@ -35,6 +34,7 @@ from omnitwin.sim.executor import (
     load_with_overrides,
     run_specs,
     where,
+    with_retry,
 )
 
 MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
@@ -86,13 +86,7 @@ def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BA
 
 def _alone(spec: RunSpec) -> RunOutcome:
     """execute_spec with the executor's one retry of a failed run."""
-    outcome = execute_spec(spec)
-    for attempt in range(RETRIES):
-        if outcome.status != "failed":
-            break
-        outcome = execute_spec(spec)
-        outcome.attempts = attempt + 2
-    return outcome
+    return with_retry(execute_spec, spec)
 
 
 def _group_outcomes(group: list[tuple[RunSpec, Scenario]], node: str, host: str) -> list[RunOutcome]:
