@@ -115,7 +115,7 @@ class Floor:
 
         pose_xyyaw: (n, 3) planar poses [m, m, rad]; size_xy: (n, 2) footprint length and width [m].
         Returns n sorted index arrays. One vectorised query for all n (omnitwin/model/footprints.py,
-        the same arithmetic as wheels_under_one per package: tests/test_floor.py compares them).
+        the same arithmetic as wheels_under_one per package: tests/test_geometry.py compares them).
         """
         pose_xyyaw = np.atleast_2d(np.asarray(pose_xyyaw, dtype=float))
         size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))

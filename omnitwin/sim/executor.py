@@ -1,15 +1,18 @@
 """The one way to run many scenario runs: a list of :class:`RunSpec` in, one :class:`RunOutcome`
-per spec out, on Ray (a local Ray started for the call, or a running cluster) or inline.
+per spec out, on Ray (a local Ray started for the call, or a running cluster), on spawned
+processes, or inline.
 
 A run spec is data only: (scenario path, engine, parameter set, seed, member, overrides, record).
 The worker loads the scenario itself, with the overrides mapped onto the TOML data *before*
 validation (:func:`apply_overrides`), so a varied key is checked exactly as if it were written in
-the file. Sweeps (omnitwin.analysis.sweep), the fault break points and noise seeds
-(omnitwin.analysis.reliability) and the ensemble check all call :func:`run_specs`.
+the file. The key "controller" switches every tracked package (:data:`CONTROLLER_KEY`). Sweeps
+(omnitwin.analysis.sweep), the fault break points and noise seeds (omnitwin.analysis.reliability)
+and the ensemble check all call :func:`run_specs`; the first two through
+omnitwin.sim.spec_batch, which batches their ideal-engine runs.
 
 Failures: a run that raises, or kills its worker process, is submitted once more; if the retry
 fails too its outcome is ``failed`` with the error text, and the other runs go on. ``member``
-is carried to the outcome; until the ensemble perturbation lands it changes nothing in the run.
+is the ensemble member (omnitwin/scenario/members.py), applied after the overrides.
 """
 
 from __future__ import annotations
