@@ -4,7 +4,7 @@ Every controller reads only time and measured package positions, and returns vol
 """
 
 from controllers.allocation import allocate_wheel_voltages
-from controllers.conveyor import ControllerConfig, ControlOutput, ConveyorController
+from controllers.conveyor import ControllerConfig, ControllerSettings, ControlOutput, ConveyorController, FloorQuery, Obstacles
 from controllers.fica import FicaParams, fica_adjust
 from controllers.fstc import FstcParams
 from controllers.pid import PidParams

@@ -83,6 +83,7 @@ class ControllerSettings:
     pid: PidParams | None = None
     fica: FicaParams = FicaParams()
     fstc_overrides: Mapping[int, FstcParams] = field(default_factory=dict)  # package index -> its own FSTC
+    pid_overrides: Mapping[int, PidParams] = field(default_factory=dict)  # package index -> its own PID (gains from its mass)
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,7 @@ class ConveyorController:
         self.period_s = settings.control_period_s
         self.fstc_per_package = [settings.fstc_overrides.get(i, settings.fstc) for i in range(len(self.packages))]
         self.pid = settings.pid
+        self.pid_per_package = [settings.pid_overrides.get(i, settings.pid) for i in range(len(self.packages))]
         self.fica = settings.fica
         obstacles = obstacles or Obstacles.none()
         self.obstacles_xy = np.asarray(obstacles.centres_xy, float).reshape(-1, 2)
@@ -115,11 +117,12 @@ class ConveyorController:
         self._diffs = [self._differentiator(i) for i in range(n)]
         self._integral = np.zeros((n, 2))
         self._refresh()
-        if np.any(self.kind == "pid") and self.pid is None:
+        if any(p.tracking == "pid" and self.pid_per_package[i] is None for i, p in enumerate(self.packages)):
             raise ValueError("a pid package needs PidParams")
 
     def _differentiator(self, i: int) -> FilteredDifferentiator:
-        tc = self.pid.derivative_filter_s if self.packages[i].tracking == "pid" and self.pid is not None else self.fstc_per_package[i].derivative_filter_s
+        pid = self.pid_per_package[i]
+        tc = pid.derivative_filter_s if self.packages[i].tracking == "pid" and pid is not None else self.fstc_per_package[i].derivative_filter_s
         return FilteredDifferentiator(self.period_s, float(tc))
 
     def _refresh(self) -> None:
@@ -127,11 +130,8 @@ class ConveyorController:
         self.kind = np.array([p.tracking if self.active[i] else "none" for i, p in enumerate(self.packages)])
         self.fica_on = np.array([p.fica for p in self.packages], dtype=bool) & self.active
         self.feedforward = np.array([p.feedforward for p in self.packages], dtype=bool) & self.active
-        groups: dict[FstcParams, list[int]] = {}
-        for i, params in enumerate(self.fstc_per_package):
-            if self.kind[i] == "fstc":
-                groups.setdefault(params, []).append(i)
-        self._fstc_groups = [(params, np.array(rows)) for params, rows in groups.items()]
+        self._fstc_groups = _row_groups([(params, i) for i, params in enumerate(self.fstc_per_package) if self.kind[i] == "fstc"])
+        self._pid_groups = _row_groups([(params, i) for i, params in enumerate(self.pid_per_package) if self.kind[i] == "pid"])
 
     def assign(self, i: int, config: ControllerConfig) -> None:
         """Slot i takes a new package (one fed onto the floor): fresh derivative filter and integral."""
@@ -173,9 +173,8 @@ class ConveyorController:
         for params, rows in self._fstc_groups:  # one vectorised call per distinct parameter set
             sigma[rows] = sliding_surface(params, error[rows], error_rate[rows])
             command[rows] = fstc_output(params, sigma[rows])
-        pid_rows = self.kind == "pid"
-        if np.any(pid_rows):
-            command[pid_rows], self._integral[pid_rows] = pid_command(self.pid, error[pid_rows], error_rate[pid_rows], self._integral[pid_rows], self.period_s)
+        for params, rows in self._pid_groups:  # one vectorised call per distinct gain set
+            command[rows], self._integral[rows] = pid_command(params, error[rows], error_rate[rows], self._integral[rows], self.period_s)
         if np.any(self.feedforward):
             for i in np.flatnonzero(self.feedforward & (self.kind != "none")):
                 command[i] += self.packages[i].reference.velocity(t_s) / self.settings.rim_speed_per_volt_m_per_s
@@ -251,12 +250,13 @@ class BatchConveyorController:
         self.obstacle_width_m = np.stack([np.asarray(o.width_m, float).reshape(-1) for o in obstacles])
         fstc = [s.fstc_overrides.get(i % self.n, s.fstc) for i, s in enumerate(self.settings)]
         self._fstc_groups = _row_groups([(p, i) for i, p in enumerate(fstc) if self.configs[i].tracking == "fstc"])
-        self._pid_groups = _row_groups([(s.pid, i) for i, s in enumerate(self.settings) if self.configs[i].tracking == "pid"])
+        pid = [s.pid_overrides.get(i % self.n, s.pid) for i, s in enumerate(self.settings)]
+        self._pid_groups = _row_groups([(p, i) for i, p in enumerate(pid) if self.configs[i].tracking == "pid"])
         if any(p is None for p, _ in self._pid_groups):
             raise ValueError("a pid package needs PidParams")
         tc = [
-            float(s.pid.derivative_filter_s) if c.tracking == "pid" and s.pid is not None else float(f.derivative_filter_s)
-            for c, s, f in zip(self.configs, self.settings, fstc, strict=True)
+            float(p.derivative_filter_s) if c.tracking == "pid" and p is not None else float(f.derivative_filter_s)
+            for c, p, f in zip(self.configs, pid, fstc, strict=True)
         ]
         self._alpha = np.array([math.exp(-self.period_s / t) if t > 0 else 0.0 for t in tc]).reshape(self.b, self.n, 1)
         self._previous: np.ndarray | None = None

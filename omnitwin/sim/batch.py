@@ -30,7 +30,8 @@ from omnitwin.sim.batch_log import BatchLog
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.pose import uses_pose
-from omnitwin.sim.runner import MAX_SPEED_M_S, MAX_VOLTAGE_V, OFF_FLOOR_MARGIN_M, RunContext, RunResult, StageClock, _divergence, build_controller, run_scenario
+from omnitwin.sim.run_log import MAX_SPEED_M_S, MAX_VOLTAGE_V, OFF_FLOOR_MARGIN_M, RunContext, RunResult, StageClock, divergence
+from omnitwin.sim.runner import build_controller, run_scenario
 from omnitwin.sim.sensing import Camera
 
 
@@ -92,7 +93,7 @@ def _check_batchable(scenarios: list[Scenario]) -> None:
 
 
 class _MemberView:
-    """What runner._divergence asks of a plant, for one member of the batch."""
+    """What run_log.divergence asks of a plant, for one member of the batch."""
 
     def __init__(self, velocities: np.ndarray) -> None:
         self._velocities = velocities
@@ -134,7 +135,7 @@ class _IdealBatch:
         self.running = np.ones(self.b, dtype=bool)
 
     def _suspects(self, true: np.ndarray, velocities: np.ndarray, applied: np.ndarray | None) -> np.ndarray:
-        """Members runner._divergence might reject (a superset: the exact test then decides)."""
+        """Members run_log.divergence might reject (a superset: the exact test then decides)."""
         floor = self.scenarios[0].floor
         edge = floor.margin_m + OFF_FLOOR_MARGIN_M
         x, y = true[..., 0], true[..., 1]
@@ -149,7 +150,7 @@ class _IdealBatch:
     def _check(self, t: float, true: np.ndarray, applied: np.ndarray | None, recorded: int) -> None:
         velocities = self.plant.package_velocities()
         for m in self._suspects(true, velocities, applied):
-            cause = _divergence(_MemberView(velocities[m]), true[m], None if applied is None else applied[m], self.scenarios[m])
+            cause = divergence(_MemberView(velocities[m]), true[m], None if applied is None else applied[m], self.scenarios[m])
             if cause is not None:
                 self._stop(m, f"diverged at t = {t:.3f} s: {cause}", recorded)
 

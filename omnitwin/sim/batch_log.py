@@ -11,7 +11,7 @@ import numpy as np
 from controllers.conveyor import BatchControlOutput
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.metrics import clearance_series
-from omnitwin.sim.runner import RunContext, RunResult, compute_metrics, wheel_slots_per_package
+from omnitwin.sim.run_log import RunContext, RunResult, compute_metrics, wheel_slots_per_package
 
 
 class BatchLog:
