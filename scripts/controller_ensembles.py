@@ -33,7 +33,7 @@ from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.drive import combine_limits
-from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.ensemble import member_specs, run_members
 
 
 def package_bounds(scenario, params) -> dict[str, float | None]:
@@ -69,7 +69,7 @@ def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, 
             return data
     scenario = with_controller(base, controller)
     params = parameter_set(pset)
-    metrics = run_members([MemberTask(scenario, engine, pset, k) for k in range(members)], workers=workers)
+    metrics = run_members(member_specs(scenario, engine, pset, range(members)), workers=workers)
     bounds = [package_bounds(member_scenario(scenario, k), params) for k in range(members)]
     data = {"scenario": base.name, "engine": engine, "controller": controller, "parameter_set": pset, "duration_s": base.duration_s}
     data.update(members=metrics, bounds_s=bounds)

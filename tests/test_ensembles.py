@@ -25,7 +25,9 @@ from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.load import load_scenario
 from omnitwin.scenario.members import START_POSITION_SPREAD_M, START_YAW_SPREAD_RAD, camera_rng, member_scenario
 from omnitwin.scenario.schema import ScenarioError
-from omnitwin.sim.ensemble import MemberBatch, MemberTask, plan_batches, run_member, run_members
+from omnitwin.sim.ensemble import member_specs, run_members
+from omnitwin.sim.executor import RunSpec, execute_spec
+from omnitwin.sim.many import SpecBatch, plan_spec_batches
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -78,7 +80,7 @@ def test_cli_run_member_writes_its_index(tmp_path, capsys):
 
 def test_executor_orders_by_member_and_any_worker_count_gives_the_same_metrics():
     s = load_scenario(TWO).with_overrides(duration_s=1.0)
-    tasks = [MemberTask(s, "ideal", "paper", k) for k in (2, 0, 1)]
+    tasks = member_specs(s, "ideal", "paper", (2, 0, 1))
     serial, pooled = run_members(tasks, workers=1), run_members(tasks, workers=2)
     assert [m["member"] for m in serial] == [2, 0, 1] == [m["member"] for m in pooled]
     assert [_strip(m) for m in serial] == [_strip(m) for m in pooled]
@@ -88,18 +90,19 @@ def test_executor_orders_by_member_and_any_worker_count_gives_the_same_metrics()
 def test_ideal_members_are_batched_and_get_exactly_their_single_run_metrics():
     s = load_scenario(TWO).with_overrides(duration_s=1.0)
     tasks = [
-        MemberTask(s, "ideal", "paper", 0),
-        MemberTask(s, "mujoco", "physical", 0),
-        MemberTask(s, "ideal", "physical", 3),
-        MemberTask(s, "ideal", "paper", 1),
+        RunSpec(s, "ideal", "paper", member=0),
+        RunSpec(s, "mujoco", "physical", member=0),
+        RunSpec(s, "ideal", "physical", member=3),
+        RunSpec(s, "ideal", "paper", member=1),
     ]
-    units, held = plan_batches(tasks, workers=2)
-    batches = [u for u in units if isinstance(u, MemberBatch)]
-    assert [len(b.tasks) for b in batches] == [2, 1]  # 3 ideal members over 2 workers; the twin run alone
-    assert sorted(i for h in held for i in h) == [0, 1, 2, 3]
+    units = plan_spec_batches(tasks, workers=2)
+    batches = [u for u in units if isinstance(u, SpecBatch)]
+    assert [len(b.specs) for b in batches] == [2, 1]  # 3 ideal members over 2 workers; the twin run alone
+    held = [spec for u in units for spec in (u.specs if isinstance(u, SpecBatch) else (u,))]
+    assert sorted(map(id, held)) == sorted(map(id, tasks))
     ideal = [t for t in tasks if t.engine == "ideal"]
     batched = run_members(ideal, workers=1)
-    assert [_strip(m) for m in batched] == [_strip(run_member(t)) for t in ideal]
+    assert [_strip(m) for m in batched] == [_strip(execute_spec(t).metrics) for t in ideal]
 
 
 # --- the bound rule -------------------------------------------------------------------------------
@@ -158,7 +161,7 @@ FIT_M, N_CI = 8, 4  # small, so that it runs in CI; the generated files fit 32 (
 def fitted():
     """two_packages (two bodies, FICA) on the ideal engine: bounds for N_CI members fitted on members 0..FIT_M-1."""
     s = load_scenario(TWO)
-    members = run_members([MemberTask(s, "ideal", "paper", k) for k in range(FIT_M)], workers=2)
+    members = run_members(member_specs(s, "ideal", "paper", range(FIT_M)), workers=2)
     block = suggest_block(s, "ideal", "paper", members, N_CI, "test")
     expect = tomllib.loads(block)["expect"]
     validate_expect(expect, {p.body.name for p in s.packages}, lambda key, reason: ScenarioError("block", key, reason))
@@ -173,7 +176,7 @@ def _holds_on(scenario, members):
 
 def test_bounds_hold_on_members_disjoint_from_the_fit(fitted):
     scenario, fit = fitted
-    fresh = run_members([MemberTask(scenario, "ideal", "paper", k) for k in range(100, 100 + N_CI)], workers=2)
+    fresh = run_members(member_specs(scenario, "ideal", "paper", range(100, 100 + N_CI)), workers=2)
     assert [m["member"] for m in fresh] == list(range(100, 100 + N_CI))
     assert not {m["member"] for m in fresh} & {m["member"] for m in fit}
     assert _holds_on(scenario, fresh) == []
@@ -188,6 +191,6 @@ def test_a_rounding_level_change_still_passes(fitted):
             for p in scenario.packages
         ),
     )
-    runs = run_members([MemberTask(nudged, "ideal", "paper", k) for k in range(N_CI)], workers=2)
+    runs = run_members(member_specs(nudged, "ideal", "paper", range(N_CI)), workers=2)
     assert [_strip(m) for m in runs] != [_strip(m) for m in fit[:N_CI]]  # the change is seen ...
     assert _holds_on(scenario, runs) == []  # ... and the check still passes

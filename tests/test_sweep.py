@@ -23,7 +23,7 @@ from omnitwin.scenario.limits import run_log_bytes
 from omnitwin.scenario.load import ScenarioError, load_scenario
 from omnitwin.sim.batch import BATCH_LOG_BUDGET_BYTES
 from omnitwin.sim.executor import RunSpec, execute_spec, load_with_overrides
-from omnitwin.sim.spec_batch import SpecBatch, plan_spec_batches, run_specs_batched
+from omnitwin.sim.many import SpecBatch, plan_spec_batches, run_many
 
 from .conftest import ROOT
 
@@ -172,7 +172,7 @@ def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
 
 
 def test_a_spec_batch_steps_its_runs_together_and_each_gets_its_own_row(monkeypatch):
-    import omnitwin.sim.spec_batch as spec_batch  # noqa: PLC0415  (to count the batch's calls)
+    import omnitwin.sim.many as spec_batch  # noqa: PLC0415  (to count the batch's calls)
 
     calls = []
     real = spec_batch.run_batch
@@ -193,7 +193,7 @@ def test_a_spec_batch_steps_its_runs_together_and_each_gets_its_own_row(monkeypa
 def test_sweep_plan_keeps_pose_runs_alone_and_batches_within_the_log_budget():
     specs = [RunSpec(str(NOISE), "ideal", seed=k) for k in range(40)] + [RunSpec(str(NOISE), "ideal", overrides={"controller": "pose"})]
     units = plan_spec_batches(specs, workers=2)
-    assert [len(u.specs) if isinstance(u, SpecBatch) else 1 for u in units] == [16, 16, 8, 1]  # the pose run alone
+    assert [len(u.specs) if isinstance(u, SpecBatch) else 1 for u in units] == [20, 20, 1]  # ceil(40 / 2) each (<= MAX_BATCH_RUNS); the pose run alone
     hour = [RunSpec(str(NOISE), "ideal", seed=k, overrides={"duration_s": 36_000.0}) for k in range(16)]
     per_run = run_log_bytes(load_scenario(NOISE).with_overrides(duration_s=36_000.0))  # 3.6e6 steps x 2 packages
     sizes = [len(u.specs) for u in plan_spec_batches(hour, workers=1)]
@@ -205,7 +205,7 @@ def test_reliability_cases_batched_equal_each_run_alone():
     two = str(ROOT / "scenarios" / "paper" / "two_packages.toml")
     cases = [dead_wheel_case(1), latency_case(0.04), dropout_case(0.1), {}]
     specs = [RunSpec(two, "ideal", "physical", overrides={**c, "duration_s": 2.0}) for c in cases]
-    batched = run_specs_batched(specs, workers=1)
+    batched = run_many(specs, "ray", workers=1)
     timing = ("wall_time_s", "real_time_factor")
     assert [o.spec for o in batched] == specs
     for spec, outcome in zip(specs, batched, strict=True):

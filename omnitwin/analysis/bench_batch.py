@@ -24,7 +24,7 @@ from omnitwin.model.geometry import BoxBody
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import PackageSpec, Scenario
 from omnitwin.sim.batch import run_batch
-from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.ensemble import member_specs, run_members
 from omnitwin.sim.feed import lane_trajectory
 from omnitwin.sim.runner import run_scenario
 
@@ -77,7 +77,7 @@ def ideal_batch_figures(scenario: Scenario, members: int) -> dict:
 def ensemble_batching(scenario: Scenario, members: int) -> dict:
     """`members` ideal members of the scenario through run_members (one worker), one at a time
     and then batched; the metrics must agree (the batch changes the wall time only)."""
-    tasks = [MemberTask(scenario, "ideal", scenario.parameter_set, k) for k in range(members)]
+    tasks = member_specs(scenario, "ideal", scenario.parameter_set, range(members))
     t0 = time.perf_counter()
     alone = run_members(tasks, workers=1, batch=False)
     alone_s = time.perf_counter() - t0

@@ -7,7 +7,7 @@ SURVIVAL_TOLERANCE_M of its trajectory's end point at t = 20 s. The break point 
 fault before the first that fails (the table stops there).
 
 Every case is a run spec (scenario overrides as dotted keys) run through the one executor,
-omnitwin.sim.spec_batch.run_specs_batched, as `omnitwin sweep` runs (ideal-engine runs batched): all sizes at once, on local Ray or a
+omnitwin.sim.many.run_many, as `omnitwin sweep` runs (ideal-engine runs batched): all sizes at once, on local Ray or a
 cluster; a run that fails counts as not surviving, with its error as the detail.
 """
 
@@ -20,7 +20,7 @@ from pathlib import Path
 from omnitwin.io.atomic import write_atomic
 from omnitwin.sim.executor import RunOutcome, RunSpec, load_with_overrides
 from omnitwin.sim.faults import wheel_faults
-from omnitwin.sim.spec_batch import run_specs_batched
+from omnitwin.sim.many import run_many
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "scenarios" / "paper" / "two_packages.toml"
@@ -69,7 +69,7 @@ def _verdict(outcome: RunOutcome) -> tuple[bool, str]:
 def run_sweeps(engine: str, params_name: str, workers: int = 1, address: str | None = None) -> list[dict]:
     cases = [(name, value) for name, (_, values) in SWEEPS.items() for value in values]
     specs = [RunSpec(str(BASE), engine, params_name, overrides=SWEEPS[name][0](value)) for name, value in cases]
-    verdicts = dict(zip(cases, (_verdict(o) for o in run_specs_batched(specs, workers, address)), strict=True))
+    verdicts = dict(zip(cases, (_verdict(o) for o in run_many(specs, "ray", workers, address)), strict=True))
     rows = []
     for name, (_, values) in SWEEPS.items():
         survived = None
@@ -102,7 +102,7 @@ def noise_seed_sweep(engine: str, stds_m: tuple[float, ...] = (0.1**0.5, 0.1), s
     """Collisions of two_packages_noise for each noise reading (std 0.316 m = variance 0.1 m^2,
     or std 0.1 m) over seeds 0..seeds-1, as markdown."""
     specs = [RunSpec(str(NOISE), engine, seed=k, overrides={"sensing.noise_std_m": std}) for std in stds_m for k in range(seeds)]
-    outcomes = run_specs_batched(specs, workers, address)
+    outcomes = run_many(specs, "ray", workers, address)
     lines = [
         f"two_packages_noise on {engine}, {load_with_overrides(NOISE, {}).parameter_set} parameters, seeds 0-{seeds - 1}:",
         "",

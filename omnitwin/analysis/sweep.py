@@ -21,8 +21,8 @@ from omnitwin.analysis.sweep_summary import write_summary
 from omnitwin.io.atomic import write_atomic
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.scenario.load import Scenario
-from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec, run_specs
-from omnitwin.sim.spec_batch import run_specs_batched
+from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec
+from omnitwin.sim.many import run_many
 
 RECORD_HZ = 50.0
 
@@ -88,12 +88,10 @@ def run_sweep(
         progress.update(outcome)
 
     start = time.perf_counter()
-    if task is None and batch and not record:
-        run_specs_batched(todo, workers, address, on_result=on_result)
-    else:
-        if task is None:
-            task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
-        run_specs(todo, workers, address, task=task, on_result=on_result)
+    batch = batch and task is None  # a task of the caller's own runs every spec (tests: one that kills its worker)
+    if task is None:
+        task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
+    run_many(todo, "ray", workers, address, on_result=on_result, batch=batch, task=task)
     wall = time.perf_counter() - start
     table = journal.compact([s.run_id for s in specs])
     summary = write_summary(rows_of(table), varied, out_dir, sweep.path.name)

@@ -20,12 +20,13 @@ from omnitwin.analysis.check import (
     table_members,
 )
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int, positive_int
-from omnitwin.cli.run import add_controller_flag
+from omnitwin.cli.run import add_controller_flag, checked_controller
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario, with_controller
-from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.ensemble import member_specs, run_members
+from omnitwin.sim.executor import RunSpec
 
 
 def _progress(quiet: bool):
@@ -33,8 +34,8 @@ def _progress(quiet: bool):
     if quiet or not sys.stderr.isatty():
         return None
 
-    def done(task: MemberTask, metrics: dict) -> None:
-        print(f"  {task.scenario.name}/{task.engine}/{task.parameter_set} member {task.member}: {metrics['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
+    def done(spec: RunSpec, metrics: dict) -> None:
+        print(f"  {metrics['scenario']}/{spec.engine}/{spec.parameter_set} member {spec.member}: {metrics['wall_time_s']:.1f} s", file=sys.stderr, flush=True)
 
     return done
 
@@ -45,7 +46,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         raise UsageError("no scenario files given and none found under ./scenarios")
     engines = list(ENGINES) if args.engine == "all" else [args.engine]
     scenarios = [load_scenario(p, engine="mujoco" if "mujoco" in engines else "ideal") for p in paths]
-    if args.controller is not None:
+    if checked_controller(args.controller) is not None:
         scenarios = [with_controller(s, args.controller) for s in scenarios]
     out_dir = ensure_writable_dir(args.out)
     check_json = output_path(out_dir, "check.json")
@@ -57,7 +58,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                     continue
                 n = args.members or table_members(expectation_table(scenario, engine, pset) or {})
                 groups.append((scenario, engine, pset, list(range(args.first_member, args.first_member + n))))
-    tasks = [MemberTask(s, e, p, k) for s, e, p, ks in groups for k in ks]
+    tasks = [spec for s, e, p, ks in groups for spec in member_specs(s, e, p, ks)]
     started = time.perf_counter()
     metrics = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
     rows, runs, at = [], [], 0
@@ -91,7 +92,7 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     if args.members_from:
         members = json.loads(Path(args.members_from).read_text())["members"]
     else:
-        tasks = [MemberTask(scenario, args.engine, pset, k) for k in range(args.first_member, args.first_member + n_fit)]
+        tasks = member_specs(scenario, args.engine, pset, range(args.first_member, args.first_member + n_fit))
         members = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
         members_json = output_path(ensure_writable_dir(args.out), f"{scenario.name}.{args.engine}.{pset}.members.json")
         write_json_atomic(

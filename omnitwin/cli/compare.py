@@ -15,7 +15,7 @@ from omnitwin.analysis.report import machine_info, summary_markdown
 from omnitwin.analysis.verdict import verdict_sentence
 from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
 from omnitwin.cli.progress import Progress
-from omnitwin.cli.run import add_controller_flag
+from omnitwin.cli.run import add_controller_flag, checked_controller, controller_label
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic
 from omnitwin.io.paths import output_path
@@ -58,8 +58,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     else:
         paths = [Path(args.scenario)]
     scenarios = [load_scenario(p).with_overrides(seed=args.seed, duration_s=args.duration) for p in paths]  # bad input fails before any output
-    if args.controller is not None:
-        scenarios = [replace(with_controller(s, args.controller), name=f"{s.name}.{args.controller}") for s in scenarios]
+    if checked_controller(args.controller) is not None:
+        scenarios = [replace(with_controller(s, args.controller), name=f"{s.name}.{controller_label(args.controller)}") for s in scenarios]
     for s in scenarios:
         if s.control_period_s > s.duration_s:
             raise ScenarioError(s.path, "duration_s", f"--duration {s.duration_s:g} s is shorter than control_period_s ({s.control_period_s:g} s)")

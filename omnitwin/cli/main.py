@@ -23,8 +23,9 @@ from omnitwin.cli.sweep import add_sweep_parser
 from omnitwin.cli.validate import add_validate_parser
 from omnitwin.io.paths import OutputPathError
 from omnitwin.scenario.schema import ScenarioError, one_line
+from omnitwin.sim.plugins import ControllerRefError
 
-BAD_INPUT = (ScenarioError, UsageError, OutputPathError, NotADirectoryError, PermissionError, FileExistsError)
+BAD_INPUT = (ScenarioError, ControllerRefError, UsageError, OutputPathError, NotADirectoryError, PermissionError, FileExistsError)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -18,6 +18,7 @@ from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.load import ENGINES, Scenario, load_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
+from omnitwin.sim.plugins import is_reference, make_controller
 from omnitwin.sim.runner import run_scenario
 
 
@@ -38,7 +39,7 @@ def summary(metrics: dict) -> str:
 
     for p in metrics["packages"]:
         lines.append(
-            f"{p['name']:<8}{p['controller']:<6}{f(p['convergence_time_s']):>10}{f(p['rms_error_m']):>13}"
+            f"{p['name']:<8}{controller_label(p['controller']):<6}{f(p['convergence_time_s']):>10}{f(p['rms_error_m']):>13}"
             f"{f(p['final_error_m']):>15}{f(p['path_rms_error_m']):>14}{f(p['final_path_error_m']):>16}"
         )
     return "\n".join(lines)
@@ -59,9 +60,9 @@ def run_one(
 ) -> dict:
     scenario = member_scenario(scenario.with_overrides(seed=seed, duration_s=duration), member)
     stem = f"{scenario.name}.{engine}" + (f".m{member}" if member else "")
-    if controller is not None:  # every tracked package switched (issue 17): its own file names
+    if controller is not None:  # every tracked package switched (issue 17), or your own controller: its own file names
         scenario = with_controller(scenario, controller)
-        stem += f".{controller}"
+        stem += f".{controller_label(controller)}"
     if params is not None and params != scenario.parameter_set:
         scenario = replace(scenario, parameter_set=params)
         stem += f".{params}"  # never overwrite the scenario's own-set files
@@ -84,6 +85,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if duration < scenario.control_period_s:
         raise UsageError(f"--duration {duration:g} s is shorter than one control period ({scenario.control_period_s:g} s)")
     check_run_size(scenario.with_overrides(duration_s=duration))
+    checked_controller(args.controller)
     out_dir = ensure_writable_dir(args.out)
     record = not args.no_record
     metrics = run_one(
@@ -110,5 +112,29 @@ def add_run_parser(sub) -> None:
     run.set_defaults(func=cmd_run)
 
 
+def controller_name(value: str) -> str:
+    """An argparse type: a shipped controller's name, or your own as module:attr or file.py:attr."""
+    if value in SWITCHABLE_CONTROLLERS or is_reference(value):
+        return value
+    raise argparse.ArgumentTypeError(f"unknown controller {value!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}, or your own as module:attr or file.py:attr")
+
+
+def checked_controller(name: str | None) -> str | None:
+    """name, after importing and building your own controller once: a bad reference fails here
+    (exit 2, one line), before any run starts."""
+    if name is not None and is_reference(name):
+        make_controller(name)
+    return name
+
+
+def controller_label(name: str) -> str:
+    """The part of a controller's name that goes into file names: a reference's attribute."""
+    return name.rpartition(":")[2] if is_reference(name) else name
+
+
 def add_controller_flag(parser) -> None:
-    parser.add_argument("--controller", choices=SWITCHABLE_CONTROLLERS, help="switch every tracked package to this controller (e.g. pose)")
+    parser.add_argument(
+        "--controller",
+        type=controller_name,
+        help="switch every tracked package to fstc, pid or pose, or drive the floor with your own controller: module:attr or path/to/file.py:attr",
+    )

@@ -16,7 +16,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from omnitwin.analysis.sweep import SweepProgress, run_sweep
 from omnitwin.analysis.sweep_file import check_runs, load_sweep
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
-from omnitwin.cli.run import add_controller_flag
+from omnitwin.cli.run import add_controller_flag, checked_controller
 from omnitwin.io.atomic import ensure_writable_dir
 from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
 
@@ -52,7 +52,7 @@ def _bar() -> tuple[SweepProgress, Progress]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     sweep = load_sweep(args.file)  # bad input fails before anything is created
-    if args.controller is not None:
+    if checked_controller(args.controller) is not None:
         if CONTROLLER_KEY in sweep.vary:
             raise UsageError(f'--controller and sweep.vary."{CONTROLLER_KEY}" in {args.file}: give the controller once')
         sweep = replace(sweep, vary={CONTROLLER_KEY: (args.controller,), **sweep.vary})

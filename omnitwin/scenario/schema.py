@@ -103,6 +103,7 @@ class Scenario:
     feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
     member: int = 0  # ensemble member: 0 is the file as written (omnitwin/scenario/members.py)
+    controller_ref: str | None = None  # your own controller (module:attr or file.py:attr) instead of the packages' own laws
 
     def with_overrides(self, seed: int | None = None, duration_s: float | None = None) -> Scenario:
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
@@ -110,7 +111,11 @@ class Scenario:
 
 def with_controller(scenario: Scenario, controller: str) -> Scenario:
     """The scenario with every tracked package (one with a trajectory) switched to controller
-    ("fstc", "pid" or "pose"), and the feed's packages too; uncontrolled boxes stay as they are."""
+    ("fstc", "pid" or "pose"), and the feed's packages too; uncontrolled boxes stay as they are.
+    A reference ``module:attr`` or ``file.py:attr`` (omnitwin/sim/plugins.py) instead makes your
+    own controller drive the whole floor; it is imported when the run starts."""
+    if ":" in controller:
+        return replace(scenario, controller_ref=controller)
     if controller not in SWITCHABLE_CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
     packages = tuple(replace(p, controller=controller) if p.trajectory is not None and p.controller != "none" else p for p in scenario.packages)

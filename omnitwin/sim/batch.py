@@ -63,8 +63,9 @@ BATCH_LOG_BUDGET_BYTES = 2 * 2**30  # the run logs of one batch together: one ru
 
 def can_batch(scenario: Scenario) -> bool:
     """Whether the ideal batch can step this scenario (with others of the same batch_key):
-    packages on the paper's controllers, no continuous feed."""
-    return bool(scenario.packages) and scenario.feed is None and not any(p.fed for p in scenario.packages) and not uses_pose(scenario)
+    packages on the paper's controllers (not your own), no continuous feed."""
+    s = scenario
+    return bool(s.packages) and s.feed is None and not any(p.fed for p in s.packages) and not uses_pose(s) and s.controller_ref is None
 
 
 def batch_key(scenario: Scenario) -> tuple:

@@ -23,19 +23,23 @@ import json
 import multiprocessing
 import os
 import socket
+import sys
 import time
 import tomllib
 import traceback
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, field
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from omnitwin.model.params import parameter_set
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
+from omnitwin.sim.plugins import is_reference
 from omnitwin.sim.runner import Recorder, run_scenario
 
 
@@ -53,22 +57,29 @@ def ray_module():
 
 
 RETRIES = 1  # a failed run is tried once more before it becomes a failed outcome
+CONTROLLER_KEY = "controller"  # not a scenario key: switches every tracked package (scenario.schema.with_controller)
 BACKENDS = ("ray", "process", "inline")
 
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One run. overrides: dotted scenario keys -> values (``"sensing.noise_std_m"``,
-    ``"packages.*.mass_kg"``, ``"duration_s"``), applied to the TOML data before validation.
-    parameter_set and seed, when given, are overrides of the top-level keys of the same name."""
+    """One run: a scenario (a file's path, or a loaded :class:`Scenario`), the engine, the
+    parameter set, the ensemble member, the controller and overrides.
 
-    scenario: str
+    overrides: dotted scenario keys -> values (``"sensing.noise_std_m"``, ``"packages.*.mass_kg"``,
+    ``"duration_s"``), applied to the file's TOML data before validation (a loaded scenario takes
+    only ``duration_s``). parameter_set, seed and controller, when given, override the scenario's:
+    controller is ``fstc``, ``pid``, ``pose`` or your own as ``module:attr`` or ``file.py:attr``.
+    record: the run writes a ``.rrd`` (sweeps: under their ``--out``)."""
+
+    scenario: str | Scenario
     engine: str = "ideal"
     parameter_set: str | None = None
     seed: int | None = None
     member: int = 0
     overrides: Mapping[str, Any] = field(default_factory=dict)
     record: bool = False
+    controller: str | None = None
 
     def all_overrides(self) -> dict[str, Any]:
         out = dict(self.overrides)
@@ -76,13 +87,22 @@ class RunSpec:
             out["parameter_set"] = self.parameter_set
         if self.seed is not None:
             out["seed"] = self.seed
+        if self.controller is not None:
+            out[CONTROLLER_KEY] = self.controller
         return out
 
     @property
     def run_id(self) -> str:
         """Stable identity of the run (16 hex digits): the same spec gives the same id in any process."""
-        key = [self.scenario, self.engine, self.parameter_set, self.seed, self.member, sorted(self.overrides.items()), self.record]
+        where = self.scenario if isinstance(self.scenario, str) else [str(self.scenario.path), self.scenario.name, self.scenario.controller_ref]
+        key = [where, self.engine, self.parameter_set, self.seed, self.member, sorted(self.overrides.items()), self.record, self.controller]
         return hashlib.sha256(json.dumps(key, default=str).encode()).hexdigest()[:16]
+
+    def load(self) -> Scenario:
+        """The run's scenario: overrides, controller and member applied, engine limits checked."""
+        if isinstance(self.scenario, Scenario):
+            return member_scenario(_loaded_with_overrides(self.scenario, self.all_overrides(), self.engine), self.member)
+        return member_scenario(load_with_overrides(self.scenario, self.all_overrides(), self.engine), self.member)
 
 
 @dataclass
@@ -152,9 +172,6 @@ def apply_overrides(data: dict, overrides: Mapping[str, Any], path: str | Path) 
     return out
 
 
-CONTROLLER_KEY = "controller"  # not a scenario key: switches every tracked package (scenario.schema.with_controller)
-
-
 def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: str | None = None) -> Scenario:
     """load_scenario, with overrides applied to the file's data before validation. The key
     "controller" (fstc, pid or pose) switches every tracked package and the feed afterwards."""
@@ -164,20 +181,45 @@ def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: 
     scenario = load_scenario(path)  # the file itself: readable, TOML, valid
     if overrides:
         scenario = parse_scenario(apply_overrides(tomllib.loads(path.read_text("utf-8")), overrides, path), path)
-    if controller is not None:
-        if controller not in SWITCHABLE_CONTROLLERS:
-            raise ScenarioError(path, CONTROLLER_KEY, f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")
-        scenario = with_controller(scenario, controller)  # every tracked package and the feed: no mix is left
+    scenario = _switched(scenario, controller, path)
     if engine is not None:
         check_engine_limits(scenario, engine)
     return scenario
+
+
+def _switched(scenario: Scenario, controller: Any, path: Path) -> Scenario:
+    if controller is not None:
+        if not isinstance(controller, str) or (controller not in SWITCHABLE_CONTROLLERS and not is_reference(controller)):
+            valid = ", ".join(SWITCHABLE_CONTROLLERS)
+            raise ScenarioError(path, CONTROLLER_KEY, f"unknown controller {controller!r}; valid: {valid}, or your own as module:attr or file.py:attr")
+        scenario = with_controller(scenario, controller)  # every tracked package and the feed: no mix is left
+    return scenario
+
+
+LOADED_OVERRIDES = ("duration_s", "seed", "parameter_set", CONTROLLER_KEY)  # what a loaded scenario takes
+
+
+def _loaded_with_overrides(scenario: Scenario, overrides: Mapping[str, Any], engine: str | None) -> Scenario:
+    """A loaded scenario with the overrides it can take (LOADED_OVERRIDES); others need its file."""
+    unknown = sorted(set(overrides) - set(LOADED_OVERRIDES))
+    if unknown:
+        raise ScenarioError(scenario.path, unknown[0], f"a loaded scenario takes only {', '.join(LOADED_OVERRIDES)}; give the file's path for other overrides")
+    s = scenario.with_overrides(seed=overrides.get("seed"), duration_s=overrides.get("duration_s"))
+    if overrides.get("parameter_set") is not None:
+        s = replace(s, parameter_set=parameter_set(overrides["parameter_set"]).name)
+    s = _switched(s, overrides.get(CONTROLLER_KEY), s.path)
+    if engine is not None:
+        check_engine_limits(s, engine)
+    return s
 
 
 # -- one run -----------------------------------------------------------------------------------
 
 
 def where() -> tuple[str, str]:
-    node = _ray().get_runtime_context().get_node_id() if _ray().is_initialized() else "local"
+    """(Ray node id or "local", host name); Ray is asked only if this process already imported it."""
+    ray = sys.modules.get("ray")
+    node = ray.get_runtime_context().get_node_id() if ray is not None and ray.is_initialized() else "local"
     return node, socket.gethostname()
 
 
@@ -187,7 +229,7 @@ def execute_spec(spec: RunSpec, recorders: Callable[[RunSpec, Scenario], tuple[R
     start = time.perf_counter()
     node, host = where()
     try:
-        scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
+        scenario = spec.load()
         chosen = recorders(spec, scenario) if (recorders is not None and spec.record) else ()
         metrics = run_scenario(scenario, spec.engine, chosen).metrics
     except Exception as exc:
@@ -224,10 +266,11 @@ def _call(task: Callable[[RunSpec], RunOutcome], spec: RunSpec) -> RunOutcome:
 # -- many runs ---------------------------------------------------------------------------------
 
 Task = Callable[[RunSpec], RunOutcome]
+Finish = Callable[[int, RunOutcome], None]
 OnResult = Callable[[RunOutcome], None]
 
 
-def run_specs(
+def dispatch(
     specs: Iterable[RunSpec],
     workers: int = 1,
     address: str | None = None,
@@ -236,7 +279,8 @@ def run_specs(
     on_result: OnResult | None = None,
     backend: str = "ray",
 ) -> list[RunOutcome]:
-    """Run every spec; return the outcomes in the order of specs, and give each to on_result as
+    """The transport under :func:`omnitwin.sim.many.run_many`: every unit of work (a spec, or a
+    batch of them) on one backend. Returns the outcomes in the order of specs, and gives each to on_result as
     soon as it is final (in finishing order), so a caller can write it down before the next.
 
     workers: runs at once. address: None starts a local Ray for this call (num_cpus = workers,
@@ -316,19 +360,51 @@ def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: T
 
 def _run_on_processes(specs: list[Any], workers: int, task: Task, finish: Callable[[int, RunOutcome], None]) -> None:
     """The process backend: spawned workers (they share no state with the caller), one retry of a
-    run that raised or killed its worker, results handed to finish as they complete."""
+    run that raised or killed its worker, results handed to finish as they complete.
+
+    A worker that dies breaks its pool (every future in it raises BrokenProcessPool), so the runs
+    in flight then are suspects: each is run again alone, in a pool of its own, which tells the run
+    that kills its worker (it fails, and gets its one retry) from those that were only beside it
+    (they finish, with no attempt counted). The remaining runs go on in a fresh pool."""
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(specs)), mp_context=context) as pool:
-        pending = {pool.submit(_call, task, spec): (i, 1) for i, spec in enumerate(specs)}
-        while pending:
+    queue = list(range(len(specs)))[::-1]
+    attempts = dict.fromkeys(queue, 1)
+
+    def settle(i: int, outcome: RunOutcome) -> None:
+        outcome.attempts = attempts[i]
+        if outcome.status == "failed" and attempts[i] <= RETRIES:
+            attempts[i] += 1
+            queue.append(i)
+        else:
+            finish(i, outcome)
+
+    while queue:
+        suspects = _pool_round(specs, queue, min(workers, len(queue)), task, context, settle)
+        for i in suspects:
+            _pool_round(specs, [i], 1, task, context, settle, alone=True)
+
+
+def _pool_round(specs: list[Any], queue: list[int], workers: int, task: Task, context, settle: Finish, alone: bool = False) -> list[int]:
+    """Run queue (popped from its end) on one pool of workers until it is empty or the pool breaks;
+    the runs in flight when it broke (none if it did not). alone: a suspect's run in its own pool,
+    so a break is its own: a failed outcome."""
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        pending: dict[Any, int] = {}
+        while queue or pending:
+            while queue and len(pending) < workers:
+                i = queue.pop()
+                pending[pool.submit(_call, task, specs[i])] = i
             future = next(as_completed(pending))
-            i, attempt = pending.pop(future)
+            i = pending.pop(future)
             try:
                 outcome = future.result()
-            except Exception as exc:  # the task raised outside its own guard, or its worker died
+            except BrokenProcessPool as exc:
+                if not alone:
+                    return [i, *pending.values()]
+                outcome = RunOutcome(specs[i], "failed", f"worker died: {type(exc).__name__}: {exc}")
+            except Exception as exc:  # the task raised outside its own guard
                 outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {exc}")
-            outcome.attempts = attempt
-            if outcome.status == "failed" and attempt <= RETRIES:
-                pending[pool.submit(_call, task, specs[i])] = (i, attempt + 1)
-                continue
-            finish(i, outcome)
+            settle(i, outcome)
+            if alone:
+                return []
+    return []

@@ -248,7 +248,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     packages = []
     for i, spec in enumerate(s.packages):
         polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
-        m = {"name": spec.body.name, "controller": spec.controller}
+        m = {"name": spec.body.name, "controller": s.controller_ref or spec.controller}
         m.update(package_metrics(result.t_s, result.true_xyyaw[:, i, :2], result.reference_xy[:, i], polyline, s.convergence_tolerance_m, s.settle_time_s))
         yaw = np.unwrap(result.true_xyyaw[:, i, 2])
         m["yaw_drift_rad"] = float(np.max(np.abs(yaw - yaw[0])))

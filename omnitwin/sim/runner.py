@@ -29,6 +29,7 @@ from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Obs
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
+from omnitwin.sim.plugins import make_controller
 from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.run_log import (  # noqa: F401  (re-exported: the run's types live in run_log)
     MAX_SPEED_M_S,
@@ -415,10 +416,12 @@ def run_scenario(
     controller: Controller | None = None,
 ) -> RunResult:
     """One member of a scenario on one engine, driven by controller (default: the scenario's own
-    laws). stage_times_s, if given, collects per-control-step wall times [s] of each stage (sensing,
+    laws, or the one ``scenario.controller_ref`` names). stage_times_s, if given, collects per-control-step wall times [s] of each stage (sensing,
     controllers, logging, recording, physics) for benchmarks; inspect_plant, if given, sees the
     plant once after the run, before it is closed (benchmarks read MuJoCo's stage timers there)."""
     params = params or parameter_set(scenario.parameter_set)
     sim = Simulation([scenario], engine, [params], recorders=lambda b: recorders, stage_times_s=stage_times_s, plant_options=plant_options)
     sim.stop_requested, sim.inspect_plant = stop_requested, inspect_plant
-    return sim.run(controller if controller is not None else ScenarioControllers([scenario], [params]), progress)[0]
+    if controller is None:
+        controller = make_controller(scenario.controller_ref) if scenario.controller_ref else ScenarioControllers([scenario], [params])
+    return sim.run(controller, progress)[0]

@@ -1,28 +1,28 @@
-"""Sweep runs on the ideal engine, stepped together: many RunSpecs as one executor task.
+"""The one way to run many: ``run_many(specs, backend=..., workers=...) -> list[RunOutcome]``.
 
-A :class:`SpecBatch` holds ideal-engine specs of one scenario file. Its task loads each spec's
-scenario (overrides and member applied, exactly as :func:`execute_spec` does), groups the loaded
-runs by ``batch_key`` (same floor, timing and counts: omnitwin/sim/batch.py) and steps each group
-with ``run_batch``, which gives every run exactly the metrics it would get alone
-(tests/test_batch.py). A spec that fails to load, or fails alone, is tried once more, as the
-executor tries a failed task once more; a run the batch cannot take (a feed, a pose controller)
-runs alone. So batching changes only the wall time: each outcome's wall_time_s is its share of
-its group's time.
+A :class:`RunSpec` is one run (a scenario file or a loaded scenario, engine, parameter set,
+member, controller, overrides). ``run_many`` plans the work itself: unrecorded ideal-engine
+specs of one scenario that the batch can take (no feed, no pose controller, not your own
+controller) are stepped together in :class:`SpecBatch` units (omnitwin/sim/batch.py), which
+give every run exactly the metrics it would get alone (tests/test_batch.py); every other spec is
+a unit of its own. The units go to one backend (omnitwin/sim/executor.py: ``inline`` in this
+process, ``process`` on spawned workers, ``ray`` on a local Ray or a cluster). A failed run, or
+one that killed its worker, is tried once more on every backend. So batching changes only the
+wall time: each outcome's wall_time_s is its share of its group's time.
 
-The task returns one RunOutcome whose metrics are ``{"outcomes": [RunOutcome, ...]}`` (one per
-spec, in order); :func:`unpack` turns it back into those. If the task itself dies twice (its
-worker killed), every spec in it becomes a failed outcome carrying that error.
+``check``, ``suggest-expect``, ``sweep``, the reliability sweeps and the scripts all build lists
+of RunSpec and call run_many.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from omnitwin.scenario.load import load_scenario
-from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.batch import batch_key, can_batch, members_per_batch, run_batch
 from omnitwin.sim.executor import (
@@ -30,14 +30,14 @@ from omnitwin.sim.executor import (
     OnResult,
     RunOutcome,
     RunSpec,
+    Task,
+    dispatch,
     execute_spec,
-    load_with_overrides,
-    run_specs,
     where,
     with_retry,
 )
 
-MAX_BATCH_RUNS = 16  # specs per task: a killed sweep loses at most this many runs per worker
+MAX_BATCH_RUNS = 32  # specs per task: memory grows with it, and a killed worker loses at most this many runs
 CLUSTER_SPREAD = 4  # tasks a group is at least cut into when the worker count is the cluster's (workers 0)
 
 
@@ -46,13 +46,13 @@ class SpecBatch:
     specs: tuple[RunSpec, ...]
 
 
-def _batchable_file(path: str, controller: str | None, duration_s: float | None) -> Scenario | None:
-    """The file's scenario (with the runs' duration) if its ideal runs can be batched: no feed, no
-    pose controller, written or asked for with the controller key; else None."""
-    if controller == "pose":
+def _batchable_file(path: str | Scenario, controller: str | None, duration_s: float | None) -> Scenario | None:
+    """The scenario (with the runs' duration) if its ideal runs can be batched: no feed, no pose
+    controller and not your own, written or asked for with the controller key; else None."""
+    if controller is not None and controller not in ("fstc", "pid"):
         return None
     try:
-        scenario = load_scenario(path)
+        scenario = path if isinstance(path, Scenario) else load_scenario(path)
         if duration_s is not None:
             scenario = scenario.with_overrides(duration_s=duration_s)
     except Exception:  # a bad file or duration fails in its own runs, with its own error
@@ -70,11 +70,12 @@ def plan_spec_batches(specs: Sequence[RunSpec], workers: int, size: int = MAX_BA
     units: list[RunSpec | SpecBatch] = []
     for spec in specs:
         if spec.engine == "ideal" and not spec.record:
-            groups.setdefault((spec.scenario, spec.overrides.get(CONTROLLER_KEY), spec.overrides.get("duration_s")), []).append(spec)
+            where = spec.scenario if isinstance(spec.scenario, str) else id(spec.scenario)
+            groups.setdefault((where, spec.all_overrides().get(CONTROLLER_KEY), spec.overrides.get("duration_s")), []).append(spec)
         else:
             units.append(spec)
-    for (path, controller, duration_s), group in groups.items():
-        scenario = _batchable_file(path, controller, duration_s)
+    for (_, controller, duration_s), group in groups.items():
+        scenario = _batchable_file(group[0].scenario, controller, duration_s)
         if scenario is None:
             units.extend(group)
             continue
@@ -110,7 +111,7 @@ def execute_batch(batch: SpecBatch) -> RunOutcome:
     groups: dict[tuple, list[tuple[int, RunSpec, Scenario]]] = {}
     for i, spec in enumerate(batch.specs):
         try:
-            scenario = member_scenario(load_with_overrides(spec.scenario, spec.all_overrides(), spec.engine), spec.member)
+            scenario = spec.load()
         except Exception:
             outcomes[i] = _alone(spec)  # fails again, with execute_spec's error text and retry
             continue
@@ -125,8 +126,9 @@ def execute_batch(batch: SpecBatch) -> RunOutcome:
     return RunOutcome(batch, "ok", "", {"outcomes": ordered}, sum(o.wall_time_s for o in ordered), node, host)  # type: ignore[arg-type]
 
 
-def execute_unit(unit: RunSpec | SpecBatch) -> RunOutcome:
-    return execute_batch(unit) if isinstance(unit, SpecBatch) else execute_spec(unit)
+def execute_unit(unit: RunSpec | SpecBatch, task: Task = execute_spec) -> RunOutcome:
+    """A unit's outcome: a batch stepped together, or one spec through task."""
+    return execute_batch(unit) if isinstance(unit, SpecBatch) else task(unit)
 
 
 def unpack(outcome: RunOutcome) -> list[RunOutcome]:
@@ -138,9 +140,22 @@ def unpack(outcome: RunOutcome) -> list[RunOutcome]:
     return list(outcome.metrics["outcomes"])
 
 
-def run_specs_batched(specs: Iterable[RunSpec], workers: int = 1, address: str | None = None, on_result: OnResult | None = None) -> list[RunOutcome]:
-    """run_specs with the ideal-engine runs batched: one outcome per spec, in the order of specs;
-    on_result sees each spec's outcome as its task finishes."""
+def run_many(
+    specs: Iterable[RunSpec],
+    backend: str = "inline",
+    workers: int = 1,
+    address: str | None = None,
+    *,
+    on_result: OnResult | None = None,
+    batch: bool = True,
+    task: Task = execute_spec,
+) -> list[RunOutcome]:
+    """One outcome per spec, in the order of specs (module docstring). backend: "inline", "process"
+    or "ray"; workers: runs at once (0 with an address: the cluster's CPU count); address: None
+    (Ray: a local Ray for this call), "auto" or "HOST:PORT". on_result sees each spec's outcome as
+    its unit finishes; batch=False runs every spec alone (benchmarks: the batch's before). task:
+    what runs a spec that is not batched (module level, so a backend can send it; sweeps pass
+    execute_spec with their recorders); recorded specs are never batched."""
     specs = list(specs)
 
     def finished(unit_outcome: RunOutcome) -> None:
@@ -148,6 +163,9 @@ def run_specs_batched(specs: Iterable[RunSpec], workers: int = 1, address: str |
             for outcome in unpack(unit_outcome):
                 on_result(outcome)
 
-    units = plan_spec_batches(specs, workers)
-    by_id = {o.spec.run_id: o for unit in run_specs(units, workers, address, task=execute_unit, on_result=finished) for o in unpack(unit)}
-    return [by_id[s.run_id] for s in specs]
+    units: list[RunSpec | SpecBatch] = plan_spec_batches(specs, workers) if batch else list(specs)
+    unit_task = functools.partial(execute_unit, task=task)
+    outcomes = [o for unit in dispatch(units, workers, address, task=unit_task, on_result=finished, backend=backend) for o in unpack(unit)]
+    planned = [spec for unit in units for spec in (unit.specs if isinstance(unit, SpecBatch) else (unit,))]  # the outcomes' order
+    position = {id(spec): at for at, spec in enumerate(planned)}  # the caller's objects (a backend returns copies)
+    return [outcomes[position[id(s)]] for s in specs]
