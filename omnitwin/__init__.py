@@ -30,7 +30,7 @@ _EXPORTS = {
     "WheelVoltages": "omnitwin.sim.api",
     "RunSpec": "omnitwin.sim.executor",
     "RunOutcome": "omnitwin.sim.executor",
-    "run_many": "omnitwin.sim.executor",
+    "run_many": "omnitwin.sim.many",
     "load_scenario": "omnitwin.scenario.load",
     "Scenario": "omnitwin.scenario.schema",
     "ScenarioError": "omnitwin.scenario.schema",

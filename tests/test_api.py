@@ -1,0 +1,198 @@
+"""The public API: omnitwin.__all__, Simulation with a member axis, your own controller from
+Python and from the command line, and the errors a bad controller or action gets."""
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import omnitwin
+from omnitwin import ControllerInfo, Observation, PackageCommands, RunSpec, Simulation, WheelVoltages, load_scenario, run_many
+from omnitwin.cli.main import main
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.schema import with_controller
+from omnitwin.sim.api import ActionError
+from omnitwin.sim.plugins import make_controller
+from omnitwin.sim.runner import ScenarioControllers, build_controller, run_scenario
+
+from .conftest import ROOT
+
+CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
+TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
+EXAMPLE = f"{ROOT / 'examples' / 'follow_reference.py'}:FollowReference"
+TIMING = ("wall_time_s", "real_time_factor")
+
+
+def _strip(m: dict) -> dict:
+    return {k: v for k, v in m.items() if k not in TIMING}
+
+
+def test_the_facade_exports_exactly_its_names():
+    expected = {"Simulation", "Observation", "Controller", "ControllerInfo", "PackageCommands", "WheelVoltages", "RunSpec", "RunOutcome"}
+    assert expected | {"run_many", "load_scenario", "Scenario", "ScenarioError"} == set(omnitwin.__all__)
+    namespace: dict = {}
+    exec("from omnitwin import *", namespace)
+    assert set(omnitwin.__all__) <= set(namespace)
+    exec("from controllers import *", namespace)  # every name controllers.__all__ lists is importable
+    with pytest.raises(AttributeError):
+        _ = omnitwin.NoSuchName
+
+
+def test_import_omnitwin_loads_no_engine():
+    code = "import sys, omnitwin; print(sorted(m for m in ('mujoco', 'ray', 'rerun') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+class Proportional:
+    """A controller of the tests' own: u_c = k e / k_v, no yaw term."""
+
+    def __init__(self, gain_per_s: float = 3.0) -> None:
+        self.gain_per_s = gain_per_s
+        self.info: ControllerInfo | None = None
+
+    def reset(self, info: ControllerInfo) -> None:
+        self.info = info
+
+    def __call__(self, obs: Observation) -> PackageCommands:
+        assert self.info is not None
+        return PackageCommands(self.gain_per_s * (obs.reference_xy - obs.poses[..., :2]) / self.info.rim_speed_per_volt_m_per_s)
+
+
+def _drive(sim: Simulation, controller) -> list[dict]:
+    controller.reset(sim.info)
+    obs = sim.reset()
+    assert obs.poses.shape == (sim.members, len(obs.package_names), 3) and obs.reference_xy.shape == (sim.members, len(obs.package_names), 2)
+    steps = 0
+    while not obs.done.all():
+        obs = sim.step(controller(obs))
+        steps += 1
+    assert steps == round(sim.scenarios[0].duration_s / sim.info.control_period_s) + 1
+    return sim.metrics()
+
+
+def test_members_stepped_together_equal_each_member_alone():
+    with Simulation(TWO, engine="ideal", members=3, duration_s=2.0) as sim:
+        together = _drive(sim, Proportional())
+    assert [m["member"] for m in together] == [0, 1, 2]
+    for k in (0, 2):
+        with Simulation(TWO, engine="ideal", first_member=k, duration_s=2.0) as sim:
+            (alone,) = _drive(sim, Proportional())
+        assert _strip(alone) == _strip(together[k])
+    assert _strip(together[0]) != _strip(together[1])  # members differ
+    p = together[0]["packages"][0]
+    assert p["controller"] == "fstc" and p["final_error_m"] < 0.5  # the package's own label: the sim does not know your name
+
+
+def test_your_controller_tracks_and_the_same_member_is_bit_identical():
+    runs = []
+    for _ in range(2):
+        with Simulation(CASE1, engine="ideal", duration_s=6.0) as sim:
+            runs.append(_drive(sim, Proportional())[0])
+    assert _strip(runs[0]) == _strip(runs[1])
+    assert runs[0]["packages"][0]["final_error_m"] < 0.3
+
+
+def test_wheel_voltages_reach_the_motors_and_zero_volts_leave_the_box_at_rest():
+    with Simulation(CASE1, engine="ideal", duration_s=1.0) as sim:
+        obs = sim.reset()
+        start = obs.poses.copy()
+        while not obs.done.all():
+            obs = sim.step(WheelVoltages(np.zeros(obs.floor.n_wheels)))  # B = 1: the member axis may be dropped
+        np.testing.assert_allclose(obs.poses, start, atol=1e-9)
+        (m,) = sim.metrics()
+    assert m["sim_time_s"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("engine", ["ideal", pytest.param("mujoco", marks=pytest.mark.slow)])
+def test_a_yaw_term_turns_the_package_on_the_twin(engine):
+    """The paper's model (eq. 1-4) has no rotation: on the ideal engine yaw stays where it starts."""
+    with Simulation(CASE1, engine=engine, params="physical", duration_s=1.0) as sim:
+        obs = sim.reset()
+        while not obs.done.all():
+            obs = sim.step(PackageCommands(np.array([[0.0, 0.0, 2.0]])))
+        turned = abs(obs.poses[0, 0, 2] - load_scenario(CASE1).packages[0].body.start_xyyaw[2])
+        drift = np.hypot(*(obs.poses[0, 0, :2] - load_scenario(CASE1).packages[0].body.start_xyyaw[:2]))
+    if engine == "ideal":
+        assert turned == 0.0
+    else:
+        assert turned > 0.1 and drift < 0.05  # a pure yaw command turns the box in place
+
+
+def test_a_bad_action_is_refused_with_its_shape():
+    with Simulation(CASE1, engine="ideal", duration_s=0.5) as sim:
+        sim.reset()
+        with pytest.raises(ActionError, match="shape"):
+            sim.step(PackageCommands(np.zeros((2, 1, 2))))
+        with pytest.raises(ActionError, match=r"WheelVoltages\.v"):
+            sim.step(WheelVoltages(np.zeros(3)))
+        with pytest.raises(ActionError, match="expected PackageCommands or WheelVoltages"):
+            sim.step(np.zeros((1, 2)))
+
+
+def test_the_shipped_controllers_run_through_simulation_as_run_scenario_runs_them():
+    scenario = load_scenario(TWO).with_overrides(duration_s=2.0)
+    with Simulation(scenario, engine="ideal") as sim:
+        via_sim = sim.run(ScenarioControllers(sim.scenarios, sim.params))[0].metrics
+    assert _strip(via_sim) == _strip(run_scenario(scenario, "ideal").metrics)
+
+
+@pytest.mark.parametrize("engine", ["ideal", pytest.param("mujoco", marks=pytest.mark.slow)])
+def test_the_example_controller_runs_from_the_command_line_and_records(engine, tmp_path, capsys):
+    args = ["run", str(CASE1), "--engine", engine, "--params", "physical", "--controller", EXAMPLE, "--out", str(tmp_path), "--duration", "5"]
+    assert main(args) == 0
+    stem = f"fstc_case1.{engine}.FollowReference.physical"
+    m = json.loads((tmp_path / f"{stem}.metrics.json").read_text())
+    p = m["packages"][0]
+    assert p["controller"] == EXAMPLE and not m["aborted"]
+    assert p["convergence_time_s"] is not None and p["final_error_m"] < 0.2  # it reaches the reference from 3.2 m away, and follows it
+    assert (tmp_path / f"{stem}.rrd").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_the_example_controller_runs_from_python_on_the_twin_with_two_members(tmp_path):
+    with Simulation(CASE1, engine="mujoco", params="physical", members=2, duration_s=2.0, record=tmp_path / "case1.rrd") as sim:
+        metrics = _drive(sim, make_controller(EXAMPLE))
+    assert [m["member"] for m in metrics] == [0, 1] and not any(m["aborted"] for m in metrics)
+    assert (tmp_path / "case1.m0.rrd").stat().st_size > 0 and (tmp_path / "case1.m1.rrd").stat().st_size > 0
+
+
+def test_your_controller_in_many_runs_and_in_check(tmp_path, capsys):
+    specs = [RunSpec(str(CASE1), "ideal", member=k, controller=EXAMPLE, overrides={"duration_s": 1.0}) for k in (0, 1)]
+    outcomes = run_many(specs, backend="process", workers=2)
+    assert [o.status for o in outcomes] == ["ok", "ok"] and [o.metrics["member"] for o in outcomes] == [0, 1]
+    code = main(["check", str(CASE1), "--engine", "ideal", "--params", "paper", "--members", "2", "--controller", EXAMPLE, "--out", str(tmp_path), "--quiet"])
+    assert code in (0, 1)  # held to the file's FSTC bounds: pass or fail, every row is evaluated
+    rows = json.loads((tmp_path / "check.json").read_text())["rows"]
+    assert rows and all(r["members"] == 2 for r in rows)
+
+
+@pytest.mark.parametrize(
+    "ref, says",
+    [
+        ("no_such_module_xyz:Thing", "No module named"),
+        ("examples/no_such_file.py:Thing", "no such file"),
+        (f"{ROOT / 'examples' / 'follow_reference.py'}:Missing", "has no attribute 'Missing'"),
+        ("json:dumps", "raised TypeError"),
+        ("json:JSONDecoder", "not a Controller"),
+        ("justaname:", "expected module:attr"),
+    ],
+)
+def test_a_controller_that_cannot_be_loaded_is_exit_2_and_one_line(ref, says, tmp_path, capsys):
+    assert main(["run", str(CASE1), "--engine", "ideal", "--controller", ref, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("omnitwin: error: --controller: ") and says in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_pid_gains_are_each_packages_own():
+    scenario = with_controller(load_scenario(TWO), "pid")
+    light, other = scenario.packages
+    heavy = replace(scenario, packages=(light, replace(other, body=replace(other.body, mass_kg=10 * other.body.mass_kg))))
+    paper = parameter_set("paper")
+    same, different = build_controller(scenario, paper), build_controller(heavy, paper)
+    assert same.pid_per_package[0] == same.pid_per_package[1]  # equal masses, equal gains
+    assert different.pid_per_package[0] == same.pid_per_package[0] and different.pid_per_package[1] != same.pid_per_package[1]
