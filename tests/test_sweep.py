@@ -157,6 +157,20 @@ def test_failing_runs_become_failed_rows_after_one_retry(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("backend", ["process", "ray"])
+def test_a_run_that_kills_its_worker_gets_one_retry_on_every_backend(backend, tmp_path, monkeypatch):
+    """A dead worker breaks a ProcessPoolExecutor for every run in it: only the killer may fail."""
+    monkeypatch.setenv(FAIL_MARKER, str(tmp_path / "flaky-marker"))
+    specs = [RunSpec(str(NOISE), "ideal", seed=k, overrides={"duration_s": 0.5}) for k in range(6)]
+    outcomes = {o.spec.seed: o for o in run_many(specs, backend, workers=2, batch=False, task=flaky_task)}
+    assert outcomes[2].status == "failed" and outcomes[2].attempts == 2  # killed its worker twice
+    assert outcomes[1].status == "failed" and outcomes[1].attempts == 2 and outcomes[1].error == "RuntimeError: boom"
+    assert outcomes[3].status == "ok" and outcomes[3].attempts == 2
+    for k in (0, 4, 5):  # beside the killer, or after it: they finish, with no attempt spent
+        assert outcomes[k].status == "ok" and outcomes[k].attempts == 1
+
+
+@pytest.mark.slow
 def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
     text = HEADER + 'seeds = [0, 1, 2]\nmembers = 2\nduration_s = 1.0\n[sweep.vary]\n"sensing.noise_std_m" = [0.0, 0.1]\n"packages.0.mass_kg" = [2.0, 5.0]\n'
     sweep = load_sweep(_write(tmp_path, text))

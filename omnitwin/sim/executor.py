@@ -392,8 +392,11 @@ def _pool_round(specs: list[Any], queue: list[int], workers: int, task: Task, co
         pending: dict[Any, int] = {}
         while queue or pending:
             while queue and len(pending) < workers:
-                i = queue.pop()
-                pending[pool.submit(_call, task, specs[i])] = i
+                try:
+                    future = pool.submit(_call, task, specs[queue[-1]])
+                except BrokenProcessPool:  # a worker died since the last result: the runs in flight are the suspects
+                    return list(pending.values())
+                pending[future] = queue.pop()
             future = next(as_completed(pending))
             i = pending.pop(future)
             try:
