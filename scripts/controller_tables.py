@@ -1,4 +1,4 @@
-"""The README's side-by-side table from scripts/controller_ensembles.py's files: each controller on
+"""docs/results.md's side-by-side table from scripts/controller_ensembles.py's files: each controller on
 the same members, the ideal engine and the twin in one cell ("ideal / twin").
 
     python scripts/controller_tables.py --ideal DIR --twin DIR [--members 4] FILE...

@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}"
 WORKERS="${WORKERS:-2}"
-OUT="${OUT:-runs/ensembles}"  # the committed fit: OUT=docs/ensembles REUSE=1 re-derives every bound without running
+OUT="${OUT:-runs/ensembles}"  # OUT=docs/ensembles REUSE=1: refit from the members scripts/regenerate_docs.sh wrote, without running
 IDEAL_MEMBERS="${IDEAL_MEMBERS:-32}"
 TWIN_MEMBERS="${TWIN_MEMBERS:-8}"
 parts=("$@")
