@@ -196,3 +196,13 @@ def test_pid_gains_are_each_packages_own():
     same, different = build_controller(scenario, paper), build_controller(heavy, paper)
     assert same.pid_per_package[0] == same.pid_per_package[1]  # equal masses, equal gains
     assert different.pid_per_package[0] == same.pid_per_package[0] and different.pid_per_package[1] != same.pid_per_package[1]
+
+
+def test_the_readme_python_example_runs_as_written(tmp_path, monkeypatch, capsys):
+    text = (ROOT / "README.md").read_text()
+    block = text.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    exec(compile(block, "README.md", "exec"), {})
+    assert capsys.readouterr().out.strip() == "[0, 0, 0, 0]"
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == [f"two.m{k}.rrd" for k in range(4)]
