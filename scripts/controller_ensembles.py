@@ -32,15 +32,13 @@ from controllers.traction import GRAVITY_M_PER_S2, time_optimal_bound_s
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
-from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.ensemble import member_specs, run_members
+from omnitwin.sim.pose import rim_speed_cap_m_per_s
 
 
 def package_bounds(scenario, params) -> dict[str, float | None]:
     """Time-optimal bound [s] of each tracked package from its start (mu_c g, direction-aware rim cap)."""
-    limits = combine_limits(scenario.limits, params.drive)
-    k_v = params.rim_speed_per_volt_m_per_s
-    rim_cap = limits.max_rim_speed_m_per_s or (limits.max_voltage_v * k_v if limits.max_voltage_v > 0 else 1.5)
+    rim_cap = rim_speed_cap_m_per_s(scenario, params)  # the library's rule, as the pose controller plans
     a = params.friction.contact_friction * GRAVITY_M_PER_S2
     out = {}
     for p in scenario.packages:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.avoidance import ObstacleBoxes
-from controllers.pose import PoseController, PosePackage, PoseSettings
+from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettings
 from controllers.traction import WheelMotorModel
 from omnitwin.model.params import ConveyorParams
 from omnitwin.scenario.schema import Scenario
@@ -40,6 +40,12 @@ def wheel_motor_model(scenario: Scenario, params: ConveyorParams) -> WheelMotorM
         max_rim_accel_m_per_s2=limits.max_rim_accel_m_per_s2,
         package_drag_n_s_per_m=f.package_viscous_n_s_per_m,
     )
+
+
+def rim_speed_cap_m_per_s(scenario: Scenario, params: ConveyorParams) -> float:
+    """The rim speed [m/s] the pose controller plans with: the tighter of the drive's speed limit
+    and its voltage limit times k_v (controllers/traction.py), else the planner's default."""
+    return wheel_motor_model(scenario, params).rim_speed_cap_m_per_s(PoseParams().default_rim_speed_cap_m_per_s)
 
 
 def build_pose_controller(scenario: Scenario, params: ConveyorParams) -> PoseController:
