@@ -21,8 +21,9 @@ from omnitwin.analysis.sweep_summary import quantile_ci, wilson
 from omnitwin.cli.main import main
 from omnitwin.scenario.limits import run_log_bytes
 from omnitwin.scenario.load import ScenarioError, load_scenario
+from omnitwin.scenario.overrides import load_with_overrides
 from omnitwin.sim.batch import BATCH_LOG_BUDGET_BYTES
-from omnitwin.sim.executor import RunSpec, execute_spec, load_with_overrides
+from omnitwin.sim.executor import RunSpec, execute_spec
 from omnitwin.sim.many import SpecBatch, plan_spec_batches, run_many
 
 from .conftest import ROOT

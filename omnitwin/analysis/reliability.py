@@ -18,7 +18,8 @@ import datetime
 from pathlib import Path
 
 from omnitwin.io.atomic import write_atomic
-from omnitwin.sim.executor import RunOutcome, RunSpec, load_with_overrides
+from omnitwin.scenario.overrides import load_with_overrides
+from omnitwin.sim.executor import RunOutcome, RunSpec
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.many import run_many
 

@@ -32,7 +32,8 @@ from typing import Any
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.fields import REQUIRED, Field, check_keys, show, validate
 from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
-from omnitwin.sim.executor import RunSpec, load_with_overrides
+from omnitwin.scenario.overrides import load_with_overrides
+from omnitwin.sim.executor import RunSpec
 
 MAX_RUNS = 1_000_000
 MAX_VALUES = 10_000  # per varied key, and seeds

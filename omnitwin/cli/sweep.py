@@ -18,7 +18,8 @@ from omnitwin.analysis.sweep_file import check_runs, load_sweep
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
 from omnitwin.cli.run import add_controller_flag, checked_controller
 from omnitwin.io.atomic import ensure_writable_dir
-from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
+from omnitwin.scenario.overrides import CONTROLLER_KEY
+from omnitwin.sim.executor import RunOutcome
 
 _ADDRESS_RE = re.compile(r"auto|[A-Za-z0-9_.-]+:\d{1,5}|ray://[A-Za-z0-9_.-]+:\d{1,5}")
 

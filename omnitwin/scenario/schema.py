@@ -109,12 +109,17 @@ class Scenario:
         return replace(self, seed=self.seed if seed is None else seed, duration_s=self.duration_s if duration_s is None else duration_s)
 
 
+def is_controller_reference(name: str) -> bool:
+    """Your own controller's reference (module:attr, file.py:attr), not a shipped controller's name."""
+    return ":" in name
+
+
 def with_controller(scenario: Scenario, controller: str) -> Scenario:
     """The scenario with every tracked package (one with a trajectory) switched to controller
     ("fstc", "pid" or "pose"), and the feed's packages too; uncontrolled boxes stay as they are.
     A reference ``module:attr`` or ``file.py:attr`` (omnitwin/sim/plugins.py) instead makes your
     own controller drive the whole floor; it is imported when the run starts."""
-    if ":" in controller:
+    if is_controller_reference(controller):
         return replace(scenario, controller_ref=controller)
     if controller not in SWITCHABLE_CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(SWITCHABLE_CONTROLLERS)}")

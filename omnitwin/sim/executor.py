@@ -1,23 +1,20 @@
-"""The one way to run many scenario runs: a list of :class:`RunSpec` in, one :class:`RunOutcome`
-per spec out, on Ray (a local Ray started for the call, or a running cluster), on spawned
-processes, or inline.
+"""The unit of work and its transports: :class:`RunSpec` (one run) and :class:`RunOutcome`, one
+run in this process (:func:`execute_spec`), and :func:`dispatch`, which hands units of work to a
+backend: Ray (a local Ray started for the call, or a running cluster), spawned processes, or
+inline. Users and commands call :func:`omnitwin.sim.many.run_many`, which plans the units.
 
-A run spec is data only: (scenario path, engine, parameter set, seed, member, overrides, record).
-The worker loads the scenario itself, with the overrides mapped onto the TOML data *before*
-validation (:func:`apply_overrides`), so a varied key is checked exactly as if it were written in
-the file. The key "controller" switches every tracked package (:data:`CONTROLLER_KEY`). Sweeps
-(omnitwin.analysis.sweep), the fault break points and noise seeds (omnitwin.analysis.reliability)
-and the ensemble check all call :func:`run_specs`; the first two through
-omnitwin.sim.spec_batch, which batches their ideal-engine runs.
+A run spec is data only. The worker loads the scenario itself (:meth:`RunSpec.load`), with the
+overrides mapped onto the TOML data *before* validation (omnitwin/scenario/overrides.py), so a
+varied key is checked exactly as if it were written in the file; ``member`` is the ensemble member
+(omnitwin/scenario/members.py), applied after the overrides.
 
-Failures: a run that raises, or kills its worker process, is submitted once more; if the retry
-fails too its outcome is ``failed`` with the error text, and the other runs go on. ``member``
-is the ensemble member (omnitwin/scenario/members.py), applied after the overrides.
+Failures: a run that raises, or kills its worker process, is submitted once more on every
+backend; if the retry fails too its outcome is ``failed`` with the error text, and the other runs
+go on.
 """
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import multiprocessing
@@ -25,21 +22,16 @@ import os
 import socket
 import sys
 import time
-import tomllib
 import traceback
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass, field, replace
-from pathlib import Path
+from dataclasses import dataclass, field
 from typing import Any
 
-from omnitwin.model.params import parameter_set
-from omnitwin.scenario.limits import check_engine_limits
-from omnitwin.scenario.load import Scenario, ScenarioError, load_scenario, parse_scenario, with_controller
+from omnitwin.scenario.load import Scenario
 from omnitwin.scenario.members import member_scenario
-from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS
-from omnitwin.sim.plugins import is_reference
+from omnitwin.scenario.overrides import CONTROLLER_KEY, load_with_overrides, loaded_with_overrides
 from omnitwin.sim.runner import Recorder, run_scenario
 
 
@@ -57,7 +49,6 @@ def ray_module():
 
 
 RETRIES = 1  # a failed run is tried once more before it becomes a failed outcome
-CONTROLLER_KEY = "controller"  # not a scenario key: switches every tracked package (scenario.schema.with_controller)
 BACKENDS = ("ray", "process", "inline")
 
 
@@ -101,7 +92,7 @@ class RunSpec:
     def load(self) -> Scenario:
         """The run's scenario: overrides, controller and member applied, engine limits checked."""
         if isinstance(self.scenario, Scenario):
-            return member_scenario(_loaded_with_overrides(self.scenario, self.all_overrides(), self.engine), self.member)
+            return member_scenario(loaded_with_overrides(self.scenario, self.all_overrides(), self.engine), self.member)
         return member_scenario(load_with_overrides(self.scenario, self.all_overrides(), self.engine), self.member)
 
 
@@ -118,99 +109,6 @@ class RunOutcome:
     node: str = ""
     host: str = ""
     attempts: int = 1
-
-
-# -- overrides ---------------------------------------------------------------------------------
-
-
-def _set(node: Any, parts: list[str], value: Any, done: str, key: str, path: Path) -> None:
-    def fail(reason: str) -> ScenarioError:
-        return ScenarioError(path, key, reason)
-
-    part, rest = parts[0], parts[1:]
-    here = f"{done}.{part}" if done else part
-    if isinstance(node, list):
-        if part == "*":
-            if not node:
-                raise fail(f"{done} has no entries for '*' to match")
-            for i in range(len(node)):
-                if rest:
-                    _set(node[i], rest, value, f"{done}[{i}]", key, path)
-                else:
-                    node[i] = copy.deepcopy(value)
-            return
-        if not part.isdigit() or int(part) >= len(node):
-            raise fail(f"{done} is a list of {len(node)}: use '*' or an index 0..{len(node) - 1}, got {part!r}")
-        if rest:
-            _set(node[int(part)], rest, value, f"{done}[{part}]", key, path)
-        else:
-            node[int(part)] = copy.deepcopy(value)
-        return
-    if not isinstance(node, dict):
-        raise fail(f"{done} is a value, not a table")
-    if part == "*":
-        raise fail(f"'*' needs a list of tables, and {done or 'the top level'} is a table")
-    if not rest:
-        node[part] = copy.deepcopy(value)
-        return
-    if part not in node:
-        node[part] = {}  # a table the file leaves out ([sensing] with defaults only)
-    _set(node[part], rest, value, here, key, path)
-
-
-def apply_overrides(data: dict, overrides: Mapping[str, Any], path: str | Path) -> dict:
-    """A copy of the scenario's TOML data with each dotted key set. ``*`` matches every entry of
-    an array of tables (``packages.*.mass_kg``), a number one entry (``packages.0.mass_kg``).
-    A key that cannot be placed raises ScenarioError(path, key, reason); one that can but is not
-    a scenario key is rejected by the scenario's own validation, which lists the valid keys."""
-    out = copy.deepcopy(data)
-    for key, value in overrides.items():
-        parts = key.split(".")
-        if not all(parts):
-            raise ScenarioError(path, key, "empty part in the dotted key")
-        _set(out, parts, value, "", key, Path(path))
-    return out
-
-
-def load_with_overrides(path: str | Path, overrides: Mapping[str, Any], engine: str | None = None) -> Scenario:
-    """load_scenario, with overrides applied to the file's data before validation. The key
-    "controller" (fstc, pid or pose) switches every tracked package and the feed afterwards."""
-    path = Path(path)
-    overrides = dict(overrides)
-    controller = overrides.pop(CONTROLLER_KEY, None)
-    scenario = load_scenario(path)  # the file itself: readable, TOML, valid
-    if overrides:
-        scenario = parse_scenario(apply_overrides(tomllib.loads(path.read_text("utf-8")), overrides, path), path)
-    scenario = _switched(scenario, controller, path)
-    if engine is not None:
-        check_engine_limits(scenario, engine)
-    return scenario
-
-
-def _switched(scenario: Scenario, controller: Any, path: Path) -> Scenario:
-    if controller is not None:
-        if not isinstance(controller, str) or (controller not in SWITCHABLE_CONTROLLERS and not is_reference(controller)):
-            valid = ", ".join(SWITCHABLE_CONTROLLERS)
-            raise ScenarioError(path, CONTROLLER_KEY, f"unknown controller {controller!r}; valid: {valid}, or your own as module:attr or file.py:attr")
-        scenario = with_controller(scenario, controller)  # every tracked package and the feed: no mix is left
-    return scenario
-
-
-LOADED_OVERRIDES = ("duration_s", "seed", "parameter_set", CONTROLLER_KEY)  # what a loaded scenario takes
-
-
-def _loaded_with_overrides(scenario: Scenario, overrides: Mapping[str, Any], engine: str | None) -> Scenario:
-    """A loaded scenario with the overrides it can take (LOADED_OVERRIDES); others need its file."""
-    unknown = sorted(set(overrides) - set(LOADED_OVERRIDES))
-    if unknown:
-        raise ScenarioError(scenario.path, unknown[0], f"a loaded scenario takes only {', '.join(LOADED_OVERRIDES)}; give the file's path for other overrides")
-    s = scenario.with_overrides(seed=overrides.get("seed"), duration_s=overrides.get("duration_s"))
-    if overrides.get("parameter_set") is not None:
-        s = replace(s, parameter_set=parameter_set(overrides["parameter_set"]).name)
-    s = _switched(s, overrides.get(CONTROLLER_KEY), s.path)
-    if engine is not None:
-        check_engine_limits(s, engine)
-    return s
 
 
 # -- one run -----------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from omnitwin.scenario.schema import is_controller_reference as is_reference  # noqa: F401  (re-exported for the CLI)
 from omnitwin.sim.api import Controller
 
 
@@ -24,11 +25,6 @@ class ControllerRefError(ValueError):
     def __init__(self, ref: str, reason: str) -> None:
         super().__init__(f"--controller: {ref}: {reason}")
         self.ref, self.reason = ref, reason
-
-
-def is_reference(name: str) -> bool:
-    """A controller reference (module:attr, file.py:attr), not a shipped controller's name."""
-    return ":" in name
 
 
 def _module(ref: str, where: str):
