@@ -1,7 +1,7 @@
 """The run log of a batch: runner._Log's arrays with a leading member axis, written once per step.
 
 ``result(m, ...)`` gives member m's RunResult with the arrays, shapes and dtypes run_scenario's
-log would hold, and its metrics from runner.compute_metrics.
+log would hold, assembled by run_log.result_from_arrays as a single run's are.
 """
 
 from __future__ import annotations
@@ -10,8 +10,7 @@ import numpy as np
 
 from controllers.conveyor import BatchControlOutput
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.metrics import clearance_series
-from omnitwin.sim.run_log import RunContext, RunResult, compute_metrics, wheel_slots_per_package
+from omnitwin.sim.run_log import RunContext, RunResult, result_from_arrays, wheel_slots_per_package
 
 
 class BatchLog:
@@ -73,36 +72,9 @@ class BatchLog:
         a["applied_v"][member, k, package, rank] = applied_v[member, wheel]
 
     def result(self, m: int, count: int, context: RunContext, aborted: str | None, wall_time_s: float) -> RunResult:
-        a, s, n = self.a, self.scenarios[m], self.n
         slots = self.slots[m]
-        arr = {name: v[:count] if name == "t" else v[m, :count] for name, v in a.items()}
+        arr = {name: v[:count] if name == "t" else v[m, :count] for name, v in self.a.items()}
         for name in ("wheel_ids", "commanded_v", "applied_v"):
             arr[name] = np.ascontiguousarray(arr[name][..., :slots])
-        sizes = np.array([[p.body.length_m, p.body.width_m] for p in s.packages]).reshape(n, 2)
-        obstacle_poses = np.array([o.start_xyyaw for o in s.obstacles]).reshape(-1, 3)
-        obstacle_sizes = np.array([[o.length_m, o.width_m] for o in s.obstacles]).reshape(-1, 2)
-        clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
-        result = RunResult(
-            context,
-            arr["t"],
-            arr["true"],
-            arr["meas"],
-            arr["ref"],
-            arr["err"],
-            arr["sig"],
-            arr["cmd"],
-            arr["adj"],
-            arr["gain"],
-            arr["defl"],
-            arr["vel"],
-            arr["under"],
-            clearance,
-            {"wheels_under_count": arr["wheels_under_count"]},
-            arr["wheel_ids"],
-            arr["commanded_v"],
-            arr["applied_v"],
-            aborted=aborted,
-        )
-        result.wall_time_s = wall_time_s
-        result.metrics = compute_metrics(result, overlap, plant_warnings=0)
-        return result
+        arr["diagnostics"] = {"wheels_under_count": arr.pop("wheels_under_count")}
+        return result_from_arrays(context, arr, aborted, wall_time_s, plant_warnings=0)

@@ -102,16 +102,25 @@ class StageClock:
 
 def assemble_result(context: RunContext, log: RunLog, recorded: int, aborted: str | None, wall_start_s: float, plant_warnings: int) -> RunResult:
     """The run's logged arrays, clearance and metrics."""
+    return result_from_arrays(context, log.trimmed(recorded), aborted, time.perf_counter() - wall_start_s, plant_warnings)
+
+
+SERIES = ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")  # RunResult's per-step arrays, in order
+
+
+def result_from_arrays(context: RunContext, arr: dict, aborted: str | None, wall_time_s: float, plant_warnings: int) -> RunResult:
+    """A RunResult, its clearance and metrics, from one run's logged arrays (SERIES, wheel_ids,
+    commanded_v, applied_v and a dict of diagnostics): the one assembly of a single run and of a
+    batch's member."""
     scenario = context.scenario
     n = len(scenario.packages)
-    arr = log.trimmed(recorded)
     sizes = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages]).reshape(n, 2)
     obstacle_poses = np.array([o.start_xyyaw for o in scenario.obstacles]).reshape(-1, 3)
     obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
     clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
-    series = [arr[key] for key in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")]
+    series = [arr[key] for key in SERIES]
     result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)
-    result.wall_time_s = time.perf_counter() - wall_start_s
+    result.wall_time_s = wall_time_s
     result.metrics = compute_metrics(result, overlap, plant_warnings=plant_warnings)
     return result
 
