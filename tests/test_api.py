@@ -206,3 +206,13 @@ def test_the_readme_python_example_runs_as_written(tmp_path, monkeypatch, capsys
     exec(compile(block, "README.md", "exec"), {})
     assert capsys.readouterr().out.strip() == "[0, 0, 0, 0]"
     assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == [f"two.m{k}.rrd" for k in range(4)]
+
+
+def test_ray_is_imported_by_its_backend_only():
+    code = (
+        "import sys; from omnitwin import RunSpec, run_many; "
+        f"o = run_many([RunSpec({str(CASE1)!r}, 'ideal', overrides={{'duration_s': 1.0}})], backend='inline'); "
+        "print(o[0].status, 'ray' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT).stdout
+    assert out.strip() == "ok False"
