@@ -29,7 +29,8 @@ NEIGHBOUR_FIELDS = 5  # relative x, y [m], relative velocity x, y [m/s], present
 
 class ConveyorParallelEnv(ParallelEnv):
     """The module docstring. Arguments: scenario (a file), engine ("ideal" or "mujoco"), params,
-    scenario_keys (tables merged over the file's, as Track-v0's), neighbours, record."""
+    scenario_keys (tables merged over the file's, as Track-v0's), neighbours, record, duration_s
+    (the episode's length [s]; the curves keep their durations)."""
 
     metadata: ClassVar[dict] = {"name": "omnitwin_conveyor_v0", "render_modes": [], "is_parallelizable": True}
 
@@ -41,11 +42,12 @@ class ConveyorParallelEnv(ParallelEnv):
         scenario_keys: dict | None = None,
         neighbours: int = 2,
         record: str | Path | None = None,
+        duration_s: float | None = None,
     ) -> None:
         if engine not in ENGINES:
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
         self.engine, self.neighbours = engine, int(neighbours)
-        self.task = TaskSource(scenario, "train", scenario_keys, params).fixed
+        self.task = TaskSource(scenario, "train", scenario_keys, params, duration_s).fixed
         assert self.task is not None
         check_engine_limits(self.task, engine)
         self.possible_agents = [p.body.name for p in self.task.packages if p.trajectory is not None]

@@ -108,18 +108,24 @@ class TaskSource:
     the generator (each reset draws a task seed from the env's np_random, or takes
     ``options["task_seed"]``)."""
 
-    def __init__(self, scenario: str | Path | None, split: str, scenario_keys: dict | None, params: str | None) -> None:
+    def __init__(self, scenario: str | Path | None, split: str, scenario_keys: dict | None, params: str | None, duration_s: float | None = None) -> None:
         if split not in SPLITS:
             raise ValueError(f"unknown split {split!r}; valid: {', '.join(SPLITS)}")
-        self.split, self.scenario_keys, self.params = split, scenario_keys, params
+        if duration_s is not None and not duration_s > 0:
+            raise ValueError(f"duration_s must be > 0, got {duration_s!r}")
+        self.split, self.scenario_keys, self.params, self.duration_s = split, scenario_keys, params, duration_s
         self.path = Path(scenario) if scenario is not None else None
         self.fixed: Scenario | None = None
         if self.path is not None:
-            self.fixed = build_task(read_scenario_file(self.path), self.path, scenario_keys, params)
+            self.fixed = self._length(build_task(read_scenario_file(self.path), self.path, scenario_keys, params))
+
+    def _length(self, task: Scenario) -> Scenario:
+        """The task run for duration_s (its curves keep their own durations), as Simulation's duration_s."""
+        return task if self.duration_s is None else task.with_overrides(duration_s=self.duration_s)
 
     def task(self, rng: np.random.Generator, options: dict[str, Any] | None) -> Scenario:
         if self.fixed is not None:
             return self.fixed
         seed = (options or {}).get("task_seed")
         seed = int(rng.integers(0, 2**31 - 1)) if seed is None else int(seed)
-        return build_task(generated_task(seed, self.split), Path(f"<{self.split} task {seed}>"), self.scenario_keys, self.params)
+        return self._length(build_task(generated_task(seed, self.split), Path(f"<{self.split} task {seed}>"), self.scenario_keys, self.params))

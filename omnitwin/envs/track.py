@@ -67,7 +67,7 @@ class TrackEnv(gym.Env):
 
     ## Arguments
     ``gymnasium.make("omnitwin/Track-v0", engine="ideal", params=None, scenario=None,
-    split="train", scenario_keys=None, record=None)``
+    split="train", scenario_keys=None, record=None, duration_s=None)``
 
     | Parameter | Default | Description |
     |-----------|---------|-------------|
@@ -77,6 +77,7 @@ class TrackEnv(gym.Env):
     | split | "train" | the generator's split, "train" or "heldout" |
     | scenario_keys | None | scenario tables merged over the task's: noise and latency (``sensing``), faults, drive ``limits`` |
     | record | None | a ``.rrd`` path: episode e is recorded as NAME.epE.rrd |
+    | duration_s | None | the episode's length [s] (truncation); default the task's; curves keep their durations |
 
     ## Version History
     * v0: initial version (omnitwin 0.1.0, Gymnasium 1.4).
@@ -92,6 +93,7 @@ class TrackEnv(gym.Env):
         split: str = "train",
         scenario_keys: dict | None = None,
         record: str | Path | None = None,
+        duration_s: float | None = None,
         render_mode: str | None = None,
     ) -> None:
         if engine not in ENGINES:
@@ -99,7 +101,7 @@ class TrackEnv(gym.Env):
         if render_mode is not None:
             raise ValueError("Track-v0 does not render; record=PATH writes a Rerun recording")
         self.engine = engine
-        self.tasks = TaskSource(scenario, split, scenario_keys, params)
+        self.tasks = TaskSource(scenario, split, scenario_keys, params, duration_s)
         if self.tasks.fixed is not None:
             tracked = [p for p in self.tasks.fixed.packages if p.trajectory is not None]
             if len(self.tasks.fixed.packages) != 1 or len(tracked) != 1:

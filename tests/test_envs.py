@@ -1,0 +1,167 @@
+"""The Gymnasium and PettingZoo environments (omnitwin/envs): the libraries' own checkers on both
+engines, determinism, the native VectorEnv against N single envs, tasks, episode ends, options."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from pettingzoo.test import parallel_api_test
+
+from omnitwin.envs import TRACK_ID, conveyor_parallel_env
+from omnitwin.envs.core import COLLISION_PENALTY, OFF_FLOOR_PENALTY, to_frame
+from omnitwin.envs.tasks import HELD_OUT_SEEDS, build_task, generated_task
+from omnitwin.envs.track import TrackEnv
+from omnitwin.envs.vector import TrackVectorEnv
+from omnitwin.scenario.schema import ScenarioError
+
+from .conftest import ROOT
+
+CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
+TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
+SHORT = 0.2  # 21 control steps: episodes end (truncated) within a test
+
+
+def _rollout(env: gym.Env, seed: int, actions: np.ndarray) -> list[np.ndarray]:
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for a in actions:
+        obs, *_ = env.step(a)
+        out.append(obs)
+    return out
+
+
+def test_check_env_ideal():
+    check_env(gym.make(TRACK_ID, engine="ideal", duration_s=SHORT).unwrapped)
+
+
+@pytest.mark.slow
+def test_check_env_twin():
+    check_env(gym.make(TRACK_ID, engine="mujoco", duration_s=SHORT).unwrapped)
+
+
+def test_make_and_make_vec_by_id():
+    env = gym.make(TRACK_ID, engine="ideal", duration_s=SHORT)
+    assert isinstance(env.unwrapped, TrackEnv)
+    venv = gym.make_vec(TRACK_ID, num_envs=2, vectorization_mode="vector_entry_point", engine="ideal", duration_s=SHORT)
+    assert isinstance(venv, TrackVectorEnv) and venv.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+    env.close()
+    venv.close()
+
+
+def test_same_seed_and_actions_give_the_same_observations():
+    actions = np.random.default_rng(3).uniform(-1, 1, (15, 3)).astype(np.float32)
+    a = _rollout(TrackEnv(engine="ideal"), 7, actions)
+    b = _rollout(TrackEnv(engine="ideal"), 7, actions)
+    c = _rollout(TrackEnv(engine="ideal"), 8, actions)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    assert not np.array_equal(a[0], c[0])  # another seed: another task
+
+
+def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = None, **kwargs) -> int:
+    """Step the native VectorEnv and Gymnasium's SyncVectorEnv of n single envs side by side; the
+    number of episodes that ended (so autoreset was exercised)."""
+    native = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="vector_entry_point", engine=engine, threads=threads, **kwargs)
+    sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="sync", engine=engine, **kwargs)
+    rng = np.random.default_rng(0)
+    a, b = native.reset(seed=11), sync.reset(seed=11)
+    assert np.array_equal(a[0], b[0])
+    ended = 0
+    for _ in range(steps):
+        act = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+        a, b = native.step(act), sync.step(act)
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert np.array_equal(x, y)
+        ended += int(np.sum(a[2] | a[3]))
+    native.close()
+    sync.close()
+    return ended
+
+
+def test_one_vector_step_equals_n_single_steps_across_autoresets():
+    assert _vector_equals_sync("ideal", 3, 50, duration_s=SHORT) >= 3
+
+
+@pytest.mark.slow
+def test_twin_vector_in_two_threads_equals_n_single_steps():
+    assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, threads=2) >= 2
+
+
+def test_generated_tasks_stay_on_the_floor_and_splits_are_disjoint():
+    train = [generated_task(s, "train") for s in range(60)]
+    for d in train:  # the loader rejects a curve or a start off the floor
+        build_task(d, ROOT / "x.toml", None, None)
+    held = [generated_task(s, "heldout") for s in HELD_OUT_SEEDS]
+    train_curves = {str(d["packages"][0]["trajectory"]) for d in train}
+    assert not train_curves & {str(d["packages"][0]["trajectory"]) for d in held}
+    assert generated_task(5, "train") == generated_task(5, "train")
+
+
+def _tracking_action(obs: np.ndarray) -> np.ndarray:
+    """Feed-forward plus proportional, in Track-v0's reference frame (obs and action units)."""
+    speed_limit = obs[13]
+    return np.clip(np.array([obs[3] + 2.0 * obs[0], obs[4] + 2.0 * obs[1], 0.0]) / speed_limit, -1, 1)
+
+
+def test_a_tracking_controller_is_delivered_and_terminates():
+    env = TrackEnv(engine="ideal", scenario=CASE1, duration_s=23.0)  # 3 s beyond the curve's 20 s to stop in
+    obs, _ = env.reset(seed=0)
+    for _ in range(2400):
+        obs, _, terminated, truncated, info = env.step(_tracking_action(obs))
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and info["delivered"] and not info["off_floor"]
+    assert env.tracker is not None and env.tracker.time_s() >= 20.0 - 1e-9  # not before the curve's end
+
+
+def test_leaving_the_floor_terminates_with_the_penalty():
+    env = TrackEnv(engine="ideal")
+    env.reset(seed=1)
+    for _ in range(1000):
+        _, reward, terminated, truncated, info = env.step(np.array([1.0, 0.0, 0.0], np.float32))
+        if terminated or truncated:
+            break
+    assert terminated and info["off_floor"] and not info["delivered"] and reward < -OFF_FLOOR_PENALTY
+
+
+def test_noise_and_latency_are_scenario_keys():
+    clean = _rollout(TrackEnv(engine="ideal"), 4, np.zeros((5, 3), np.float32))
+    noisy = _rollout(TrackEnv(engine="ideal", scenario_keys={"sensing": {"noise_std_m": 0.01, "latency_s": 0.02}}), 4, np.zeros((5, 3), np.float32))
+    assert not np.array_equal(clean[-1][:2], noisy[-1][:2])
+    assert np.array_equal(clean[-1][3:7], noisy[-1][3:7])  # the reference does not see the camera
+
+
+def test_bad_input_is_refused_with_one_line():
+    with pytest.raises(ScenarioError, match=r"sensing\.noise_std_m"):
+        TrackEnv(engine="ideal", scenario=CASE1, scenario_keys={"sensing": {"noise_std_m": -1.0}})
+    with pytest.raises(ValueError, match="one package"):
+        TrackEnv(engine="ideal", scenario=TWO)
+    with pytest.raises(ValueError, match="unknown engine"):
+        TrackEnv(engine="bullet")
+
+
+def test_parallel_api_and_agents_leave_when_done():
+    env = conveyor_parallel_env(scenario=TWO, engine="ideal", duration_s=SHORT)
+    parallel_api_test(env, num_cycles=30)
+    obs, _ = env.reset(seed=0)
+    assert set(obs) == {"P1", "P2"} and obs["P1"].shape == env.observation_space("P1").shape
+    assert obs["P1"][-5 * 2 + 4] == 1.0  # the other package is the nearest neighbour, present
+    for _ in range(21):
+        obs, rewards, terms, truncs, _ = env.step({a: np.zeros(3, np.float32) for a in env.agents})
+    assert env.agents == [] and all(truncs.values()) and not any(terms.values()) and set(rewards) == {"P1", "P2"}
+
+
+def test_collision_is_penalised():
+    env = conveyor_parallel_env(scenario=TWO, engine="ideal", duration_s=4.0)
+    env.reset(seed=0)
+    tr = env.tracker
+    assert tr is not None
+    for _ in range(400):  # each package driven at full command toward the other's measured centre
+        toward = tr.poses[[1, 0], :2] - tr.poses[:, :2]
+        local = to_frame(toward / np.linalg.norm(toward, axis=1, keepdims=True), tr.heading(tr.time_s()))
+        actions = np.append(local, np.zeros((2, 1)), axis=1).astype(np.float32)
+        _, rewards, *_ = env.step({name: actions[j] for j, name in enumerate(env.possible_agents)})
+        if tr.contacts().any():
+            break
+    assert tr.contacts().all()
+    cost = tr.period * tr.tracking_cost(np.sum(actions.astype(float) ** 2, axis=1))
+    assert [rewards[n] for n in env.possible_agents] == pytest.approx(list(-cost - COLLISION_PENALTY), rel=1e-12)
