@@ -29,11 +29,27 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--members", type=_members_arg, default=64, help="ideal batch size (default 64)")
     p.add_argument("--short", type=positive_float("--short"), default=3.0, help="simulated seconds of the batch, concurrency and scaling rows")
     p.add_argument("--scaling", action="store_true", help="also the twin's cost against packages (1..24) and floor area")
+    p.add_argument("--envs", action="store_true", help="only the environments' throughput (Track-v0's VectorEnv; needs the [envs] extra)")
+    p.add_argument("--env-steps", type=int_in_range("--env-steps", 1, 100000), default=50, help="vector steps per --envs row (default 50)")
     p.add_argument("--json", help="write the figures to this file")
     p.set_defaults(func=cmd_bench)
 
 
+def cmd_bench_envs(args: argparse.Namespace) -> int:
+    from omnitwin.envs.bench import bench_envs, format_rows  # noqa: PLC0415  (gymnasium: the optional [envs] extra)
+
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    report = bench_envs(args.env_steps)
+    print(format_rows(report))
+    if args.json:
+        write_json_atomic(args.json, report)
+    return 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
+    if args.envs:
+        return cmd_bench_envs(args)
     scenario = load_scenario(args.scenario)
     if args.floor is not None:
         scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))

@@ -1,0 +1,68 @@
+"""Throughput of the environments (``omnitwin bench --envs``): env steps per second of the native
+VectorEnv, measured, never asserted. Steps of random actions in [-1, 1]^3 after a reset and a
+few warm-up steps; autoresets count as steps (their cost is part of learning's)."""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from datetime import UTC, datetime
+
+import numpy as np
+
+from omnitwin.envs.vector import TrackVectorEnv
+
+# (engine, num_envs, threads): the ideal VectorEnv at 1 and 64 envs, the twin at 1 and 2 threads
+DEFAULT_ROWS = (("ideal", 1, 1), ("ideal", 64, 1), ("mujoco", 2, 1), ("mujoco", 2, 2))
+WARMUP_STEPS = 3
+
+
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0) -> dict:
+    """One row: {engine, num_envs, threads, steps_per_s} and the wall time it took."""
+    env = TrackVectorEnv(num_envs=num_envs, engine=engine, threads=threads)
+    rng = np.random.default_rng(seed)
+    try:
+        env.reset(seed=seed)
+        for _ in range(WARMUP_STEPS):
+            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+        start = time.perf_counter()
+        for _ in range(vector_steps):
+            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+        wall = time.perf_counter() - start
+    finally:
+        env.close()
+    rate = num_envs * vector_steps / wall
+    return {"engine": engine, "num_envs": num_envs, "threads": threads, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+
+
+def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int], ...] = DEFAULT_ROWS) -> dict:
+    """The rows, with when and where they were measured (the load average: a shared machine shows)."""
+    out = [measure(engine, n, threads, vector_steps) for engine, n, threads in rows]
+    return {
+        "envs": {
+            "rows": out,
+            "date_utc": datetime.now(UTC).isoformat(timespec="seconds"),
+            "cpu": cpu_model(),
+            "cpu_count": os.cpu_count(),
+            "load_average_after": list(os.getloadavg()),
+        }
+    }
+
+
+def format_rows(report: dict) -> str:
+    envs = report["envs"]
+    lines = [f"env throughput ({envs['date_utc']}, {envs['cpu']}, load average {envs['load_average_after'][0]:.1f})"]
+    lines += [f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  {r['steps_per_s']:>10.0f} env steps/s" for r in envs["rows"]]
+    return "\n".join(lines)
