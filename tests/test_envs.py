@@ -111,6 +111,7 @@ def test_a_tracking_controller_is_delivered_and_terminates():
             break
     assert terminated and not truncated and info["delivered"] and not info["off_floor"]
     assert env.tracker is not None and env.tracker.time_s() >= 20.0 - 1e-9  # not before the curve's end
+    assert env.episode_metrics()["packages"][0]["delivered"] is True  # the project's definition agrees
 
 
 def test_leaving_the_floor_terminates_with_the_penalty():
@@ -165,3 +166,15 @@ def test_collision_is_penalised():
     assert tr.contacts().all()
     cost = tr.period * tr.tracking_cost(np.sum(actions.astype(float) ** 2, axis=1))
     assert [rewards[n] for n in env.possible_agents] == pytest.approx(list(-cost - COLLISION_PENALTY), rel=1e-12)
+
+
+def test_record_writes_one_rrd_per_episode(tmp_path):
+    env = TrackEnv(engine="ideal", duration_s=0.1, record=tmp_path / "track.rrd")
+    for episode in range(2):
+        env.reset(seed=episode)
+        truncated = False
+        while not truncated:
+            *_, truncated, _ = env.step(np.zeros(3, np.float32))
+    env.close()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["track.ep0.rrd", "track.ep1.rrd"]
+    assert all(p.stat().st_size > 0 for p in tmp_path.iterdir())

@@ -54,7 +54,7 @@ class ConveyorParallelEnv(ParallelEnv):
         if not self.possible_agents:
             raise ValueError(f"{scenario}: no package has a trajectory to track")
         self.agents: list[str] = []
-        self.recorders = episode_recorders(record)
+        self.recorders, self.recording = episode_recorders(record), record is not None
         self.episodes = 0
         self.tracker: Tracker | None = None
         size = len(OBS_NAMES) + NEIGHBOUR_FIELDS * self.neighbours
@@ -72,7 +72,7 @@ class ConveyorParallelEnv(ParallelEnv):
         if self.tracker is not None:
             self.tracker.close()
         task = self.task if seed is None else self.task.with_overrides(seed=seed)
-        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes))
+        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes), finish=self.recording)
         self.episodes += 1
         self.agents = list(self.possible_agents)
         obs = self._observations(self.tracker.reset())

@@ -99,8 +99,8 @@ def episode_recorders(record: str | Path | None) -> Callable[[int], Callable[[in
 class Tracker:
     """The tracked packages of one scenario run (one Simulation member) as agents."""
 
-    def __init__(self, scenario: Scenario, engine: str, recorders: Callable[[int], tuple] | None = None) -> None:
-        self.scenario, self.engine = scenario, engine
+    def __init__(self, scenario: Scenario, engine: str, recorders: Callable[[int], tuple] | None = None, finish: bool = False) -> None:
+        self.scenario, self.engine, self.finish = scenario, engine, finish  # finish: end the run's recording with its summary at close
         self.agents = [i for i, p in enumerate(scenario.packages) if p.trajectory is not None]
         if not self.agents:
             raise ValueError(f"{scenario.name}: no package has a trajectory to track")
@@ -224,5 +224,11 @@ class Tracker:
                     hit[i] = hit[j] = True
         return hit[self.agents]
 
+    def metrics(self) -> dict:
+        """The run's metrics so far, as ``omnitwin run`` writes metrics.json (the run ends here)."""
+        return self.sim.metrics()[0]
+
     def close(self) -> None:
+        if self.finish and self.sim.runs:
+            self.sim.run_results()  # the recorders' end(): the summary, then the file
         self.sim.close()

@@ -107,7 +107,7 @@ class TrackEnv(gym.Env):
             if len(self.tasks.fixed.packages) != 1 or len(tracked) != 1:
                 raise ValueError(f"{scenario}: Track-v0 takes a scenario with one package that has a trajectory")
             check_engine_limits(self.tasks.fixed, engine)
-        self.recorders = episode_recorders(record)
+        self.recorders, self.recording = episode_recorders(record), record is not None
         self.episodes = 0
         self.tracker: Tracker | None = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
@@ -118,7 +118,7 @@ class TrackEnv(gym.Env):
         if self.tracker is not None:
             self.tracker.close()
         task = self.tasks.task(self.np_random, options)
-        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes))
+        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes), finish=self.recording)
         self.episodes += 1
         obs = self.tracker.reset()
         return obs[0].astype(np.float32), {"task": task.name}
@@ -134,6 +134,13 @@ class TrackEnv(gym.Env):
         truncated = ended and not terminated
         error = float(np.hypot(*obs[0, :2]))
         return obs[0].astype(np.float32), reward, terminated, truncated, {"measured_error_m": error, "delivered": delivered, "off_floor": off}
+
+    def episode_metrics(self) -> dict:
+        """This episode's metrics, as ``omnitwin run`` writes metrics.json (delivered, rms error,
+        yaw error, contact loss); it ends the episode: call reset() next."""
+        if self.tracker is None:
+            raise RuntimeError("call reset() first")
+        return self.tracker.metrics()
 
     def close(self) -> None:
         if self.tracker is not None:
