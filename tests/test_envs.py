@@ -1,12 +1,15 @@
 """The Gymnasium and PettingZoo environments (omnitwin/envs): the libraries' own checkers on both
 engines, determinism, the native VectorEnv against N single envs, tasks, episode ends, options."""
 
+import json
+
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test
 
+from omnitwin.cli.main import main
 from omnitwin.envs import TRACK_ID, conveyor_parallel_env
 from omnitwin.envs.core import COLLISION_PENALTY, OFF_FLOOR_PENALTY, to_frame
 from omnitwin.envs.tasks import HELD_OUT_SEEDS, build_task, generated_task
@@ -178,3 +181,21 @@ def test_record_writes_one_rrd_per_episode(tmp_path):
     env.close()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["track.ep0.rrd", "track.ep1.rrd"]
     assert all(p.stat().st_size > 0 for p in tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_twin_same_seed_and_actions_and_parallel_api():
+    actions = np.random.default_rng(5).uniform(-1, 1, (10, 3)).astype(np.float32)
+    a = _rollout(TrackEnv(engine="mujoco", duration_s=SHORT), 2, actions)
+    b = _rollout(TrackEnv(engine="mujoco", duration_s=SHORT), 2, actions)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    parallel_api_test(conveyor_parallel_env(scenario=TWO, engine="mujoco", duration_s=0.1), num_cycles=12)
+
+
+@pytest.mark.slow
+def test_bench_envs_writes_its_rows(tmp_path):
+    out = tmp_path / "envs.json"
+    assert main(["bench", "--envs", "--env-steps", "1", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["envs"]["rows"]
+    assert [(r["engine"], r["num_envs"], r["threads"]) for r in rows] == [("ideal", 1, 1), ("ideal", 64, 1), ("mujoco", 2, 1), ("mujoco", 2, 2)]
+    assert all(r["steps_per_s"] > 0 for r in rows)
