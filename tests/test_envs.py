@@ -18,6 +18,7 @@ from omnitwin.envs.vector import TrackVectorEnv
 from omnitwin.scenario.schema import ScenarioError
 
 from .conftest import ROOT
+from .test_recording import read, series, verify
 
 CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
 TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
@@ -171,16 +172,22 @@ def test_collision_is_penalised():
     assert [rewards[n] for n in env.possible_agents] == pytest.approx(list(-cost - COLLISION_PENALTY), rel=1e-12)
 
 
-def test_record_writes_one_rrd_per_episode(tmp_path):
+def test_record_writes_one_rrd_per_episode_with_actions_and_rewards(tmp_path):
     env = TrackEnv(engine="ideal", duration_s=0.1, record=tmp_path / "track.rrd")
+    rewards = []
     for episode in range(2):
         env.reset(seed=episode)
         truncated = False
         while not truncated:
-            *_, truncated, _ = env.step(np.zeros(3, np.float32))
+            _, reward, _, truncated, _ = env.step(np.array([0.5, -0.25, 0.0], np.float32))
+            rewards.append(reward)
     env.close()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["track.ep0.rrd", "track.ep1.rrd"]
-    assert all(p.stat().st_size > 0 for p in tmp_path.iterdir())
+    verify(tmp_path / "track.ep1.rrd")
+    chunks = read(tmp_path / "track.ep1.rrd")
+    step, _, logged = series(chunks, "/env/P1/reward")
+    assert list(step) == list(range(11)) and np.array_equal(logged[:, 0], rewards[11:])
+    assert np.array_equal(series(chunks, "/env/P1/action/across")[2][:, 0], np.full(11, -0.25))
 
 
 @pytest.mark.slow

@@ -19,7 +19,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker, episode_recorders, to_frame
+from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker, to_frame
+from omnitwin.envs.record import episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES
@@ -54,7 +55,7 @@ class ConveyorParallelEnv(ParallelEnv):
         if not self.possible_agents:
             raise ValueError(f"{scenario}: no package has a trajectory to track")
         self.agents: list[str] = []
-        self.recorders, self.recording = episode_recorders(record), record is not None
+        self.record = record
         self.episodes = 0
         self.tracker: Tracker | None = None
         size = len(OBS_NAMES) + NEIGHBOUR_FIELDS * self.neighbours
@@ -72,7 +73,7 @@ class ConveyorParallelEnv(ParallelEnv):
         if self.tracker is not None:
             self.tracker.close()
         task = self.task if seed is None else self.task.with_overrides(seed=seed)
-        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes), finish=self.recording)
+        self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
         self.episodes += 1
         self.agents = list(self.possible_agents)
         obs = self._observations(self.tracker.reset())
@@ -108,6 +109,7 @@ class ConveyorParallelEnv(ParallelEnv):
         own, effort, ended = tr.step(a)
         reward = -tr.period * tr.tracking_cost(effort) - OFF_FLOOR_PENALTY * tr.off_floor() - COLLISION_PENALTY * tr.contacts()
         off, delivered = tr.off_floor(), tr.delivered()
+        tr.log(a, reward)
         obs = self._observations(own)
         rewards, terms, truncs, infos = {}, {}, {}, {}
         for j, name in enumerate(self.possible_agents):

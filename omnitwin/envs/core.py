@@ -24,14 +24,13 @@ V_cap a_yaw / r, r the package's half diagonal).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from controllers.differentiator import FilteredDifferentiator
 from controllers.traction import GRAVITY_M_PER_S2
-from omnitwin.io.recording import RerunRecorder
+from omnitwin.envs.record import EpisodeRecording
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
@@ -58,7 +57,6 @@ OBS_NAMES = (
 PREVIEW_S = 0.5
 OBS_BOUND = 1e3  # every observation is clipped into [-OBS_BOUND, OBS_BOUND] (a finite Box)
 PAPER_VOLTAGE_V = 10.0  # the paper's FSTC saturation: the cap when the drives set none
-RECORD_HZ = 50.0
 # reward (Track-v0's docstring): cost rates per second of tracking, yaw and effort
 ERROR_SCALE_M = 0.1
 YAW_SCALE_RAD = math.radians(10.0)
@@ -88,24 +86,20 @@ def voltage_cap_v(max_voltage_v: float, max_rim_speed_m_per_s: float, k_v: float
     return min(caps) if caps else PAPER_VOLTAGE_V
 
 
-def episode_recorders(record: str | Path | None) -> Callable[[int], Callable[[int], tuple]]:
-    """For record=PATH: episode e's recorder factory, writing NAME.epE.rrd beside PATH."""
-    if record is None:
-        return lambda episode: lambda b: ()
-    path = Path(record)
-    return lambda episode: lambda b: (RerunRecorder(path.with_name(f"{path.stem}.ep{episode}{path.suffix}"), RECORD_HZ),)
-
-
 class Tracker:
     """The tracked packages of one scenario run (one Simulation member) as agents."""
 
-    def __init__(self, scenario: Scenario, engine: str, recorders: Callable[[int], tuple] | None = None, finish: bool = False) -> None:
-        self.scenario, self.engine, self.finish = scenario, engine, finish  # finish: end the run's recording with its summary at close
+    def __init__(self, scenario: Scenario, engine: str, record: Path | None = None) -> None:
+        """record: this episode's .rrd (omnitwin/envs/record.py), or None."""
+        self.scenario, self.engine = scenario, engine
         self.agents = [i for i, p in enumerate(scenario.packages) if p.trajectory is not None]
         if not self.agents:
             raise ValueError(f"{scenario.name}: no package has a trajectory to track")
         params = parameter_set(scenario.parameter_set)
-        self.sim = Simulation([scenario], engine, [params], recorders=recorders)
+        names = [scenario.packages[i].body.name for i in self.agents]
+        self.recording = EpisodeRecording(record, scenario, engine, names) if record is not None else None
+        recording = self.recording
+        self.sim = Simulation([scenario], engine, [params], recorders=(lambda b: (recording.recorder,)) if recording is not None else None)
         info = self.sim.info
         self.period, k_v = info.control_period_s, info.rim_speed_per_volt_m_per_s
         self.v_cap = voltage_cap_v(info.limits.max_voltage_v, info.limits.max_rim_speed_m_per_s, k_v)
@@ -228,7 +222,17 @@ class Tracker:
         """The run's metrics so far, as ``omnitwin run`` writes metrics.json (the run ends here)."""
         return self.sim.metrics()[0]
 
+    def log(self, actions: np.ndarray, rewards: np.ndarray) -> None:
+        """The last step's actions and rewards into the episode's recording (if any)."""
+        if self.recording is not None:
+            k = self.sim.k - 1
+            self.recording.log(k, k * self.period, np.clip(actions, -1.0, 1.0), rewards)
+
     def close(self) -> None:
-        if self.finish and self.sim.runs:
-            self.sim.run_results()  # the recorders' end(): the summary, then the file
-        self.sim.close()
+        try:
+            if self.recording is not None and self.sim.runs:
+                self.sim.run_results()  # the run's recorder ends: its summary
+        finally:
+            self.sim.close()
+            if self.recording is not None:
+                self.recording.close()

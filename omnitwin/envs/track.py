@@ -8,7 +8,8 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
-from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker, episode_recorders
+from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker
+from omnitwin.envs.record import episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES
@@ -76,7 +77,7 @@ class TrackEnv(gym.Env):
     | scenario | None | a scenario file with one tracked package, or None for the generator |
     | split | "train" | the generator's split, "train" or "heldout" |
     | scenario_keys | None | scenario tables merged over the task's: noise and latency (``sensing``), faults, drive ``limits`` |
-    | record | None | a ``.rrd`` path: episode e is recorded as NAME.epE.rrd |
+    | record | None | a ``.rrd`` path: episode e is recorded as NAME.epE.rrd, with the actions and rewards as series |
     | duration_s | None | the episode's length [s] (truncation); default the task's; curves keep their durations |
 
     ## Version History
@@ -107,7 +108,7 @@ class TrackEnv(gym.Env):
             if len(self.tasks.fixed.packages) != 1 or len(tracked) != 1:
                 raise ValueError(f"{scenario}: Track-v0 takes a scenario with one package that has a trajectory")
             check_engine_limits(self.tasks.fixed, engine)
-        self.recorders, self.recording = episode_recorders(record), record is not None
+        self.record = record
         self.episodes = 0
         self.tracker: Tracker | None = None
         self.action_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
@@ -118,7 +119,7 @@ class TrackEnv(gym.Env):
         if self.tracker is not None:
             self.tracker.close()
         task = self.tasks.task(self.np_random, options)
-        self.tracker = Tracker(task, self.engine, self.recorders(self.episodes), finish=self.recording)
+        self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
         self.episodes += 1
         obs = self.tracker.reset()
         return obs[0].astype(np.float32), {"task": task.name}
@@ -130,6 +131,7 @@ class TrackEnv(gym.Env):
         obs, effort, ended = tr.step(action)
         off, delivered = bool(tr.off_floor()[0]), bool(tr.delivered()[0])
         reward = -tr.period * float(tr.tracking_cost(effort)[0]) - (OFF_FLOOR_PENALTY if off else 0.0)
+        tr.log(action, np.array([reward]))
         terminated = off or delivered
         truncated = ended and not terminated
         error = float(np.hypot(*obs[0, :2]))
