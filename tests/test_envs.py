@@ -90,6 +90,15 @@ def test_twin_vector_in_two_threads_equals_n_single_steps():
     assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, threads=2) >= 2
 
 
+def test_vector_env_records_each_env_apart(tmp_path):
+    venv = TrackVectorEnv(num_envs=2, engine="ideal", duration_s=0.05, record=tmp_path / "v.rrd")
+    venv.reset(seed=0)
+    for _ in range(7):  # 6 steps end the first episodes; the 7th resets them
+        venv.step(np.zeros((2, 3), np.float32))
+    venv.close()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["v.env0.ep0.rrd", "v.env0.ep1.rrd", "v.env1.ep0.rrd", "v.env1.ep1.rrd"]
+
+
 def test_generated_tasks_stay_on_the_floor_and_splits_are_disjoint():
     train = [generated_task(s, "train") for s in range(60)]
     for d in train:  # the loader rejects a curve or a start off the floor

@@ -230,8 +230,8 @@ class Tracker:
 
     def close(self) -> None:
         try:
-            if self.recording is not None and self.sim.runs:
-                self.sim.run_results()  # the run's recorder ends: its summary
+            if self.recording is not None and self.sim.runs and self.sim.runs[0].recorded > 0:
+                self.sim.run_results()  # the run's recorder ends: its summary (a run of no step has none)
         finally:
             self.sim.close()
             if self.recording is not None:

@@ -15,6 +15,7 @@ Seeding: ``reset(seed=s)`` seeds env i with s + i (a list seeds each env), as
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -26,8 +27,9 @@ from omnitwin.envs.track import TrackEnv
 
 
 class TrackVectorEnv(VectorEnv):
-    """N Track-v0 envs (the module docstring); keyword arguments as :class:`TrackEnv`'s, plus
-    ``threads`` (default 2 on the twin, 1 on the ideal engine)."""
+    """N Track-v0 envs (the module docstring); keyword arguments as :class:`TrackEnv`'s (with
+    ``record=PATH``, env i writes NAME.envI.epE.rrd), plus ``threads`` (default 2 on the twin, 1 on
+    the ideal engine)."""
 
     metadata: ClassVar[dict] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
@@ -35,7 +37,9 @@ class TrackVectorEnv(VectorEnv):
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         self.num_envs = num_envs
-        self.envs = [TrackEnv(engine=engine, render_mode=render_mode, **kwargs) for _ in range(num_envs)]
+        record = kwargs.pop("record", None)  # env i records as NAME.envI.epE.rrd
+        paths = [None if record is None else Path(record).with_name(f"{Path(record).stem}.env{i}{Path(record).suffix}") for i in range(num_envs)]
+        self.envs = [TrackEnv(engine=engine, render_mode=render_mode, record=paths[i], **kwargs) for i in range(num_envs)]
         self.threads = max(1, threads if threads is not None else (2 if engine == "mujoco" else 1))
         self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 and num_envs > 1 else None
         self.single_action_space = self.envs[0].action_space
