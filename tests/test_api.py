@@ -216,3 +216,14 @@ def test_ray_is_imported_by_its_backend_only():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT).stdout
     assert out.strip() == "ok False"
+
+
+def test_metrics_need_a_step_and_truth_is_apart_from_the_observation():
+    with Simulation(CASE1, engine="ideal", duration_s=1.0) as sim:
+        with pytest.raises(RuntimeError, match="reset"):
+            sim.metrics()
+        obs = sim.reset()
+        with pytest.raises(RuntimeError, match="step"):
+            sim.metrics()
+        np.testing.assert_array_equal(sim.true_poses(), obs.poses)  # no sensing noise in this file
+        assert sim.true_velocities().shape == (1, 1, 2)

@@ -181,7 +181,7 @@ class Tracker:
 
     # -- ground truth: reward and episode ends -------------------------------------------------
     def true_poses(self) -> np.ndarray:
-        return self.sim.runs[0].true  # the plant's poses this step (the env's ground truth)
+        return self.sim.true_poses()[0]  # the plant's poses this step (the env's ground truth)
 
     def tracking_cost(self, effort: np.ndarray) -> np.ndarray:
         """(n_agents,) cost rate [1/s]: capped scaled squared errors of the true pose, and effort."""
@@ -194,7 +194,7 @@ class Tracker:
     def delivered(self) -> np.ndarray:
         """Past its curve's end, within DELIVERY_TOLERANCE_M of the end point, and stopped."""
         true = self.true_poses()[self.agents, :2]
-        speed = np.hypot(*np.asarray(self.sim.runs[0].plant.package_velocities(), dtype=float).reshape(-1, 2)[self.agents].T)
+        speed = np.hypot(*self.sim.true_velocities()[0][self.agents].T)
         near = np.hypot(*(true - self.end_xy).T) <= DELIVERY_TOLERANCE_M
         return (self.time_s() >= self.curve_s) & near & (speed <= STOPPED_M_S)
 

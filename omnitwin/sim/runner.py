@@ -376,8 +376,20 @@ class Simulation:
         return [r for r in self.results if r is not None]
 
     def metrics(self) -> list[dict]:
-        """One metrics dict per member, as metrics.json holds it."""
+        """One metrics dict per member, as metrics.json holds it (after at least one step)."""
+        if not self.runs and not any(self.results):
+            raise RuntimeError("call reset() and step() before metrics()")
+        if any(run.recorded == 0 for run in self.runs):
+            raise RuntimeError("metrics() needs at least one step() after reset()")
         return [r.metrics for r in self.run_results()]
+
+    def true_poses(self) -> np.ndarray:
+        """(B, n, 3) true poses [m, m, rad] at this step: for rewards and metrics, never for a controller."""
+        return np.stack([run.true for run in self.runs])
+
+    def true_velocities(self) -> np.ndarray:
+        """(B, n, 2) true planar velocities [m/s] at this step: for rewards and metrics, never for a controller."""
+        return np.stack([np.asarray(run.plant.package_velocities(), dtype=float).reshape(-1, 2) for run in self.runs])
 
     def close(self) -> None:
         for run in self.runs:
