@@ -339,8 +339,8 @@ def test_build_model_writes_a_loadable_scene_and_mjb(tmp_path, capsys, layout):
     from_xml = mujoco.MjModel.from_xml_path(str(out / "scene.xml"))
     from_mjb = mujoco.MjModel.from_binary_path(str(out / "scene.mjb"))
     assert (out / "assets" / "chassis.obj").is_file()
-    n_modules = Floor(1.0, 1.0).n_modules if layout == "full" else 1
-    assert from_xml.nu == from_mjb.nu == 3 * n_modules
+    n_wheels = Floor(1.0, 1.0).n_wheels if layout == "full" else 1  # a window slot is one wheel
+    assert from_xml.nu == from_mjb.nu == n_wheels
     assert from_xml.nbody == from_mjb.nbody
     assert str(out / "scene.xml") in capsys.readouterr().out
 
@@ -378,3 +378,27 @@ def test_build_module_main_has_a_real_command_line(tmp_path, monkeypatch, capsys
     assert mjcf.main(["--out", str(tmp_path / "models")]) == 0
     for name in mjcf.REFERENCE_FLOORS:
         mujoco.MjModel.from_xml_path(str(tmp_path / "models" / name / "scene.xml"))
+
+
+# --- window model (wheel slots, explicit package-roller pairs) ------------------------------------
+@pytest.mark.parametrize("params", [PHYSICAL, PAPER], ids=["physical", "paper"])
+def test_window_pairs_carry_the_broad_phase_contact_parameters(params):
+    """A window slot is one wheel (1 + 2n bodies, one motor); each roller has PAIRS_PER_ROLLER
+    pairs, out of the broad phase, whose parameters equal what MuJoCo mixes for a broad-phase
+    package-roller contact of the full layout (same geoms, same defaults)."""
+    box = BoxBody("box", 0.4, 0.3, 0.2, 2.0, (0.05, 0.05, 0.0))
+    window = mjcf.build_window_spec(ONE_MODULE, params, 3, [box]).compile()
+    n_r = 2 * params.wheel.roller_count
+    assert window.nu == 3 and window.nbody == 1 + 1 + 3 * (1 + n_r)
+    assert window.npair == 3 * n_r * mjcf.PAIRS_PER_ROLLER
+    full = mjcf.build_floor_spec(ONE_MODULE, params, [box]).compile()
+    data = mujoco.MjData(full)
+    mujoco.mj_forward(full, data)
+    assert data.ncon > 0
+    c = data.contact[0]
+    np.testing.assert_array_equal(window.pair_friction, np.tile(c.friction, (window.npair, 1)))
+    np.testing.assert_array_equal(window.pair_solref, np.tile(c.solref, (window.npair, 1)))
+    np.testing.assert_array_equal(window.pair_solimp, np.tile(c.solimp, (window.npair, 1)))
+    assert np.all(window.pair_dim == c.dim)
+    rollers = window.pair_geom2
+    assert not np.any(window.geom_contype[rollers] | window.geom_conaffinity[rollers])

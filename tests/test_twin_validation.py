@@ -161,14 +161,30 @@ def test_window_layout_matches_the_full_floor():
     assert window.warning_count() == 0
 
 
-def test_masking_parked_slots_never_misses_a_contact():
-    """Parked slots leave the broad phase (zeroed body masks): the motion must be the same as
-    with every slot in it. Tolerance: contact order may differ, so round-off only."""
+def test_pointing_parked_slots_at_the_sink_never_misses_a_contact():
+    """Parked slots' package-roller pairs point at the sink geom: the motion must be the same as
+    with the pairs left on their last packages. Tolerance: round-off only."""
     masked, _ = _drive_across("window", steps=80)
     unmasked, _ = _drive_across("window", steps=80, mask_parked_slots=False)
     np.testing.assert_allclose(masked.package_poses(), unmasked.package_poses(), atol=1e-9)
     np.testing.assert_allclose(masked.wheel_speeds_rad_s(), unmasked.wheel_speeds_rad_s(), atol=1e-7)
     assert masked.data.ncon == unmasked.data.ncon
+
+
+def test_window_contacts_come_from_active_slots_through_their_pairs():
+    """Every package-roller contact of the window is an active slot's roller on a package its
+    pairs point at; parked slots' pairs all point at the sink; rollers are out of the broad phase."""
+    plant, _ = _drive_across("window", steps=40)
+    m, d, idx, pool = plant.model, plant.data, plant.index, plant.slots
+    rollers = idx.geom_slot >= 0
+    assert not np.any(m.geom_contype[rollers] | m.geom_conaffinity[rollers])
+    parked = ~pool.active()
+    assert parked.any() and np.all(m.pair_geom1[idx.slot_pairs[parked]] == idx.sink_geom)
+    assert d.ncon > 0
+    for g in d.contact.geom:
+        slot, pkg = idx.geom_slot[g].max(), idx.geom_package[g].max()
+        assert slot >= 0 and pkg >= 0 and pool.active()[slot]
+        assert idx.pkg_geom[pkg] in m.pair_geom1[idx.slot_pairs[slot]]
 
 
 def test_window_pool_size_covers_a_rotated_package():

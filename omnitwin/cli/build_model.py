@@ -16,8 +16,8 @@ def add_build_model_parser(sub) -> None:
     p = sub.add_parser("build-model", help="write a floor's scene.xml (+ assets/) and compiled scene.mjb")
     p.add_argument("--floor", type=floor_size, required=True, metavar="WxH", help="floor size in metres, e.g. 2x1.5")
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
-    p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable module slots (window)")
-    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of module slots (default 1)")
+    p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable wheel slots (window)")
+    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of wheel slots (default 1)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
     p.set_defaults(func=cmd_build_model)
 

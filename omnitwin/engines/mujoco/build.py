@@ -189,6 +189,41 @@ def _add_rollers(hub: mujoco.MjsBody, j: int, params: ConveyorParams, classes: d
             roller.add_geom(classes[names.CLASS_ROLLER], name=name + "_geom", **shape, rgba=[0.9, 0.45, 0.1, 1] if row == 0 else [0.95, 0.6, 0.2, 1])
 
 
+def _add_wheel(spec: mujoco.MjSpec, parent: mujoco.MjsBody, j: int, th: float, xy: Sequence[float], params: ConveyorParams, classes: dict) -> None:
+    """Wheel j (hub on its actuated hinge, 2 x n rollers, dcmotor) at xy [m] with axle angle th [rad]."""
+    w = params.wheel
+    lay = parts.roller_layout(params)
+    i_hub = parts.hub_inertia_kg_m2(params)
+    k_motor, _ = parts.motor_constants(params)
+    axle = -np.array([math.cos(th), math.sin(th), 0.0])
+    drive = np.array([-math.sin(th), math.cos(th), 0.0])
+    # Hub frame: x up, y along the drive direction, z along the hinge axis.
+    hub = parent.add_body(
+        name=names.wheel_local_name(j, "hub"),
+        pos=[float(xy[0]), float(xy[1]), parts.AXLE_HEIGHT_M],
+        quat=_frame_quat(np.array([0.0, 0.0, 1.0]), drive, axle),
+    )
+    hub.explicitinertial = True
+    hub.ipos = [0, 0, 0]
+    hub.mass = parts.HUB_MASS_KG
+    hub.inertia = [0.6 * i_hub, 0.6 * i_hub, i_hub]  # only Izz (about the axle) matters
+    hub.add_joint(classes[names.CLASS_AXLE], name=names.wheel_local_name(j, "axle"))
+    hub.add_geom(
+        classes[names.CLASS_VISUAL],
+        name=names.wheel_local_name(j, "hub_visual"),
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[0.8 * lay["c"], 0.5 * w.width_m, 0],
+        rgba=[0.2, 0.2, 0.25, 1],
+    )
+    _add_rollers(hub, j, params, classes)
+    motor = spec.add_actuator(name=names.wheel_local_name(j, "motor"), target=names.wheel_local_name(j, "axle"), trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    motor.set_to_dcmotor(
+        motorconst=[k_motor, k_motor],
+        resistance=params.motor.resistance_ohm,
+        inductance=[params.motor.inductance_h, 0.0],
+    )
+
+
 def build_module_spec(params: ConveyorParams) -> mujoco.MjSpec:
     """One module at the origin: static chassis body, three hubs on actuated hinges, 2 x n rollers each.
 
@@ -196,45 +231,25 @@ def build_module_spec(params: ConveyorParams) -> mujoco.MjSpec:
     copy each): attaching prefixes the references, and :func:`build_floor_spec` points them back.
     Likewise for the default classes (:func:`add_default_classes`).
     """
-    w, geo = params.wheel, params.module
+    geo = params.module
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
     classes = add_default_classes(spec, params)
-    lay = parts.roller_layout(params)
-    i_hub = parts.hub_inertia_kg_m2(params)
-    k_motor, _ = parts.motor_constants(params)
     # Chassis geom and hubs hang off the module's worldbody, which attaching turns into a frame:
     # no static chassis body, since every body costs the broadphase nbody^2 / 2 ints of stack.
     chassis = spec.worldbody
     chassis.add_geom(classes[names.CLASS_VISUAL], name="chassis_visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname="chassis", rgba=[0.55, 0.57, 0.6, 1])
-    for j, (th, (x, y)) in enumerate(zip(geo.wheel_angles_rad, geo.wheel_offsets_xy, strict=True)):
-        axle = -np.array([math.cos(th), math.sin(th), 0.0])
-        drive = np.array([-math.sin(th), math.cos(th), 0.0])
-        # Hub frame: x up, y along the drive direction, z along the hinge axis.
-        hub = chassis.add_body(
-            name=names.wheel_local_name(j, "hub"),
-            pos=[x, y, parts.AXLE_HEIGHT_M],
-            quat=_frame_quat(np.array([0.0, 0.0, 1.0]), drive, axle),
-        )
-        hub.explicitinertial = True
-        hub.ipos = [0, 0, 0]
-        hub.mass = parts.HUB_MASS_KG
-        hub.inertia = [0.6 * i_hub, 0.6 * i_hub, i_hub]  # only Izz (about the axle) matters
-        hub.add_joint(classes[names.CLASS_AXLE], name=names.wheel_local_name(j, "axle"))
-        hub.add_geom(
-            classes[names.CLASS_VISUAL],
-            name=names.wheel_local_name(j, "hub_visual"),
-            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-            size=[0.8 * lay["c"], 0.5 * w.width_m, 0],
-            rgba=[0.2, 0.2, 0.25, 1],
-        )
-        _add_rollers(hub, j, params, classes)
-        motor = spec.add_actuator(name=names.wheel_local_name(j, "motor"), target=names.wheel_local_name(j, "axle"), trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        motor.set_to_dcmotor(
-            motorconst=[k_motor, k_motor],
-            resistance=params.motor.resistance_ohm,
-            inductance=[params.motor.inductance_h, 0.0],
-        )
+    for j, (th, xy) in enumerate(zip(geo.wheel_angles_rad, geo.wheel_offsets_xy, strict=True)):
+        _add_wheel(spec, chassis, j, th, xy, params, classes)
+    return spec
+
+
+def build_wheel_spec(params: ConveyorParams) -> mujoco.MjSpec:
+    """One wheel (named as wheel 0) at the origin with axle angle 0: its axle along -x, drive
+    direction +y. A window slot's base body turns it to the floor wheel it holds."""
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    _add_wheel(spec, spec.worldbody, 0, 0.0, (0.0, 0.0), params, add_default_classes(spec, params))
     return spec
 
 
@@ -360,28 +375,68 @@ def build_floor_spec(floor: Floor, params: ConveyorParams, packages: Sequence[Bo
 
 def slot_parking_xyz(slot: int) -> tuple[float, float, float]:
     """Where an unused window slot waits: a grid 1 m below and away from the floor."""
-    return (-2.0 - 0.5 * (slot % 20), -2.0 - 0.5 * (slot // 20), -1.0)
+    return (-2.0 - 0.2 * (slot % 50), -2.0 - 0.2 * (slot // 50), -1.0)
+
+
+# Window model: each roller has PAIRS_PER_ROLLER explicit package-roller pairs, pointed at run time
+# (model.pair_geom1, omnitwin/engines/mujoco/window.py) at the packages near its wheel, or at the
+# sink geom (static, far below everything) when unused or parked. Two: a wheel's reach, 3.4 cm,
+# touches at most two boxes unless three meet within 7 cm of it (refused at run time).
+PAIRS_PER_ROLLER = 2
+PAIR_SINK_XYZ = (-50.0, -50.0, -50.0)
+
+
+def _add_roller_pairs(spec: mujoco.MjSpec, params: ConveyorParams, n_slots: int) -> None:
+    """Rollers out of the broad phase (contype 0), package-roller contact through explicit pairs
+    with the same contact parameters a broad-phase package-roller contact would get."""
+    spec.worldbody.add_geom(
+        spec.find_default(names.CLASS_VISUAL), name=names.PAIR_SINK_GEOM, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.001, 0, 0], pos=list(PAIR_SINK_XYZ)
+    )
+    mu = params.friction.contact_friction
+    n = params.wheel.roller_count
+    for p in range(n_slots):
+        for row in range(2):
+            for i in range(n):
+                roller = spec.geom(names.slot_prefix(p) + names.roller_local_name(0, row, i) + "_geom")
+                roller.contype, roller.conaffinity = 0, 0
+                for _ in range(PAIRS_PER_ROLLER):
+                    spec.add_pair(  # geom1 the package side: MuJoCo orders a pair's geoms by body id
+                        geomname1=names.PAIR_SINK_GEOM,
+                        geomname2=roller.name,
+                        condim=CONTACT_CONDIM,
+                        friction=[mu, mu, TORSIONAL_FRICTION, ROLLING_FRICTION, ROLLING_FRICTION],
+                        solref=list(CONTACT_SOLREF),
+                        solimp=list(CONTACT_SOLIMP),
+                    )
 
 
 def build_window_spec(floor: Floor, params: ConveyorParams, n_slots: int, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = ()) -> mujoco.MjSpec:
-    """Packages, obstacles and ``n_slots`` module slots ``slot<p>_...``, each a module on a static
-    base body ``slot<p>_base`` that the engine moves (model.body_pos) to whichever floor module
-    a package is near (see omnitwin/engines/mujoco/window.py)."""
+    """Packages, obstacles and ``n_slots`` wheel slots ``slot<p>_...``, each one wheel (hub, rollers,
+    motor) whose hub, a kinematic tree's root, the engine moves and turns (model.body_pos,
+    body_quat) to whichever floor wheel a package is near (omnitwin/engines/mujoco/window.py).
+    Package-roller contact goes through explicit pairs (:func:`_add_roller_pairs`). For MuJoCo's
+    sleeping islands (off unless the engine sets the flag) a slot's tree may sleep (the pool lets
+    only parked slots sleep, by model.tree_sleep_policy); the packages' trees never do."""
     if n_slots < 1:
         raise ValueError(f"n_slots must be >= 1, got {n_slots}")
-    n_total = n_bodies(n_slots, params, len(packages) + len(obstacles)) + n_slots
+    n_total = 1 + len(packages) + len(obstacles) + n_slots * (1 + 2 * params.wheel.roller_count)
     spec = _scene_spec(params, (floor.width_m, floor.height_m), n_total, packages, obstacles)
-    module = build_module_spec(params)
+    wheel = build_wheel_spec(params)
     for p in range(n_slots):
-        base = spec.worldbody.add_body(name=names.slot_base_name(p), pos=list(slot_parking_xyz(p)))
-        spec.attach(module, frame=base.add_frame(), prefix=names.slot_prefix(p))
-    return _finish_attached(spec, [names.slot_prefix(p) for p in range(n_slots)])
+        spec.attach(wheel, frame=spec.worldbody.add_frame(pos=list(slot_parking_xyz(p))), prefix=names.slot_prefix(p))
+    _finish_attached(spec, [names.slot_prefix(p) for p in range(n_slots)])
+    for p in range(n_slots):
+        spec.body(names.slot_prefix(p) + names.wheel_local_name(0, "hub")).sleep = mujoco.mjtSleepPolicy.mjSLEEP_ALLOWED
+    for b in packages:
+        spec.body(names.package_body_name(b.name)).sleep = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
+    _add_roller_pairs(spec, params, n_slots)
+    return spec
 
 
 def build_spec(
     floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = (), n_slots: int | None = None
 ) -> mujoco.MjSpec:
-    """The full floor (n_slots None) or a window of n_slots module slots."""
+    """The full floor (n_slots None) or a window of n_slots wheel slots."""
     if n_slots is None:
         return build_floor_spec(floor, params, packages, obstacles)
     return build_window_spec(floor, params, n_slots, packages, obstacles)

@@ -27,6 +27,7 @@ CLASS_ROLLER = "roller"  # roller geoms (collision) and roller hinges
 CLASS_PACKAGE = "package"
 CLASS_OBSTACLE = "obstacle"
 CLASS_AXLE = "axle"  # the actuated wheel hinges
+PAIR_SINK_GEOM = "pair_sink"  # window model: where unused package-roller pairs point
 
 
 def module_in_row_prefix(module: int) -> str:
@@ -41,10 +42,6 @@ def module_prefix(module: int) -> str:
 def slot_prefix(slot: int) -> str:
     """Prefix of the elements of window slot ``slot``: 'slot007_'."""
     return f"slot{slot:03d}_"
-
-
-def slot_base_name(slot: int) -> str:
-    return slot_prefix(slot) + "base"
 
 
 def wheel_local_name(j: int, what: str) -> str:
@@ -87,28 +84,32 @@ def _ids(model: mujoco.MjModel, kind: str, names: Sequence[str]) -> np.ndarray:
 
 
 class ModelIndex:
-    """Index arrays of a compiled twin model: its module slots (P of them; in the full layout slot
-    k is floor module k) and its packages (n). Shapes in the comments."""
+    """Index arrays of a compiled twin model: its slots (P of them, ``wheels_per_slot`` wheels
+    each) and its packages (n). In the full layout a slot is a floor module (3 wheels; slot k is
+    module k); in the window layout (with_base) a slot is one wheel whose hub the window moves, with
+    explicit package-roller pairs. Shapes in the comments."""
 
     def __init__(self, model: mujoco.MjModel, prefixes: Sequence[str], packages: Sequence[BoxBody], with_base: bool) -> None:
         n_slots = len(prefixes)
+        self.wheels_per_slot = k = 1 if with_base else 3
 
         def wheels(what: str) -> list[str]:  # slot-major, then wheel j
-            return [p + wheel_local_name(j, what) for p in prefixes for j in range(3)]
+            return [p + wheel_local_name(j, what) for p in prefixes for j in range(k)]
 
-        self.motor = _ids(model, "actuator", wheels("motor")).reshape(n_slots, 3)
-        axle = _ids(model, "joint", wheels("axle")).reshape(n_slots, 3)
-        self.axle_dof = model.jnt_dofadr[axle].astype(np.int64)  # (P, 3)
-        self.axle_qpos = model.jnt_qposadr[axle].astype(np.int64)  # (P, 3)
-        self.motor_act = model.actuator_actadr[self.motor].astype(np.int64)  # (P, 3)
+        self.motor = _ids(model, "actuator", wheels("motor")).reshape(n_slots, k)
+        axle = _ids(model, "joint", wheels("axle")).reshape(n_slots, k)
+        self.axle_dof = model.jnt_dofadr[axle].astype(np.int64)  # (P, k)
+        self.axle_qpos = model.jnt_qposadr[axle].astype(np.int64)  # (P, k)
+        self.motor_act = model.actuator_actadr[self.motor].astype(np.int64)  # (P, k)
         if np.any(self.motor_act < 0):
             raise RuntimeError("every wheel motor must have an activation (dcmotor with inductance)")
         hubs = _ids(model, "body", wheels("hub"))
-        self.base = _ids(model, "body", [slot_base_name(s) for s in range(n_slots)]) if with_base else None  # (P,)
+        self.base = hubs if with_base else None  # (P,) the body the window moves: the slot's hub
+        self.slot_tree = model.body_treeid[hubs].reshape(n_slots, k)[:, 0].astype(np.int64)  # (P,) kinematic tree
         # every dof / qpos / geom below a slot's hubs (hub + rollers), for resetting a slot
         parent = model.body_parentid
         slot_of_body = np.full(model.nbody, -1, dtype=np.int64)
-        slot_of_body[hubs] = np.repeat(np.arange(n_slots), 3)
+        slot_of_body[hubs] = np.repeat(np.arange(n_slots), k)
         for b in range(model.nbody):  # bodies come after their parents
             if slot_of_body[b] < 0 and parent[b] != b and slot_of_body[parent[b]] >= 0:
                 slot_of_body[b] = slot_of_body[parent[b]]
@@ -121,5 +122,15 @@ class ModelIndex:
         self.pkg_qpos = model.jnt_qposadr[free].astype(np.int64)  # (n,)
         self.pkg_dof = model.jnt_dofadr[free].astype(np.int64)  # (n,)
         self.pkg_body = _ids(model, "body", [package_body_name(p.name) for p in packages])  # (n,)
+        self.pkg_geom = _ids(model, "geom", [package_geom_name(p.name) for p in packages])  # (n,)
         self.geom_package = np.full(model.ngeom, -1, dtype=np.int64)  # (ngeom,) package, or -1
-        self.geom_package[_ids(model, "geom", [package_geom_name(p.name) for p in packages])] = np.arange(len(packages))
+        self.geom_package[self.pkg_geom] = np.arange(len(packages))
+        # window: (P, K, rollers) explicit package-roller pairs of each slot's rollers, K per roller (build.PAIRS_PER_ROLLER)
+        self.sink_geom = model.geom(PAIR_SINK_GEOM).id if with_base else -1
+        self.slot_pairs = np.zeros((n_slots, 0, 0), dtype=np.int64)
+        if with_base and model.npair:
+            # geom1 is the package (or the sink), geom2 the roller: MuJoCo orders a pair by body id
+            pair_slot = self.geom_slot[model.pair_geom2]
+            per_roller = model.npair // len(np.unique(model.pair_geom2))
+            order = np.argsort(pair_slot, kind="stable")  # pairs were added slot by slot, roller by roller
+            self.slot_pairs = order.reshape(n_slots, -1, per_roller).transpose(0, 2, 1).copy()

@@ -2,7 +2,7 @@
 
 MuJoCo names and their indices come from :mod:`omnitwin.engines.mujoco.names` (its
 :class:`ModelIndex` maps the generator's names to index arrays once); every per-step operation is
-a vectorised numpy gather or scatter over those arrays. The module slots are managed by
+a vectorised numpy gather or scatter over those arrays. The slots (modules or wheels) are managed by
 :mod:`omnitwin.engines.mujoco.window`, the compiled model comes from
 :mod:`omnitwin.engines.mujoco.cache`, the recorded signals from
 :mod:`omnitwin.engines.mujoco.diagnostics`, and the unloaded wheels are advanced by
@@ -13,13 +13,14 @@ Two layouts of the same physics (``layout``):
 * ``"full"``: every floor module is in the MuJoCo model (``build.build_floor_spec``). Simple, but
   MuJoCo 4.0.1 scales quadratically with the model size: the 10 m x 10 m floor (47k bodies)
   takes ~4 min to build cold and ~60 ms per physics step.
-* ``"window"``: the model holds a pool of module *slots* (``build.build_window_spec``). Before each
-  ``step`` every module with a wheel within ``WINDOW_MARGIN_M`` of a package footprint gets a
-  slot: the slot's static base body is moved there (``model.body_pos``) and its three hubs take
-  the module's wheel state (angle, speed, current). Modules no package is near give their slot
-  back (never while a slot geom touches a package). Wheels outside the window carry no load,
-  so they follow eq. 3-4 with F = 0, which is linear: they are advanced in numpy with MuJoCo's own
-  one-step map (:mod:`omnitwin.engines.mujoco.unloaded`), so window and full layout agree. The rollers are axisymmetric, so their angles carry no state.
+* ``"window"``: the model holds a pool of wheel *slots* (``build.build_window_spec``). Before each
+  ``step`` every floor wheel a package can touch during the step gets a slot: the slot's hub is
+  moved and turned there (``model.body_pos``, ``body_quat``) and takes the wheel's state (angle,
+  speed, current), and its rollers' explicit package-roller pairs point at the packages near it.
+  Wheels no package can reach give their slot back (never while a slot geom touches a package).
+  Wheels outside the window carry no load, so they follow eq. 3-4 with F = 0, which is linear:
+  they are advanced in numpy with MuJoCo's own one-step map (:mod:`omnitwin.engines.mujoco.unloaded`),
+  so window and full layout agree. The rollers are axisymmetric, so their angles carry no state.
   ``"auto"`` picks ``"full"`` up to ``FULL_LAYOUT_MAX_MODULES`` modules, else ``"window"``.
 
 Physics that is not plain MuJoCo:
@@ -54,7 +55,7 @@ from omnitwin.engines.freewheel import FreeWheels
 from omnitwin.engines.mujoco import build, diagnostics, names, parts
 from omnitwin.engines.mujoco.cache import compile_cached
 from omnitwin.engines.mujoco.unloaded import MatchedFreeWheels, one_step_map
-from omnitwin.engines.mujoco.window import SlotPool, WheelState, window_slots_needed
+from omnitwin.engines.mujoco.window import SlotPool, WheelState, contact_reach_m, window_slots_needed
 from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams
@@ -83,8 +84,10 @@ class MujocoPlant:
     poses; obstacles: static boxes; physics_dt_s: MuJoCo time step [s] (1 ms default; validated up to
     ``build.MAX_PHYSICS_STEP_S`` = 2 ms, see ``omnitwin validate``); faults: dead / seized
     wheels; layout: "full", "window" or "auto" (module docstring); n_slots: window pool size
-    (default :func:`omnitwin.engines.mujoco.window.window_slots_needed`); mask_parked_slots: take
-    parked slots out of the broad phase; model: an already compiled model of exactly these inputs
+    (default :func:`omnitwin.engines.mujoco.window.window_slots_needed`); mask_parked_slots: point
+    parked slots' package-roller pairs at the sink geom; sleep_parked_slots: let parked window
+    slots sleep (MuJoCo's sleeping islands; each fall-asleep re-solves the step, which moves the
+    window off the full layout by ~0.4 mm in 2.6 s, so it is off; docs/validation.md); model: an already compiled model of exactly these inputs
     and layout (skips :func:`omnitwin.engines.mujoco.cache.compile_cached`); use_cache:
     read/write the .mjb cache.
     """
@@ -101,6 +104,7 @@ class MujocoPlant:
         layout: str = "auto",
         n_slots: int | None = None,
         mask_parked_slots: bool = True,
+        sleep_parked_slots: bool = False,
         model: mujoco.MjModel | None = None,
         use_cache: bool = True,
     ) -> None:
@@ -129,6 +133,8 @@ class MujocoPlant:
             model = compile_cached(floor, params, self.packages, self.obstacles, n_slots=n_slots if window else None, use_cache=use_cache)
         self.model = m = model
         m.opt.timestep = self.physics_dt_s
+        if window and sleep_parked_slots:
+            m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
         self.index = names.ModelIndex(m, prefixes, self.packages, with_base=window)
         mu = params.friction.package_viscous_n_s_per_m
         for dof in self.index.pkg_dof:
@@ -149,6 +155,7 @@ class MujocoPlant:
             self._wheels,
             voltage_scale=self._voltage_scale,
             axle_damping=params.wheel.axle_damping_nm_s_per_rad,
+            reach_m=contact_reach_m(params),
             window=window,
             mask_parked=mask_parked_slots,
         )
@@ -182,7 +189,7 @@ class MujocoPlant:
             self._update_window(duration_s)
         active = self.slots.active()
         idx = self.index
-        wheels = 3 * self.slots.slot_module[active, None] + np.arange(3)  # (A, 3) floor wheels of the active slots
+        wheels = self.slots.slot_wheels(np.flatnonzero(active))  # (A, k) floor wheels of the active slots
         ctrl = self.data.ctrl
         ctrl[idx.motor.reshape(-1)] = 0.0
         ctrl[idx.motor[active].reshape(-1)] = self._voltage_scale * v[wheels.reshape(-1)]
@@ -321,4 +328,5 @@ class MujocoPlant:
         return MatchedFreeWheels(self.params, live, dead, self.physics_dt_s)
 
     def _update_window(self, duration_s: float) -> None:
-        self.slots.update(self.package_poses(), self.package_velocities(), self._size_xy, duration_s)
+        spin = np.linalg.norm(np.stack([self.data.qvel[self.index.pkg_dof + 3 + k] for k in range(3)], axis=1), axis=1) if self.packages else np.zeros(0)
+        self.slots.update(self.package_poses(), self.package_velocities(), spin, self._size_xy, duration_s)

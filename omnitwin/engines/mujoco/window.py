@@ -1,17 +1,22 @@
-"""The pool of module slots of the MuJoCo twin: which floor module each slot simulates.
+"""The pool of slots of the MuJoCo twin: which floor wheels each slot simulates.
 
-In the full layout slot k is floor module k for ever. In the window layout (see
-:mod:`omnitwin.engines.mujoco.plant`) a slot follows the packages: before each step every module
-with a wheel within ``WINDOW_MARGIN_M`` of a package footprint gets a slot, whose static base body
-is moved there (``model.body_pos``) and whose three hubs take the module's wheel state; modules
-no package is near give their slot back (never while a slot geom touches a package). A parked
-slot also leaves the broad phase (its bodies' compiled collision masks are zeroed).
+In the full layout a slot is a floor module (three wheels) and slot k is module k for ever. In
+the window layout (see :mod:`omnitwin.engines.mujoco.plant`) a slot is one wheel (hub + rollers +
+motor) and follows the packages: before each control step every floor wheel that a package can
+touch during that step (its centre within the footprint grown by :func:`contact_reach_m`, the
+package's motion over the step and ``WINDOW_SAFETY_M``) gets a slot, whose hub (a kinematic
+tree's root) is moved and turned there (``model.body_pos``, ``body_quat``) and takes the wheel's state;
+wheels no package can reach give their slot back (never while a slot geom touches a package).
+The window model's rollers are out of the broad phase: package-roller contact goes through
+explicit pairs, which the pool points at the packages near each slot's wheel (``pair_geom1``); a
+parked slot's pairs point at a static sink geom far below the floor, so it touches nothing.
 
-The pool also sets each slot's fault configuration (gear, axle damping) for the module it holds.
+The pool also sets each slot's fault configuration (gear, axle damping) for the wheels it holds.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -24,25 +29,71 @@ from omnitwin.engines.mujoco.build import slot_parking_xyz
 from omnitwin.engines.mujoco.names import ModelIndex
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
+from omnitwin.model.params import ConveyorParams, ModuleGeometry
 
-# Window reach beyond a package footprint [m]: a roller touches a package up to ~0.03 m from its
-# wheel centre, and a package at 7 m/s moves 0.07 m in a 10 ms control step (faster is refused).
+# Window reach beyond a package footprint that the pool is sized for [m]: a roller touches a
+# package up to contact_reach_m (3.4 cm) from its wheel centre, and a package at 7 m/s moves 0.07 m
+# in a 10 ms control step (faster is refused).
 WINDOW_MARGIN_M = 0.12
+# Added to every step's reach [m]: a tilted box's footprint, and round-off at the edge.
+WINDOW_SAFETY_M = 0.01
+# The reach of a step is rounded up to this [m], so the footprint index keeps a few sizes only.
+REACH_QUANTUM_M = 0.01
+# Pool sizing: most wheel centres in the grown footprint over POSE_SAMPLES^2 positions in one
+# lattice cell x YAW_SAMPLES yaws, plus POOL_SPARE_FRACTION and POOL_SPARE_WHEELS for poses
+# between the samples.
+POSE_SAMPLES, YAW_SAMPLES = 8, 12
+POOL_SPARE_FRACTION, POOL_SPARE_WHEELS = 0.1, 2
 # Axle damping of a seized hub: a 10 N rim force turns it at 3e-4 rad/s (1e-5 m/s at the rim).
 # Much more trips MuJoCo's "huge qacc" check (explicit qacc = -D w / I_W) for a wheel seized
 # while turning.
 SEIZED_DAMPING_NM_S_PER_RAD = 1e3
-MODULE_AREA_FACTOR = math.sqrt(3.0) / 2.0  # hexagon area = this * width^2
+
+
+def contact_reach_m(params: ConveyorParams) -> float:
+    """Farthest a roller's surface lies from its wheel centre in the floor plane [m]: r_W along the
+    drive direction, a row's offset (width / 4) plus the roller radius along the axle."""
+    w = params.wheel
+    return math.hypot(w.radius_m, 0.25 * w.width_m + w.roller_radius_m)
+
+
+@functools.cache
+def _most_wheels_in(module: ModuleGeometry, length_m: float, width_m: float) -> int:
+    """Most wheel centres inside a length x width rectangle over sampled poses (POSE_SAMPLES,
+    YAW_SAMPLES) in the module lattice, away from a floor's edges."""
+    side = math.hypot(length_m, width_m) + 4 * module.width_m
+    patch = Floor(side, side, module=module)
+    pitch_x, pitch_y = module.width_m, module.width_m * math.sqrt(3.0)
+    u = (np.arange(POSE_SAMPLES) + 0.5) / POSE_SAMPLES
+    xs, ys, yaws = side / 2 + pitch_x * u, side / 2 + pitch_y * u, math.pi * np.arange(YAW_SAMPLES) / YAW_SAMPLES
+    poses = np.array([(x, y, a) for x in xs for y in ys for a in yaws])
+    sets = patch.wheels_under(poses, np.tile([length_m, width_m], (len(poses), 1)))
+    return max(len(s) for s in sets)
 
 
 def window_slots_needed(floor: Floor, packages: Sequence[BoxBody], margin_m: float = WINDOW_MARGIN_M) -> int:
-    """Pool size: per package, the modules with a wheel inside its footprint grown by margin_m,
-    in any orientation (the grown box, grown again by a wheel's 0.12 m offset from its module
-    centre, over the module area, x 1.25 + 4 for the ragged edge), summed; at most the floor's."""
-    area = floor.module.width_m**2 * MODULE_AREA_FACTOR
-    grow = 2 * margin_m + 2 * floor.module.wheel_radius_from_centre_m
-    per = [math.ceil(1.25 * (p.length_m + grow) * (p.width_m + grow) / area) + 4 for p in packages]
-    return max(1, min(floor.n_modules, sum(per)))
+    """Pool size in wheels: per package, the most wheels whose centre can lie inside its footprint
+    grown by margin_m on every side (sampled, :func:`_most_wheels_in`) plus the spare, summed; at
+    most the floor's wheels."""
+    per = [_most_wheels_in(floor.module, p.length_m + 2 * margin_m, p.width_m + 2 * margin_m) for p in packages]
+    total = sum(math.ceil((1 + POOL_SPARE_FRACTION) * n) + POOL_SPARE_WHEELS for n in per)
+    return max(1, min(floor.n_wheels, total))
+
+
+# Only parked slots may sleep (MuJoCo's sleeping islands, on in the window model): an active
+# slot's motor would not wake its tree (actuation is computed after the position stage).
+SLEEP_PARKED, SLEEP_ACTIVE = int(mujoco.mjtSleepPolicy.mjSLEEP_ALLOWED), int(mujoco.mjtSleepPolicy.mjSLEEP_NEVER)
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(n, 4) Hamilton products a b of (n, 4) quaternions (w, x, y, z)."""
+    aw, ax, ay, az = a.T
+    bw, bx, by, bz = b.T
+    w = aw * bw - ax * bx - ay * by - az * bz
+    x = aw * bx + ax * bw + ay * bz - az * by
+    y = aw * by - ax * bz + ay * bw + az * bx
+    z = aw * bz + ax * by - ay * bx + az * bw
+    return np.column_stack([w, x, y, z])
 
 
 @dataclass
@@ -59,11 +110,14 @@ class WheelState:
 
 
 class SlotPool:
-    """Slot <-> module assignment of one model and data (module docstring).
+    """Slot <-> unit assignment of one model and data (module docstring); a unit is a floor module
+    (full layout, k = 3 wheels per slot) or a floor wheel (window, k = 1).
 
     idx: the model's index adapter; state: the floor wheel state the slots exchange with;
     voltage_scale: s of the dcmotor mapping (activation = s i); axle_damping: zeta [N m s/rad];
-    window: slots move (else slot k is module k); mask_parked: zero parked slots' collision masks.
+    reach_m: contact reach of a wheel [m] (:func:`contact_reach_m`); window: slots move (else
+    slot k is module k); mask_parked: point parked slots' pairs at the sink (else they keep
+    their last packages, which the bounding-sphere test rejects from 1 m below the floor).
     """
 
     def __init__(
@@ -77,76 +131,129 @@ class SlotPool:
         *,
         voltage_scale: float,
         axle_damping: float,
+        reach_m: float,
         window: bool,
         mask_parked: bool,
     ) -> None:
         self.model, self.data, self.idx, self.floor, self.faults, self.state = model, data, idx, floor, faults, state
         self.voltage_scale = voltage_scale
         self.window = window
-        n_slot = len(idx.motor)
-        self.slot_module = np.arange(n_slot) if not window else np.full(n_slot, -1, dtype=np.int64)
-        self.module_slot = np.arange(floor.n_modules) if not window else np.full(floor.n_modules, -1, dtype=np.int64)
+        self.k = idx.wheels_per_slot
+        n_slot, n_unit = len(idx.motor), floor.n_wheels // self.k
+        self.slot_unit = np.arange(n_slot) if not window else np.full(n_slot, -1, dtype=np.int64)
+        self.unit_slot = np.arange(n_unit) if not window else np.full(n_unit, -1, dtype=np.int64)
         self._gear = model.actuator_gear[:, 0].copy()
         self._axle_damping = axle_damping
-        # Parked slots' bodies leave the broad phase (a sweep-and-prune over bodies that tests
-        # contype/conaffinity only afterwards): zero their compiled per-body collision masks.
-        self._mask_parked = window and mask_parked
-        self._body_contype = model.body_contype.copy()
-        self._body_conaffinity = model.body_conaffinity.copy()
-        self._slot_bodies = [np.flatnonzero(idx.slot_of_body == s) for s in range(n_slot)]
-        if self._mask_parked:
-            for s in range(n_slot):
-                self._set_collisions(s, False)
+        self._reach_m = reach_m
+        self._mask_parked = mask_parked
+        if window:
+            # a hub's parked pose as compiled; on floor wheel w it is turned by w's axle angle th
+            # about z (drive = (-sin th, cos th)) and moved to the wheel, the axle height kept
+            self._park_pos, self._park_quat = model.body_pos[idx.base].copy(), model.body_quat[idx.base].copy()
+            self._axle_z = self._park_pos[:, 2] - np.array([slot_parking_xyz(s)[2] for s in range(n_slot)])
+            drive = floor.wheel_drive_xy
+            th = np.arctan2(-drive[:, 0], drive[:, 1])
+            self._wheel_quat = np.column_stack([np.cos(th / 2), np.zeros_like(th), np.zeros_like(th), np.sin(th / 2)])
+            model.tree_sleep_policy[idx.slot_tree] = SLEEP_PARKED
+        self._pair_body2 = model.geom_bodyid[model.pair_geom2] if model.npair else np.zeros(0, dtype=np.int64)
+        self._targets = np.full((n_slot, idx.slot_pairs.shape[1] if window else 0), idx.sink_geom, dtype=np.int64)
         for s in range(n_slot):
-            if self.slot_module[s] >= 0:
+            if self.slot_unit[s] >= 0:
                 self._configure_faults(s)
 
     @property
     def n_slots(self) -> int:
-        return len(self.slot_module)
+        return len(self.slot_unit)
+
+    @property
+    def slot_module(self) -> np.ndarray:
+        """(P,) the floor module of each slot of the full layout (-1: parked)."""
+        return self.slot_unit
 
     def active(self) -> np.ndarray:
-        """(P,) bool: slots that hold a module."""
-        return self.slot_module >= 0
+        """(P,) bool: slots that hold a unit."""
+        return self.slot_unit >= 0
 
-    def update(self, poses: np.ndarray, velocities: np.ndarray, size_xy: np.ndarray, duration_s: float) -> None:
-        """Give slots to the modules near the (n, 3) package poses, take them from the others."""
-        speed = np.linalg.norm(velocities, axis=1) if len(poses) else np.zeros(0)
-        if len(poses) and np.max(speed) * duration_s > WINDOW_MARGIN_M - 0.05:
-            raise RuntimeError(f"a package moves {np.max(speed) * duration_s:.3f} m in one step: more than the window margin allows")
-        reach = size_xy + 2 * WINDOW_MARGIN_M
-        needed = np.zeros(self.floor.n_modules, dtype=bool)
-        for wheels in self.floor.wheels_under(poses, reach) if len(poses) else []:
-            needed[wheels // 3] = True
-        # slots touching a package stay where they are
-        touching = np.zeros(self.n_slots, dtype=bool)
-        d = self.data
-        if d.ncon:
-            g = d.contact.geom.reshape(-1)
-            s = self.idx.geom_slot[g]
-            touching[s[s >= 0]] = True
-        release = np.flatnonzero((self.slot_module >= 0) & ~touching)
-        release = release[~needed[self.slot_module[release]]]
+    def slot_wheels(self, slots: np.ndarray) -> np.ndarray:
+        """(len(slots), k) floor wheels of the given active slots."""
+        return self.k * self.slot_unit[np.asarray(slots, dtype=np.int64), None] + np.arange(self.k)
+
+    def step_reach_m(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> np.ndarray:
+        """(n,) how far beyond its footprint each package can touch a wheel centre during the next
+        duration_s [s]: contact reach + motion (speed + spin x half-diagonal) + safety, rounded up."""
+        motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
+        if len(motion) and np.max(motion) > WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M:
+            raise RuntimeError(f"a package moves {np.max(motion):.3f} m in one step: more than the window margin allows")
+        reach = self._reach_m + motion + WINDOW_SAFETY_M
+        return REACH_QUANTUM_M * np.ceil(reach / REACH_QUANTUM_M - 1e-9)
+
+    def update(self, poses: np.ndarray, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> None:
+        """Give slots to the wheels the (n, 3) package poses can reach in duration_s, take them from
+        the others, and point the pairs of every slot at the packages near its wheel."""
+        reach = self.step_reach_m(velocities, spin_rad_s, size_xy, duration_s)
+        near = self.floor.wheels_under(poses, size_xy + 2 * reach[:, None]) if len(poses) else []
+        needed = np.zeros(self.floor.n_wheels, dtype=bool)
+        for wheels in near:
+            needed[wheels] = True
+        touching = self._touching()
+        release = np.flatnonzero((self.slot_unit >= 0) & ~touching.any(axis=1))
+        release = release[~needed[self.slot_unit[release]]]
         if len(release):
             self.pull(release)
             for s in release:
-                self.module_slot[self.slot_module[s]] = -1
-                self.slot_module[s] = -1
+                self.unit_slot[self.slot_unit[s]] = -1
+                self.slot_unit[s] = -1
                 self._park(s)
-        new_modules = np.flatnonzero(needed & (self.module_slot < 0))
-        free = np.flatnonzero(self.slot_module < 0)
-        if len(new_modules) > len(free):
-            raise RuntimeError(f"window pool of {self.n_slots} module slots exhausted ({len(new_modules) - len(free)} short): raise n_slots")
-        for s, k in zip(free[: len(new_modules)], new_modules, strict=True):
-            self.slot_module[s] = k
-            self.module_slot[k] = s
-            x, y = self.floor.module_centres_xy[k]
-            self.model.body_pos[self.idx.base[s]] = (x, y, 0.0)
+        new_wheels = np.flatnonzero(needed & (self.unit_slot < 0))
+        free = np.flatnonzero(self.slot_unit < 0)
+        if len(new_wheels) > len(free):
+            raise RuntimeError(f"window pool of {self.n_slots} wheel slots exhausted ({len(new_wheels) - len(free)} short): raise n_slots")
+        slots = free[: len(new_wheels)]
+        self.slot_unit[slots] = new_wheels
+        self.unit_slot[new_wheels] = slots
+        bodies = self.idx.base[slots]
+        self.model.body_pos[bodies, :2] = self.floor.wheel_xy[new_wheels]
+        self.model.body_pos[bodies, 2] = self._axle_z[slots]
+        self.model.body_quat[bodies] = _quat_mul(self._wheel_quat[new_wheels], self._park_quat[slots])
+        self.model.tree_sleep_policy[self.idx.slot_tree[slots]] = SLEEP_ACTIVE
+        for s in slots:
             self._configure_faults(s)
-            if self._mask_parked:
-                self._set_collisions(s, True)
-        if len(new_modules):
-            self.push(free[: len(new_modules)])
+        if len(new_wheels):
+            self.push(slots)
+        self._point_pairs(near, touching)
+
+    def _touching(self) -> np.ndarray:
+        """(P, n) bool: slot s has a contact with package i now."""
+        n = len(self.idx.pkg_geom)
+        touching = np.zeros((self.n_slots, n), dtype=bool)
+        d = self.data
+        if d.ncon:
+            g = d.contact.geom.reshape(-1, 2)
+            s, p = self.idx.geom_slot[g], self.idx.geom_package[g]
+            for a, b in ((0, 1), (1, 0)):
+                hit = (s[:, a] >= 0) & (p[:, b] >= 0)
+                touching[s[hit, a], p[hit, b]] = True
+        return touching
+
+    def _point_pairs(self, near: list[np.ndarray], touching: np.ndarray) -> None:
+        """Targets of every slot's K pairs per roller: the packages near or touching its wheel, else the sink."""
+        if not self.window or self._targets.shape[1] == 0:
+            return
+        touch = touching.copy()
+        for i, wheels in enumerate(near):
+            touch[self.unit_slot[wheels], i] = True
+        self._targets[slice(None) if self._mask_parked else self.active()] = self.idx.sink_geom
+        counts = touch.sum(axis=1)
+        if np.any(counts > self._targets.shape[1]):
+            raise RuntimeError(f"a wheel is near {int(np.max(counts))} packages; the window model has pairs for {self._targets.shape[1]}")
+        slot, pkg = np.nonzero(touch)
+        rank = np.arange(len(slot)) - np.searchsorted(slot, slot)  # k-th package of its slot
+        self._targets[slot, rank] = self.idx.pkg_geom[pkg]
+        m, pairs = self.model, self.idx.slot_pairs
+        geom1 = np.broadcast_to(self._targets[:, :, None], pairs.shape)
+        m.pair_geom1[pairs] = geom1
+        # signature as MuJoCo's compiler writes it: (body1 << 16) + body2, body1 < body2
+        m.pair_signature[pairs] = (m.geom_bodyid[geom1] << 16) + self._pair_body2[pairs]
 
     def push(self, slots: np.ndarray, reset_rollers: bool = True) -> None:
         """Floor wheel state -> MuJoCo hubs of the given slots (and their rollers to rest)."""
@@ -158,9 +265,10 @@ class SlotPool:
         slots = np.asarray(slots, dtype=np.int64)
         if len(slots) == 0:
             return
-        k = (3 * self.slot_module[slots, None] + np.arange(3)).reshape(-1)
+        k = self.slot_wheels(slots).reshape(-1)
         d.qpos[idx.axle_qpos[slots].reshape(-1)] = self.state.theta_rad[k]
-        d.qvel[idx.axle_dof[slots].reshape(-1)] = self.state.omega_rad_s[k]
+        omega = self.state.omega_rad_s[k]
+        d.qvel[idx.axle_dof[slots].reshape(-1)] = np.where(omega == 0.0, -0.0, omega)  # -0.0 wakes a sleeping tree, nothing else
         d.act[idx.motor_act[slots].reshape(-1)] = self.voltage_scale * self.state.current_a[k]
 
     def pull(self, slots: np.ndarray) -> None:
@@ -169,28 +277,23 @@ class SlotPool:
         if len(slots) == 0:
             return
         d, idx = self.data, self.idx
-        k = (3 * self.slot_module[slots, None] + np.arange(3)).reshape(-1)
+        k = self.slot_wheels(slots).reshape(-1)
         self.state.theta_rad[k] = d.qpos[idx.axle_qpos[slots].reshape(-1)]
         self.state.omega_rad_s[k] = d.qvel[idx.axle_dof[slots].reshape(-1)]
         self.state.current_a[k] = d.act[idx.motor_act[slots].reshape(-1)] / self.voltage_scale
 
     def _configure_faults(self, s: int) -> None:
-        """Gear and axle damping of slot s's three motors for the faults of its module's wheels."""
-        k = 3 * self.slot_module[s] + np.arange(3)
+        """Gear and axle damping of slot s's motors for the faults of the wheels it holds."""
+        k = self.slot_wheels(np.array([s]))[0]
         dead_or_seized = self.faults.dead[k] | self.faults.seized[k]
         motors = self.idx.motor[s]
         self.model.actuator_gear[motors, 0] = np.where(dead_or_seized, 0.0, self._gear[motors])
         self.model.dof_damping[self.idx.axle_dof[s]] = np.where(self.faults.seized[k], SEIZED_DAMPING_NM_S_PER_RAD, self._axle_damping)
 
-    def _set_collisions(self, s: int, on: bool) -> None:
-        bodies = self._slot_bodies[s]
-        self.model.body_contype[bodies] = self._body_contype[bodies] if on else 0
-        self.model.body_conaffinity[bodies] = self._body_conaffinity[bodies] if on else 0
-
     def _park(self, s: int) -> None:
-        if self._mask_parked:
-            self._set_collisions(s, False)
-        self.model.body_pos[self.idx.base[s]] = slot_parking_xyz(int(s))
+        self.model.body_pos[self.idx.base[s]] = self._park_pos[s]
+        self.model.body_quat[self.idx.base[s]] = self._park_quat[s]
+        self.model.tree_sleep_policy[self.idx.slot_tree[s]] = SLEEP_PARKED
         d = self.data
         d.qpos[self.idx.slot_qpos[s]] = 0.0
         d.qvel[self.idx.slot_dofs[s]] = 0.0
