@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,7 @@ import pytest
 
 from omnitwin.analysis.bench import bench, lane_packages_scenario
 from omnitwin.analysis.bench_batch import lane_grid_scenario
+from omnitwin.cli.main import main
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import load_scenario
@@ -98,6 +100,9 @@ def test_bench_writes_the_stable_keys() -> None:
     assert isinstance(report["twin_concurrent"]["speedup"], float)
     assert report["ensemble_batching"]["same_metrics"] is True  # batching the check changes its wall time only
     assert isinstance(report["full_floor_ratio"]["ratio"], float)
+    assert report["twin"]["limit_ratio"] == report["twin_limit"]["limit_ratio"] > 0
+    assert report["twin_limit"]["wheels_under_boxes"] <= report["twin_limit"]["window_slots_active"] <= report["twin_limit"]["window_slots"]
+    assert report["twin_limit"]["warnings"] == 0
     assert [r["packages"] for r in report["scaling"]["packages"]] == [1, 2]
     assert [r["floor_m"] for r in report["scaling"]["area"]] == [[10.0, 10.0]]
     json.dumps(report)
@@ -108,3 +113,10 @@ def test_lane_grid_puts_two_lanes_per_row_when_rows_would_touch() -> None:
     s = lane_grid_scenario(base, 24, base.floor)
     ys = sorted({p.body.start_xyyaw[1] for p in s.packages})
     assert len(s.packages) == 24 and len(ys) == 12 and min(np.diff(ys)) >= 0.5
+
+
+@pytest.mark.parametrize("value", ["nolabel", "x=/no/such/python", f"x={sys.executable}:/no/such/tree"])
+def test_bench_side_by_side_rejects_bad_input_with_exit_2(value, capsys) -> None:
+    assert main(["bench", "--side-by-side", value]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("omnitwin: error: --side-by-side: ")

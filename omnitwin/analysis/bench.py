@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import datetime
 import os
+import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,6 +25,7 @@ import mujoco
 import numpy as np
 
 from omnitwin.analysis.bench_batch import ensemble_batching, full_floor_ratio, ideal_batch_figures, mujoco_stage_times, scaling, twin_concurrent
+from omnitwin.analysis.bench_twin import SideRun, limit_ratio, side_by_side
 from omnitwin.analysis.report import machine_info as platform_info
 from omnitwin.engines.mujoco import build
 from omnitwin.engines.mujoco.plant import MujocoPlant
@@ -137,9 +140,12 @@ def bench(
     short_s: float = 3.0,
     with_scaling: bool = False,
     scaling_options: dict | None = None,
+    side_runs: Sequence[SideRun] = (),
+    scenario_path: str | Path | None = None,
 ) -> dict:
     """Every figure of `omnitwin bench`; short_s [s] is the simulated time of the batch, concurrency,
-    full-floor and scaling rows (each against its reference, measured in this run)."""
+    full-floor, side-by-side and scaling rows (each against its reference, measured in this run);
+    side_runs: other interpreters / code trees run on scenario_path beside this one (first row)."""
 
     params = parameter_set(scenario.parameter_set)
     options = {"layout": layout}
@@ -160,12 +166,18 @@ def bench(
     report["mujoco_stage_ms_per_step"] = mujoco_stage_times(scenario, params, options)
     report["ratio_ideal_over_mujoco_speed"] = report["ideal"]["real_time_factor"] / report["mujoco"]["real_time_factor"]
     report["twin"] = report["mujoco"]  # the stable name; "mujoco" kept for older readers
+    report["twin_limit"] = limit_ratio(scenario)
+    report["twin"]["limit_ratio"] = report["twin_limit"]["limit_ratio"]
+    report["twin_limit_sleeping"] = limit_ratio(scenario, plant_options={"sleep_parked_slots": True})  # the lever, not the default
     short = scenario.with_overrides(duration_s=min(short_s, scenario.duration_s))
     report["ideal_batch"] = ideal_batch_figures(short, members)
     report["ensemble_batching"] = ensemble_batching(short, min(members, 32))
     report["twin_concurrent"] = twin_concurrent(short)
     report["full_floor_ratio"] = full_floor_ratio(scenario, min(short_s, 1.0, scenario.duration_s))
     report["integrator"] = integrator_before_after(short, params, options)
+    if side_runs:
+        here = SideRun("this tree, this python", sys.executable)
+        report["side_by_side"] = side_by_side(scenario_path or DEFAULT_SCENARIO, min(short_s, scenario.duration_s), [here, *side_runs])
     if with_scaling:
         report["scaling"] = scaling(scenario, min(short_s, scenario.duration_s), layout=layout, **(scaling_options or {}))
     if levers:
@@ -235,6 +247,18 @@ def format_report(r: dict) -> str:
     )
     lines.append(f"twin members on {c['threads']} threads: {c['speedup']:.2f}x the sequential speed")
     lines.append(f"full floor in MuJoCo: {f['ratio']:.2f}x the window layout's ms per physics step")
+    t = r["twin_limit"]
+    lines.append(
+        f"physical limit: window {t['window_ms_per_physics_step']:.3f} ms/step ({t['window_slots_active']} of {t['window_slots']} wheel slots active) "
+        f"against {t['limit_ms_per_physics_step']:.3f} ms/step for the {t['wheels_under_boxes']} wheels under the boxes: limit_ratio {t['limit_ratio']:.2f}"
+    )
+    t = r["twin_limit_sleeping"]
+    lines.append(f"  with parked slots sleeping (option, off by default): limit_ratio {t['limit_ratio']:.2f}")
+    for row in r.get("side_by_side", {}).get("rows", []):
+        lines.append(
+            f"  side by side [{row['label']}] mujoco {row['mujoco']}: loop real-time factor {row['loop_real_time_factor']:.2f}, "
+            f"{row['physics_ms_per_step']:.3f} ms/physics step, {row['speed_over_first']:.2f}x the first row's speed"
+        )
     g = r["integrator"]
     lines.append(
         f"integrator: discrete {g['discrete']['loop_real_time_factor']:.2f}x real time, implicitfast (round 1) "

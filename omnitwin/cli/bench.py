@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
 from omnitwin.analysis.bench import DEFAULT_SCENARIO, bench, format_report, lane_packages_scenario
-from omnitwin.cli.args import floor_size, int_in_range, positive_float
+from omnitwin.analysis.bench_twin import SideRun
+from omnitwin.cli.args import UsageError, floor_size, int_in_range, positive_float
 from omnitwin.io.atomic import write_json_atomic
 from omnitwin.model.floor import Floor
 from omnitwin.scenario.load import load_scenario
@@ -29,8 +31,28 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--members", type=_members_arg, default=64, help="ideal batch size (default 64)")
     p.add_argument("--short", type=positive_float("--short"), default=3.0, help="simulated seconds of the batch, concurrency and scaling rows")
     p.add_argument("--scaling", action="store_true", help="also the twin's cost against packages (1..24) and floor area")
+    p.add_argument(
+        "--side-by-side",
+        action="append",
+        default=[],
+        metavar="LABEL=PYTHON[:TREE]",
+        help="also run the scenario file with this interpreter (e.g. another MuJoCo version) and code tree, beside this one; repeatable",
+    )
     p.add_argument("--json", help="write the figures to this file")
     p.set_defaults(func=cmd_bench)
+
+
+def _side_run(text: str) -> SideRun:
+    """LABEL=PYTHON[:TREE] -> SideRun; the interpreter and the tree must exist."""
+    label, sep, rest = text.partition("=")
+    python, _, tree = rest.partition(":")
+    if not sep or not label or not python:
+        raise UsageError(f"--side-by-side: {text!r} is not LABEL=PYTHON[:TREE]")
+    if shutil.which(python) is None:
+        raise UsageError(f"--side-by-side: no interpreter {python!r}")
+    if tree and not Path(tree, "omnitwin").is_dir():
+        raise UsageError(f"--side-by-side: {tree!r} holds no omnitwin package")
+    return SideRun(label, python, tree or None)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -43,8 +65,17 @@ def cmd_bench(args: argparse.Namespace) -> int:
         scenario = scenario.with_overrides(duration_s=args.duration)
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    side = [_side_run(text) for text in args.side_by_side]
     report = bench(
-        scenario, record=not args.no_record, layout=args.layout, levers=args.levers, members=args.members, short_s=args.short, with_scaling=args.scaling
+        scenario,
+        record=not args.no_record,
+        layout=args.layout,
+        levers=args.levers,
+        members=args.members,
+        short_s=args.short,
+        with_scaling=args.scaling,
+        side_runs=side,
+        scenario_path=args.scenario,
     )
     print(format_report(report))
     if args.json:

@@ -87,7 +87,9 @@ class MujocoPlant:
     (default :func:`omnitwin.engines.mujoco.window.window_slots_needed`); mask_parked_slots: point
     parked slots' package-roller pairs at the sink geom; sleep_parked_slots: let parked window
     slots sleep (MuJoCo's sleeping islands; each fall-asleep re-solves the step, which moves the
-    window off the full layout by ~0.4 mm in 2.6 s, so it is off; docs/validation.md); model: an already compiled model of exactly these inputs
+    window off the full layout by ~0.4 mm in 2.6 s, so it is off; docs/validation.md);
+    fixed_window: per package, the floor wheels the window holds for ever (bench's physical-limit
+    model; the pool then never follows the packages); model: an already compiled model of exactly these inputs
     and layout (skips :func:`omnitwin.engines.mujoco.cache.compile_cached`); use_cache:
     read/write the .mjb cache.
     """
@@ -105,6 +107,7 @@ class MujocoPlant:
         n_slots: int | None = None,
         mask_parked_slots: bool = True,
         sleep_parked_slots: bool = False,
+        fixed_window: Sequence[np.ndarray] | None = None,
         model: mujoco.MjModel | None = None,
         use_cache: bool = True,
     ) -> None:
@@ -146,6 +149,7 @@ class MujocoPlant:
         self._size_xy = np.array([p.size_xy for p in self.packages]).reshape(-1, 2)
         self._height_m = np.array([p.height_m for p in self.packages])
         self._r_w = params.wheel.radius_m
+        self._fixed_window = None if fixed_window is None else [np.asarray(w, dtype=np.int64) for w in fixed_window]
         self.slots = SlotPool(
             m,
             self.data,
@@ -328,5 +332,10 @@ class MujocoPlant:
         return MatchedFreeWheels(self.params, live, dead, self.physics_dt_s)
 
     def _update_window(self, duration_s: float) -> None:
-        spin = np.linalg.norm(np.stack([self.data.qvel[self.index.pkg_dof + 3 + k] for k in range(3)], axis=1), axis=1) if self.packages else np.zeros(0)
+        if self._fixed_window is not None:
+            self.slots.assign(self._fixed_window, duration_s)
+            return
+        # world yaw rate of each box: its free joint's local angular velocity turned by its orientation
+        w_local = self.data.qvel[self.index.pkg_dof[:, None] + np.arange(3, 6)]
+        spin = np.abs(np.einsum("nj,nj->n", self.data.xmat[self.index.pkg_body, 6:9], w_local))
         self.slots.update(self.package_poses(), self.package_velocities(), spin, self._size_xy, duration_s)

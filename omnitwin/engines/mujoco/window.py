@@ -39,6 +39,8 @@ WINDOW_MARGIN_M = 0.12
 WINDOW_SAFETY_M = 0.01
 # The reach of a step is rounded up to this [m], so the footprint index keeps a few sizes only.
 REACH_QUANTUM_M = 0.01
+# A roller's pair points at a box only if it can reach it within the step (see SlotPool._rollers_close), with this to spare [m].
+ROLLER_SAFETY_M = 0.002
 # Pool sizing: most wheel centres in the grown footprint over POSE_SAMPLES^2 positions in one
 # lattice cell x YAW_SAMPLES yaws, plus POOL_SPARE_FRACTION and POOL_SPARE_WHEELS for poses
 # between the samples.
@@ -156,7 +158,9 @@ class SlotPool:
             self._wheel_quat = np.column_stack([np.cos(th / 2), np.zeros_like(th), np.zeros_like(th), np.sin(th / 2)])
             model.tree_sleep_policy[idx.slot_tree] = SLEEP_PARKED
         self._pair_body2 = model.geom_bodyid[model.pair_geom2] if model.npair else np.zeros(0, dtype=np.int64)
-        self._targets = np.full((n_slot, idx.slot_pairs.shape[1] if window else 0), idx.sink_geom, dtype=np.int64)
+        self._roller_geoms = model.pair_geom2[idx.slot_pairs[:, 0, :]] if model.npair else np.zeros((n_slot, 0), dtype=np.int64)  # (P, R)
+        self._orbit_m = float(np.max(np.linalg.norm(model.body_pos[model.geom_bodyid[self._roller_geoms[0]]], axis=1))) if model.npair else 0.0
+        self._pairs_per_roller = idx.slot_pairs.shape[1] if window else 0
         for s in range(n_slot):
             if self.slot_unit[s] >= 0:
                 self._configure_faults(s)
@@ -191,7 +195,12 @@ class SlotPool:
         """Give slots to the wheels the (n, 3) package poses can reach in duration_s, take them from
         the others, and point the pairs of every slot at the packages near its wheel."""
         reach = self.step_reach_m(velocities, spin_rad_s, size_xy, duration_s)
-        near = self.floor.wheels_under(poses, size_xy + 2 * reach[:, None]) if len(poses) else []
+        self.assign(self.floor.wheels_under(poses, size_xy + 2 * reach[:, None]) if len(poses) else [], duration_s)
+
+    def assign(self, near: list[np.ndarray], duration_s: float) -> None:
+        """Slots for exactly the wheels of ``near`` (per package, the floor wheels it can touch) and
+        those touching a package; the others are parked. Pairs point at the packages near or touching,
+        from the rollers that can reach them in the next duration_s [s] (0: every roller)."""
         needed = np.zeros(self.floor.n_wheels, dtype=bool)
         for wheels in near:
             needed[wheels] = True
@@ -220,7 +229,9 @@ class SlotPool:
             self._configure_faults(s)
         if len(new_wheels):
             self.push(slots)
-        self._point_pairs(near, touching)
+        fresh = np.zeros(self.n_slots, dtype=bool)
+        fresh[slots] = True
+        self._point_pairs(near, touching, duration_s, fresh)
 
     def _touching(self) -> np.ndarray:
         """(P, n) bool: slot s has a contact with package i now."""
@@ -235,25 +246,49 @@ class SlotPool:
                 touching[s[hit, a], p[hit, b]] = True
         return touching
 
-    def _point_pairs(self, near: list[np.ndarray], touching: np.ndarray) -> None:
-        """Targets of every slot's K pairs per roller: the packages near or touching its wheel, else the sink."""
-        if not self.window or self._targets.shape[1] == 0:
+    def _point_pairs(self, near: list[np.ndarray], touching: np.ndarray, duration_s: float, fresh: np.ndarray) -> None:
+        """Targets of every slot's K pairs per roller: the packages near or touching its wheel whose
+        box that roller can reach during the next duration_s (:meth:`_rollers_close`), else the sink."""
+        if not self.window or self._pairs_per_roller == 0:
             return
         touch = touching.copy()
         for i, wheels in enumerate(near):
             touch[self.unit_slot[wheels], i] = True
-        self._targets[slice(None) if self._mask_parked else self.active()] = self.idx.sink_geom
         counts = touch.sum(axis=1)
-        if np.any(counts > self._targets.shape[1]):
-            raise RuntimeError(f"a wheel is near {int(np.max(counts))} packages; the window model has pairs for {self._targets.shape[1]}")
+        if np.any(counts > self._pairs_per_roller):
+            raise RuntimeError(f"a wheel is near {int(np.max(counts))} packages; the window model has pairs for {self._pairs_per_roller}")
+        m, pairs, sink = self.model, self.idx.slot_pairs, self.idx.sink_geom
+        geom1 = np.full(pairs.shape, sink, dtype=np.int64)  # (P, K, R)
+        if not self._mask_parked:
+            parked = ~self.active()
+            geom1[parked] = m.pair_geom1[pairs[parked]]
         slot, pkg = np.nonzero(touch)
         rank = np.arange(len(slot)) - np.searchsorted(slot, slot)  # k-th package of its slot
-        self._targets[slot, rank] = self.idx.pkg_geom[pkg]
-        m, pairs = self.model, self.idx.slot_pairs
-        geom1 = np.broadcast_to(self._targets[:, :, None], pairs.shape)
+        close = self._rollers_close(slot, pkg, duration_s) | fresh[slot, None] | touching[slot, pkg][:, None]
+        geom1[slot, rank] = np.where(close, self.idx.pkg_geom[pkg][:, None], sink)
         m.pair_geom1[pairs] = geom1
         # signature as MuJoCo's compiler writes it: (body1 << 16) + body2, body1 < body2
         m.pair_signature[pairs] = (m.geom_bodyid[geom1] << 16) + self._pair_body2[pairs]
+
+    def _rollers_close(self, slot: np.ndarray, pkg: np.ndarray, duration_s: float) -> np.ndarray:
+        """(C, R) bool: roller r of slot slot[c] can touch package pkg[c]'s box within duration_s plus
+        one physics step (positions are the last step's kinematics): its centre within its bounding
+        radius, the box's and the roller's motion over that time, and ROLLER_SAFETY_M of the box."""
+        if duration_s <= 0 or len(slot) == 0:
+            return np.ones((len(slot), self._roller_geoms.shape[1]), dtype=bool)
+        d, m, idx = self.data, self.model, self.idx
+        g = self._roller_geoms[slot]  # (C, R)
+        body = idx.pkg_body[pkg]
+        rot = d.xmat[body].reshape(-1, 3, 3)
+        rel = np.einsum("cji,crj->cri", rot, d.geom_xpos[g] - d.xpos[body][:, None, :])  # box frame
+        half = m.geom_size[idx.pkg_geom[pkg]][:, None, :]
+        dist = np.linalg.norm(rel - np.clip(rel, -half, half), axis=2)
+        dof = idx.pkg_dof[pkg][:, None]
+        spin = np.linalg.norm(d.qvel[dof + np.arange(3, 6)], axis=1)
+        box_speed = np.linalg.norm(d.qvel[dof + np.arange(3)], axis=1) + spin * np.linalg.norm(half[:, 0], axis=1)
+        roller_speed = np.abs(d.qvel[idx.axle_dof[slot, 0]]) * self._orbit_m
+        horizon = duration_s + m.opt.timestep
+        return dist <= m.geom_rbound[g] + ((box_speed + roller_speed) * horizon + ROLLER_SAFETY_M)[:, None]
 
     def push(self, slots: np.ndarray, reset_rollers: bool = True) -> None:
         """Floor wheel state -> MuJoCo hubs of the given slots (and their rollers to rest)."""

@@ -1,0 +1,149 @@
+"""Figures of `omnitwin bench` about the twin's window against its physical limit, and side-by-side
+runs of other interpreters (MuJoCo versions) or code trees, each measured in the same bench run.
+
+* physical limit (``twin.limit_ratio``): the scenario runs on the window layout for a while; from
+  that state the window plant and a plant holding only the wheels under the boxes (a fixed window,
+  no pool) are stepped with the same voltages for the same control steps, one after the other, each
+  several times; the ratio of their best wall times per physics step is the window's overhead.
+* side by side: each (label, python, code tree) runs the scenario in a subprocess (the snippet
+  below uses only the API every tree since round 1 has), interleaved and repeated, so slow drifts
+  of a shared machine reach every row alike.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import subprocess
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.model.params import parameter_set
+from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.runner import run_scenario
+
+LIMIT_WARM_S = 1.0  # the state the comparison starts from: this far into the scenario
+LIMIT_CONTROL_STEPS = 5  # per block: the last voltages held longer would be another scenario
+LIMIT_REPEATS = 6
+
+
+def _copy_package_state(src: MujocoPlant, dst: MujocoPlant) -> None:
+    """Free-joint qpos (7) and qvel (6) of every package, and every floor wheel's state."""
+    for i, j in zip(src.index.pkg_qpos, dst.index.pkg_qpos, strict=True):
+        dst.data.qpos[j : j + 7] = src.data.qpos[i : i + 7]
+    for i, j in zip(src.index.pkg_dof, dst.index.pkg_dof, strict=True):
+        dst.data.qvel[j : j + 6] = src.data.qvel[i : i + 6]
+    dst.set_state(wheel_speeds_rad_s=src.wheel_speeds_rad_s(), wheel_currents_a=src.wheel_currents_a())
+
+
+def _applied_voltages(plant: MujocoPlant) -> np.ndarray:
+    """(n_wheels,) the terminal voltages of the last step, as MuJoCo's ctrl holds them."""
+    v = np.zeros(plant.n_wheels)
+    active = np.flatnonzero(plant.slots.active())
+    v[plant.slots.slot_wheels(active).reshape(-1)] = plant.data.ctrl[plant.index.motor[active].reshape(-1)] / plant.slots.voltage_scale
+    return v
+
+
+def _timed_steps(plant: MujocoPlant, voltages: np.ndarray, control_s: float, steps: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        plant.step(voltages, control_s)
+    return time.perf_counter() - t0
+
+
+def limit_ratio(
+    scenario: Scenario, warm_s: float = LIMIT_WARM_S, steps: int = LIMIT_CONTROL_STEPS, repeats: int = LIMIT_REPEATS, plant_options: dict | None = None
+) -> dict:
+    """The window plant's wall time per physics step over that of a plant holding only the wheels
+    under the boxes (at the start; a fixed window), both started from the same state (the scenario
+    after warm_s on the window layout) and held at its last voltages; blocks of ``steps`` control
+    steps alternate between the two, ``repeats`` times, and the wall times are summed.
+    plant_options: extra MujocoPlant options of the window (e.g. sleep_parked_slots)."""
+    params = parameter_set(scenario.parameter_set)
+    warm = scenario.with_overrides(duration_s=min(warm_s, scenario.duration_s))
+    out: dict = {}
+
+    def measure(window: MujocoPlant) -> None:  # before the run closes the plant
+        voltages = _applied_voltages(window)
+        poses = window.package_poses()
+        under = window.floor.wheels_under(poses, np.array([p.size_xy for p in window.packages]))
+        out["n_under"] = n_under = len(np.unique(np.concatenate(under)))
+        boxes = [dataclasses.replace(b, start_xyyaw=tuple(float(c) for c in pose)) for b, pose in zip(window.packages, poses, strict=True)]
+        limit = MujocoPlant(window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n_under, 1), fixed_window=under)
+        _copy_package_state(window, limit)
+        out["used"], out["slots"] = int(np.count_nonzero(window.slots.active())), window.n_slots
+        out["window"] = out["limit"] = 0.0
+        for _ in range(repeats):
+            out["window"] += _timed_steps(window, voltages, scenario.control_period_s, steps)
+            out["limit"] += _timed_steps(limit, voltages, scenario.control_period_s, steps)
+        out["warnings"] = window.warning_count() + limit.warning_count()
+        limit.close()
+
+    run_scenario(warm, "mujoco", params=params, plant_options={"layout": "window", **(plant_options or {})}, inspect_plant=measure)
+    n_phys = repeats * steps * round(scenario.control_period_s / scenario.physics_step_s)
+    return {
+        "warm_s": warm.duration_s,
+        "control_steps": repeats * steps,
+        "window_slots": out["slots"],
+        "window_slots_active": out["used"],
+        "wheels_under_boxes": out["n_under"],
+        "window_ms_per_physics_step": 1e3 * out["window"] / n_phys,
+        "limit_ms_per_physics_step": 1e3 * out["limit"] / n_phys,
+        "limit_ratio": out["window"] / out["limit"],
+        "warnings": out["warnings"],
+    }
+
+
+# Runs in the subprocess of each side-by-side row: only load_scenario, run_scenario(stage_times_s)
+# and the result's t_s, which every code tree since round 1 has.
+SIDE_BY_SIDE_SNIPPET = """
+import json, sys, time
+import mujoco
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.runner import run_scenario
+sc = load_scenario(sys.argv[1]).with_overrides(duration_s=float(sys.argv[2]))
+run_scenario(sc.with_overrides(duration_s=0.1), "mujoco")  # the model into the cache, the code warm
+stages = {}
+t0 = time.perf_counter()
+r = run_scenario(sc, "mujoco", stage_times_s=stages)
+wall = time.perf_counter() - t0
+loop = sum(sum(v) for v in stages.values())
+steps = round(sc.duration_s / sc.physics_step_s)
+print(json.dumps({"mujoco": mujoco.__version__, "sim_s": float(r.t_s[-1]), "real_time_factor": float(r.t_s[-1]) / wall,
+                  "loop_real_time_factor": float(r.t_s[-1]) / loop, "physics_ms_per_step": 1e3 * sum(stages["physics"]) / steps}))
+"""
+
+
+@dataclasses.dataclass(frozen=True)
+class SideRun:
+    """One side-by-side row: a label, the python interpreter, and the code tree (None: this one)."""
+
+    label: str
+    python: str
+    tree: str | None = None
+
+
+def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[SideRun], repeats: int = 2) -> dict:
+    """Each run's twin speed on the scenario file (duration_s simulated), in subprocesses, rows
+    interleaved ``repeats`` times; per row the best of its repeats, and its speed over the first row's."""
+    here = str(Path(__file__).resolve().parents[2])
+    samples: dict[str, list[dict]] = {r.label: [] for r in runs}
+    for _ in range(repeats):
+        for r in runs:
+            env = {**os.environ, "PYTHONPATH": r.tree or here}
+            out = subprocess.run(
+                [r.python, "-c", SIDE_BY_SIDE_SNIPPET, str(scenario_path), repr(duration_s)], env=env, capture_output=True, text=True, check=True
+            )
+            samples[r.label].append(json.loads(out.stdout.strip().splitlines()[-1]))
+    rows = []
+    for r in runs:
+        best = max(samples[r.label], key=lambda x: x["loop_real_time_factor"])
+        rows.append({"label": r.label, "python": r.python, "tree": r.tree or here, **best, "repeats": repeats})
+    for row in rows:
+        row["speed_over_first"] = row["loop_real_time_factor"] / rows[0]["loop_real_time_factor"]
+    return {"scenario": str(scenario_path), "duration_s": duration_s, "rows": rows}
