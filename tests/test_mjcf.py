@@ -402,3 +402,34 @@ def test_window_pairs_carry_the_broad_phase_contact_parameters(params):
     assert np.all(window.pair_dim == c.dim)
     rollers = window.pair_geom2
     assert not np.any(window.geom_contype[rollers] | window.geom_conaffinity[rollers])
+
+
+@pytest.mark.parametrize("floor", [ONE_MODULE, FLOOR_2X2, Floor(1.2, 0.9)], ids=["one_module", "floor_2x2", "1.2x0.9"])
+def test_floor_xml_compiles_to_the_floor_spec_model(floor):
+    """build-model writes the full floor's XML row by row (floor_xml, so that MjSpec.to_xml never
+    compiles the whole floor): it must compile to exactly the model of build_floor_spec."""
+    box = BoxBody("box", 0.3, 0.2, 0.2, 2.0, (0.2, 0.15, 0.0))
+    from_spec = mjcf.build_floor_spec(floor, PHYSICAL, [box]).compile()
+    from_xml = mujoco.MjModel.from_xml_string(mjcf.floor_xml(floor, PHYSICAL, [box]), {f"assets/{k}": v for k, v in parts.mesh_assets(PHYSICAL).items()})
+    for attr in ("nbody", "njnt", "ngeom", "nu", "nv", "nmesh"):
+        assert getattr(from_xml, attr) == getattr(from_spec, attr), attr
+    for attr in (
+        "body_pos",
+        "body_quat",
+        "body_mass",
+        "body_inertia",
+        "geom_size",
+        "geom_pos",
+        "geom_type",
+        "geom_contype",
+        "geom_solref",
+        "geom_friction",
+        "dof_damping",
+        "actuator_gainprm",
+        "actuator_biasprm",
+        "actuator_dynprm",
+        "jnt_axis",
+    ):
+        np.testing.assert_array_equal(getattr(from_xml, attr), getattr(from_spec, attr), err_msg=attr)
+    for i in range(from_spec.nbody):
+        assert from_xml.body(i).name == from_spec.body(i).name

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+import time
 from pathlib import Path
 
 from omnitwin.cli.args import UsageError, floor_size, positive_int
@@ -35,9 +37,17 @@ def cmd_build_model(args: argparse.Namespace) -> int:
     n_slots = (args.slots or 1) if args.layout == "window" else None
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} exists and is not a directory")
-    scene = build.write_model(floor, params, args.out, n_slots=n_slots)
+    started = time.perf_counter()
+
+    def say(what: str) -> None:  # progress of a long build, on stderr
+        print(f"build-model: {what} ({time.perf_counter() - started:.0f} s)", file=sys.stderr, flush=True)
+
+    scene = build.write_model(floor, params, args.out, n_slots=n_slots, progress=lambda done, total: say(f"scene.xml: {done}/{total} modules"))
+    spec = build.build_spec(floor, params, n_slots=n_slots, progress=lambda done, total: say(f"scene.mjb: {done}/{total} modules added"))
+    say("compiling")
     mjb = args.out / "scene.mjb"
-    save_mjb_atomic(build.build_spec(floor, params, n_slots=n_slots).compile(), mjb)
+    save_mjb_atomic(spec.compile(), mjb)
+    say(f"wrote {mjb}")
     print(scene)
     print(mjb)
     return 0

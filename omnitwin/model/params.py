@@ -137,6 +137,9 @@ class DriveLimits:
         return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
 
 
+CONTACT_SETS = ("default", "low_damping")
+
+
 @dataclass(frozen=True)
 class ConveyorParams:
     """Everything physical about the conveyor floor; one named set per ``parameter_set`` key."""
@@ -147,6 +150,13 @@ class ConveyorParams:
     module: ModuleGeometry = field(default_factory=ModuleGeometry)
     friction: FrictionParams = field(default_factory=FrictionParams)
     drive: DriveLimits = field(default_factory=DriveLimits)
+    # The twin's contact model, one of CONTACT_SETS (values in engines/mujoco/build.py): "default",
+    # or "low_damping" for slip studies (a box sliding on the rollers lifts 16x less; docs/validation.md).
+    contact: str = "default"
+
+    def __post_init__(self) -> None:
+        if self.contact not in CONTACT_SETS:
+            raise ValueError(f"ConveyorParams.contact must be one of {', '.join(CONTACT_SETS)}, got {self.contact!r}")
 
     def no_load_speed_rad_s_per_v(self) -> float:
         """Steady free-wheel speed per volt: V = (R zeta / Kt + Kb) omega."""

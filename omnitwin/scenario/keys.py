@@ -13,7 +13,7 @@ from dataclasses import fields, replace
 from controllers.conveyor import TRACKING_KINDS
 from controllers.fstc import FstcParams
 from controllers.pose import YAW_MODES
-from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.model.params import CONTACT_SETS, PARAMETER_SETS
 from omnitwin.model.trajectory import NAMED_CURVES
 from omnitwin.scenario.fields import NAME_RULE, REQUIRED, Field
 from omnitwin.scenario.schema import DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, DROPOUT_POLICIES
@@ -65,6 +65,7 @@ TOP = {
     "expect": Field("table", "[expect] (scenario/expect.py)", {}),
     "faults": Field("table", "[faults]", {}),
     "limits": Field("table", "[limits]", {}),
+    "twin": Field("table", "[twin] (the MuJoCo twin's model options)", {}),
     "feed": Field("table", "[feed]"),
 }
 FLOOR = {
@@ -89,6 +90,9 @@ LIMITS = {
     "max_voltage_v": _pos("drive voltage limit [V]", 1e4),
     "max_rim_speed_m_per_s": _pos("wheel rim speed limit [m/s]", 100.0),
     "max_rim_accel_m_per_s2": _pos("wheel rim acceleration limit [m/s^2]", 1e5),
+}
+TWIN = {
+    "contact": Field("choice", "contact model: 'default', or 'low_damping' for slip studies", "default", choices=CONTACT_SETS, what="contact set"),
 }
 FEED = {
     "pool": Field("integer", f"package slots recycled (packages + pool <= {MAX_PACKAGES})", REQUIRED, lo=1, hi=MAX_PACKAGES),
@@ -140,6 +144,7 @@ SECTIONS = {
     "feed.": FEED,
     "faults.": FAULTS,
     "limits.": LIMITS,
+    "twin.": TWIN,
     "pid.": PID,
     "fstc.": FSTC,
 }

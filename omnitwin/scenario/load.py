@@ -44,6 +44,7 @@ from omnitwin.scenario.keys import (
     PID,
     SENSING,
     TOP,
+    TWIN,
 )
 from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's public types)
@@ -118,6 +119,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     floor = Floor(**validate(top["floor"], FLOOR, "floor.", fail))
     sensing = _sensing(top["sensing"], fail)
     limits = DriveLimits(**validate(top["limits"], LIMITS, "limits.", fail))
+    twin_contact = validate(top["twin"], TWIN, "twin.", fail)["contact"]
     fstc = FstcParams(**validate(top["fstc"], FSTC, "fstc.", fail))
     pid = validate(top["pid"], PID, "pid.", fail)
 
@@ -152,6 +154,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         pid_closed_loop_time_constant_s=pid["closed_loop_time_constant_s"],
         faults=faults,
         limits=limits,
+        twin_contact=twin_contact,
         feed=feed,
         expect=top["expect"],
         **timing,

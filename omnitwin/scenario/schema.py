@@ -100,6 +100,7 @@ class Scenario:
     pid_closed_loop_time_constant_s: float
     faults: FaultSpec = FaultSpec()
     limits: DriveLimits = DriveLimits()
+    twin_contact: str = "default"  # [twin] contact: ConveyorParams.contact of the twin's runs
     feed: FeedSpec | None = None
     expect: dict[str, Any] = field(default_factory=dict)
     member: int = 0  # ensemble member: 0 is the file as written (omnitwin/scenario/members.py)

@@ -6,6 +6,7 @@ control period. Controllers see only the camera's measured poses.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import time
@@ -137,6 +138,8 @@ def run_scenario(
     read MuJoCo's stage timers there)."""
     check_run_size(scenario)  # before anything is opened: a --duration override may have grown it
     params = params or parameter_set(scenario.parameter_set)
+    if params.contact != scenario.twin_contact:  # the scenario's [twin] contact wins
+        params = dataclasses.replace(params, contact=scenario.twin_contact)
     context = RunContext(scenario, engine, params, scenario.seed)
     wall_start = time.perf_counter()
     faults = wheel_faults(scenario)

@@ -1,10 +1,11 @@
 """MJCF generator for the conveyor floor, built with ``mujoco.MjSpec``.
 
-One module (hexagonal chassis, three omni-wheels, their motors) is built once as its own spec
-(:func:`build_module_spec`) and attached once per module with a name prefix: ``m<k>_`` for floor
-module k (:func:`build_floor_spec`, the full floor) or ``slot<p>_`` for a movable module slot
-(:func:`build_window_spec`, used by the engine's window layout on big floors). Packages (free
-boxes) and static obstacles are added to the scene directly.
+A module (hexagonal chassis, three omni-wheels, their motors) is added to the scene once per
+module with a name prefix, ``m<k>_`` for floor module k (:func:`build_floor_spec`, the full
+floor), and a single wheel once per window slot, ``slot<p>_`` (:func:`build_window_spec`, the
+engine's window layout on big floors). Elements are added directly rather than by attaching a
+module spec: MjSpec.attach and to_xml grew quadratically with the parent. Packages (free boxes)
+and static obstacles are added to the scene directly too.
 
 Geometry of a wheel (section II of the paper):
 
@@ -36,7 +37,8 @@ import argparse
 import math
 import os
 import sys
-from collections.abc import Sequence
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import mujoco
@@ -56,6 +58,12 @@ CONTACT_CONDIM = 3
 # critical damping: a 2 kg package sinks ~0.01 mm into the rollers, far below the 1 mm ripple budget.
 CONTACT_SOLREF = (0.004, 1.0)
 CONTACT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)  # MuJoCo's default
+# Named contact sets (ConveyorParams.contact): (solref, impratio), applied to the compiled model by
+# apply_contact_set. "low_damping": a direct solref (stiffness 1e5, damping 20) with impratio 100
+# cuts the lift of a sliding box 16x and keeps the physical set's validate items, but breaks the
+# paper set's steady speed and transfer (issue 22; docs/validation.md): for slip studies only.
+LOW_DAMPING_SOLREF = (-1e5, -20.0)
+LOW_DAMPING_IMPRATIO = 100.0
 # Elliptic friction cones with impratio > 1 make the friction dimensions stiffer than the normal
 # one, which keeps the soft-contact creep (slip under a tangential load) small.
 IMPRATIO = 10.0
@@ -84,6 +92,22 @@ OBSTACLE_CONTYPE, OBSTACLE_CONAFFINITY = BIT_OBSTACLE, 0
 TORSIONAL_FRICTION = 0.005
 ROLLING_FRICTION = 0.0001
 VISUAL_GROUP = 1  # visual-only geoms (chassis, hubs, ground); collision geoms stay in group 0
+
+
+def contact_set(name: str) -> tuple[tuple[float, float], float]:
+    """(solref, impratio) of a named contact set (ConveyorParams.contact)."""
+    sets = {"default": (CONTACT_SOLREF, IMPRATIO), "low_damping": (LOW_DAMPING_SOLREF, LOW_DAMPING_IMPRATIO)}
+    return sets[name]
+
+
+def apply_contact_set(model: mujoco.MjModel, name: str) -> None:
+    """Every geom's and explicit pair's solref, and the impratio, of the named set (the compiled
+    model holds "default"; contact parameters are mixed per contact at run time)."""
+    solref, impratio = contact_set(name)
+    model.geom_solref[:] = solref
+    if model.npair:
+        model.pair_solref[:] = solref
+    model.opt.impratio = impratio
 
 
 def n_bodies(n_modules: int, params: ConveyorParams, n_boxes: int) -> int:
@@ -158,8 +182,9 @@ def _add_assets(spec: mujoco.MjSpec, params: ConveyorParams) -> None:
     spec.add_mesh(name="chassis", file=parts.CHASSIS_MESH_FILE)
 
 
-def _add_rollers(hub: mujoco.MjsBody, j: int, params: ConveyorParams, classes: dict[str, mujoco.MjsDefault]) -> None:
-    """Wheel j's two staggered rows of passive rollers, each on its hinge along the rim tangent."""
+def _add_rollers(hub: mujoco.MjsBody, j: int, params: ConveyorParams, classes: dict[str, mujoco.MjsDefault], prefix: str = "") -> list[mujoco.MjsGeom]:
+    """Wheel j's two staggered rows of passive rollers, each on its hinge along the rim tangent;
+    returns their collision geoms."""
     w = params.wheel
     n = w.roller_count
     lay = parts.roller_layout(params)
@@ -169,13 +194,14 @@ def _add_rollers(hub: mujoco.MjsBody, j: int, params: ConveyorParams, classes: d
         if parts.ROLLER_SHAPE == "ellipsoid"
         else {"type": mujoco.mjtGeom.mjGEOM_MESH, "meshname": "roller"}
     )
+    geoms = []
     for row in range(2):
         z_off = (-0.25 if row == 0 else 0.25) * w.width_m
         for i in range(n):
             phi = 2 * math.pi * i / n + (math.pi / n if row else 0.0)
             radial = np.array([math.cos(phi), math.sin(phi), 0.0])
             tangent = np.array([-math.sin(phi), math.cos(phi), 0.0])
-            name = names.roller_local_name(j, row, i)
+            name = prefix + names.roller_local_name(j, row, i)
             roller = hub.add_body(
                 name=name,
                 pos=[lay["c"] * radial[0], lay["c"] * radial[1], z_off],
@@ -186,11 +212,23 @@ def _add_rollers(hub: mujoco.MjsBody, j: int, params: ConveyorParams, classes: d
             roller.mass = parts.ROLLER_MASS_KG
             roller.inertia = i_roller
             roller.add_joint(classes[names.CLASS_ROLLER], name=name + "_hinge")
-            roller.add_geom(classes[names.CLASS_ROLLER], name=name + "_geom", **shape, rgba=[0.9, 0.45, 0.1, 1] if row == 0 else [0.95, 0.6, 0.2, 1])
+            rgba = [0.9, 0.45, 0.1, 1] if row == 0 else [0.95, 0.6, 0.2, 1]
+            geoms.append(roller.add_geom(classes[names.CLASS_ROLLER], name=name + "_geom", **shape, rgba=rgba))
+    return geoms
 
 
-def _add_wheel(spec: mujoco.MjSpec, parent: mujoco.MjsBody, j: int, th: float, xy: Sequence[float], params: ConveyorParams, classes: dict) -> None:
-    """Wheel j (hub on its actuated hinge, 2 x n rollers, dcmotor) at xy [m] with axle angle th [rad]."""
+def _add_wheel(
+    spec: mujoco.MjSpec,
+    parent: mujoco.MjsBody,
+    j: int,
+    th: float,
+    xyz: Sequence[float],
+    params: ConveyorParams,
+    classes: dict,
+    prefix: str = "",
+) -> tuple[mujoco.MjsBody, list[mujoco.MjsGeom]]:
+    """Wheel j (hub on its actuated hinge, 2 x n rollers, dcmotor), element names ``prefix`` +
+    local name, with its axle at xyz [m] and axle angle th [rad]; returns the hub and its roller geoms."""
     w = params.wheel
     lay = parts.roller_layout(params)
     i_hub = parts.hub_inertia_kg_m2(params)
@@ -198,58 +236,50 @@ def _add_wheel(spec: mujoco.MjSpec, parent: mujoco.MjsBody, j: int, th: float, x
     axle = -np.array([math.cos(th), math.sin(th), 0.0])
     drive = np.array([-math.sin(th), math.cos(th), 0.0])
     # Hub frame: x up, y along the drive direction, z along the hinge axis.
-    hub = parent.add_body(
-        name=names.wheel_local_name(j, "hub"),
-        pos=[float(xy[0]), float(xy[1]), parts.AXLE_HEIGHT_M],
-        quat=_frame_quat(np.array([0.0, 0.0, 1.0]), drive, axle),
-    )
+    hub = parent.add_body(name=prefix + names.wheel_local_name(j, "hub"), pos=[float(c) for c in xyz], quat=_frame_quat(np.array([0.0, 0.0, 1.0]), drive, axle))
     hub.explicitinertial = True
     hub.ipos = [0, 0, 0]
     hub.mass = parts.HUB_MASS_KG
     hub.inertia = [0.6 * i_hub, 0.6 * i_hub, i_hub]  # only Izz (about the axle) matters
-    hub.add_joint(classes[names.CLASS_AXLE], name=names.wheel_local_name(j, "axle"))
+    hub.add_joint(classes[names.CLASS_AXLE], name=prefix + names.wheel_local_name(j, "axle"))
     hub.add_geom(
         classes[names.CLASS_VISUAL],
-        name=names.wheel_local_name(j, "hub_visual"),
+        name=prefix + names.wheel_local_name(j, "hub_visual"),
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         size=[0.8 * lay["c"], 0.5 * w.width_m, 0],
         rgba=[0.2, 0.2, 0.25, 1],
     )
-    _add_rollers(hub, j, params, classes)
-    motor = spec.add_actuator(name=names.wheel_local_name(j, "motor"), target=names.wheel_local_name(j, "axle"), trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    rollers = _add_rollers(hub, j, params, classes, prefix)
+    motor = spec.add_actuator(
+        classes["main"], name=prefix + names.wheel_local_name(j, "motor"), target=prefix + names.wheel_local_name(j, "axle"), trntype=mujoco.mjtTrn.mjTRN_JOINT
+    )
     motor.set_to_dcmotor(
         motorconst=[k_motor, k_motor],
         resistance=params.motor.resistance_ohm,
         inductance=[params.motor.inductance_h, 0.0],
     )
+    return hub, rollers
+
+
+def _add_module(spec: mujoco.MjSpec, centre_xy: Sequence[float], params: ConveyorParams, classes: dict, prefix: str = "") -> None:
+    """One module centred at centre_xy [m]: the (visual) chassis and its three wheels."""
+    geo = params.module
+    cx, cy = (float(c) for c in centre_xy)
+    visual = classes[names.CLASS_VISUAL]
+    mesh = {"type": mujoco.mjtGeom.mjGEOM_MESH, "meshname": "chassis"}
+    spec.worldbody.add_geom(visual, name=prefix + "chassis_visual", **mesh, pos=[cx, cy, 0.0], rgba=[0.55, 0.57, 0.6, 1])
+    for j, (th, (x, y)) in enumerate(zip(geo.wheel_angles_rad, geo.wheel_offsets_xy, strict=True)):
+        _add_wheel(spec, spec.worldbody, j, th, (cx + x, cy + y, parts.AXLE_HEIGHT_M), params, classes, prefix)
 
 
 def build_module_spec(params: ConveyorParams) -> mujoco.MjSpec:
-    """One module at the origin: static chassis body, three hubs on actuated hinges, 2 x n rollers each.
-
-    The geoms reference the meshes 'roller' and 'chassis', which only the floor spec defines (one
-    copy each): attaching prefixes the references, and :func:`build_floor_spec` points them back.
-    Likewise for the default classes (:func:`add_default_classes`).
-    """
-    geo = params.module
+    """One module at the origin as its own spec: chassis geom, three hubs on actuated hinges,
+    2 x n rollers each (for attaching elsewhere; the floor and window specs add their wheels
+    directly, since MjSpec.attach and to_xml grow quadratically with the parent). Its geoms
+    reference the meshes 'chassis' and 'roller', which the parent must define."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
-    classes = add_default_classes(spec, params)
-    # Chassis geom and hubs hang off the module's worldbody, which attaching turns into a frame:
-    # no static chassis body, since every body costs the broadphase nbody^2 / 2 ints of stack.
-    chassis = spec.worldbody
-    chassis.add_geom(classes[names.CLASS_VISUAL], name="chassis_visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname="chassis", rgba=[0.55, 0.57, 0.6, 1])
-    for j, (th, xy) in enumerate(zip(geo.wheel_angles_rad, geo.wheel_offsets_xy, strict=True)):
-        _add_wheel(spec, chassis, j, th, xy, params, classes)
-    return spec
-
-
-def build_wheel_spec(params: ConveyorParams) -> mujoco.MjSpec:
-    """One wheel (named as wheel 0) at the origin with axle angle 0: its axle along -x, drive
-    direction +y. A window slot's base body turns it to the floor wheel it holds."""
-    spec = mujoco.MjSpec()
-    spec.compiler.degree = False
-    _add_wheel(spec, spec.worldbody, 0, 0.0, (0.0, 0.0), params, add_default_classes(spec, params))
+    _add_module(spec, (0.0, 0.0), params, add_default_classes(spec, params))
     return spec
 
 
@@ -284,7 +314,6 @@ def _scene_spec(
     _check_names(list(packages) + list(obstacles))
     spec = mujoco.MjSpec()
     spec.modelname = "omnitwin_floor"
-    spec.copy_during_attach = True
     _set_options(spec)
     spec.memory = arena_bytes(n_bodies_total)
     classes = add_default_classes(spec, params)
@@ -324,53 +353,38 @@ def _scene_spec(
     return spec
 
 
-def _finish_attached(spec: mujoco.MjSpec, default_prefixes: Sequence[str]) -> mujoco.MjSpec:
-    # Each attachment copies the child's default classes as '<prefix>main', '<prefix>visual', ...
-    # (the row copies of build_floor_spec share one name, which makes the XML invalid). Point the
-    # attached elements at the scene's own classes of the same name, then delete the copies.
-    classes = {"main": spec.default} | {d.name: d for d in (spec.find_default(n) for n in _CLASS_NAMES) if d is not None}
-    for element in (*spec.geoms, *spec.joints, *spec.actuators):
-        name = element.classname.name
-        if name not in classes:
-            element.classname = classes[name.rsplit("_", 1)[-1]]
-    for prefix in default_prefixes:
-        while (default := spec.find_default(prefix + "main")) is not None:
-            spec.delete(default)
-    # Attaching rewrote the mesh references to '<prefix>chassis'; point them at the shared meshes.
-    # (Meshes inside the module spec would be copied per module, and MuJoCo 4.0.1 also prefixes
-    # the child's mesh *file* names cumulatively at each attachment.)
-    for geom in spec.geoms:
-        if geom.type == mujoco.mjtGeom.mjGEOM_MESH:
-            geom.meshname = geom.meshname.rsplit("_", 1)[-1]
-    return spec
+def _classes(spec: mujoco.MjSpec) -> dict[str, mujoco.MjsDefault]:
+    """The scene's default classes by name (made by :func:`add_default_classes`)."""
+    return {"main": spec.default} | {n: spec.find_default(n) for n in _CLASS_NAMES}
 
 
 _CLASS_NAMES = (names.CLASS_VISUAL, names.CLASS_COLLISION, names.CLASS_ROLLER, names.CLASS_PACKAGE, names.CLASS_OBSTACLE, names.CLASS_AXLE)
+PROGRESS_EVERY_MODULES = 100
 
 
-def build_floor_spec(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = ()) -> mujoco.MjSpec:
-    """The whole floor: one attached module spec per floor module, named ``m<k>_...``.
+def build_floor_spec(
+    floor: Floor,
+    params: ConveyorParams,
+    packages: Sequence[BoxBody] = (),
+    obstacles: Sequence[BoxBody] = (),
+    progress: Callable[[int, int], None] | None = None,
+) -> mujoco.MjSpec:
+    """The whole floor: every module's chassis and wheels added to the scene directly, named
+    ``m<k>_...``; progress(done, total) every PROGRESS_EVERY_MODULES modules.
 
-    Fine up to a few hundred modules. MuJoCo 4.0.1's MjSpec grows quadratically (attach costs
-    parent size x child size, compile's mj_setConst nbody x nv): the 10 m x 10 m floor takes
-    ~2 min to build and ~2 min to compile, and steps at ~60 ms. Use :func:`build_window_spec`
-    for big floors.
+    Building with MjSpec.attach (a module spec per module, or per lattice row) grew quadratically
+    with the floor: 150 modules took 26 s, the 10 m x 10 m floor (924) did not finish in 24 min
+    (issue 22). Adding the elements directly is linear. Compiling still costs minutes on that
+    floor (mj_setConst nbody x nv) and it steps at ~60 ms: use :func:`build_window_spec` to run it.
     """
     n_total = n_bodies(floor.n_modules, params, len(packages) + len(obstacles))
     spec = _scene_spec(params, (floor.width_m, floor.height_m), n_total, packages, obstacles)
-    # Attaching 924 modules one by one into the floor is quadratic (174 s); attach the modules
-    # of one lattice row into a row spec, then the rows into the floor (names: module_prefix).
-    module = build_module_spec(params)
-    centres = floor.module_centres_xy
-    row_of = np.round(centres[:, 1] / (floor.module.width_m * math.sqrt(3.0) / 2.0)).astype(int)
-    for r in np.unique(row_of):
-        row = mujoco.MjSpec()
-        row.copy_during_attach = True
-        for k in np.flatnonzero(row_of == r):
-            x, y = centres[k]
-            row.attach(module, frame=row.worldbody.add_frame(pos=[float(x), float(y), 0.0]), prefix=names.module_in_row_prefix(int(k)))
-        spec.attach(row, frame=spec.worldbody.add_frame(), prefix=names.ROW_PREFIX)
-    return _finish_attached(spec, [names.module_prefix(k) for k in range(floor.n_modules)] + [names.ROW_PREFIX])
+    classes = _classes(spec)
+    for k, centre in enumerate(floor.module_centres_xy):
+        _add_module(spec, centre, params, classes, names.module_prefix(k))
+        if progress is not None and ((k + 1) % PROGRESS_EVERY_MODULES == 0 or k + 1 == floor.n_modules):
+            progress(k + 1, floor.n_modules)
+    return spec
 
 
 def slot_parking_xyz(slot: int) -> tuple[float, float, float]:
@@ -386,28 +400,25 @@ PAIRS_PER_ROLLER = 2
 PAIR_SINK_XYZ = (-50.0, -50.0, -50.0)
 
 
-def _add_roller_pairs(spec: mujoco.MjSpec, params: ConveyorParams, n_slots: int) -> None:
-    """Rollers out of the broad phase (contype 0), package-roller contact through explicit pairs
-    with the same contact parameters a broad-phase package-roller contact would get."""
+def _add_roller_pairs(spec: mujoco.MjSpec, params: ConveyorParams, rollers: Sequence[Sequence[mujoco.MjsGeom]]) -> None:
+    """Rollers (per slot, their geoms) out of the broad phase (contype 0), package-roller contact
+    through explicit pairs with the parameters a broad-phase package-roller contact would get."""
     spec.worldbody.add_geom(
         spec.find_default(names.CLASS_VISUAL), name=names.PAIR_SINK_GEOM, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.001, 0, 0], pos=list(PAIR_SINK_XYZ)
     )
     mu = params.friction.contact_friction
-    n = params.wheel.roller_count
-    for p in range(n_slots):
-        for row in range(2):
-            for i in range(n):
-                roller = spec.geom(names.slot_prefix(p) + names.roller_local_name(0, row, i) + "_geom")
-                roller.contype, roller.conaffinity = 0, 0
-                for _ in range(PAIRS_PER_ROLLER):
-                    spec.add_pair(  # geom1 the package side: MuJoCo orders a pair's geoms by body id
-                        geomname1=names.PAIR_SINK_GEOM,
-                        geomname2=roller.name,
-                        condim=CONTACT_CONDIM,
-                        friction=[mu, mu, TORSIONAL_FRICTION, ROLLING_FRICTION, ROLLING_FRICTION],
-                        solref=list(CONTACT_SOLREF),
-                        solimp=list(CONTACT_SOLIMP),
-                    )
+    for geoms in rollers:
+        for roller in geoms:
+            roller.contype, roller.conaffinity = 0, 0
+            for _ in range(PAIRS_PER_ROLLER):
+                spec.add_pair(  # geom1 the package side: MuJoCo orders a pair's geoms by body id
+                    geomname1=names.PAIR_SINK_GEOM,
+                    geomname2=roller.name,
+                    condim=CONTACT_CONDIM,
+                    friction=[mu, mu, TORSIONAL_FRICTION, ROLLING_FRICTION, ROLLING_FRICTION],
+                    solref=list(CONTACT_SOLREF),
+                    solimp=list(CONTACT_SOLIMP),
+                )
 
 
 def build_window_spec(floor: Floor, params: ConveyorParams, n_slots: int, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = ()) -> mujoco.MjSpec:
@@ -421,33 +432,98 @@ def build_window_spec(floor: Floor, params: ConveyorParams, n_slots: int, packag
         raise ValueError(f"n_slots must be >= 1, got {n_slots}")
     n_total = 1 + len(packages) + len(obstacles) + n_slots * (1 + 2 * params.wheel.roller_count)
     spec = _scene_spec(params, (floor.width_m, floor.height_m), n_total, packages, obstacles)
-    wheel = build_wheel_spec(params)
+    classes = _classes(spec)
+    rollers = []
     for p in range(n_slots):
-        spec.attach(wheel, frame=spec.worldbody.add_frame(pos=list(slot_parking_xyz(p))), prefix=names.slot_prefix(p))
-    _finish_attached(spec, [names.slot_prefix(p) for p in range(n_slots)])
-    for p in range(n_slots):
-        spec.body(names.slot_prefix(p) + names.wheel_local_name(0, "hub")).sleep = mujoco.mjtSleepPolicy.mjSLEEP_ALLOWED
+        x, y, z = slot_parking_xyz(p)
+        hub, geoms = _add_wheel(spec, spec.worldbody, 0, 0.0, (x, y, z + parts.AXLE_HEIGHT_M), params, classes, names.slot_prefix(p))
+        hub.sleep = mujoco.mjtSleepPolicy.mjSLEEP_ALLOWED
+        rollers.append(geoms)
     for b in packages:
         spec.body(names.package_body_name(b.name)).sleep = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
-    _add_roller_pairs(spec, params, n_slots)
+    _add_roller_pairs(spec, params, rollers)
     return spec
 
 
 def build_spec(
-    floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = (), n_slots: int | None = None
+    floor: Floor,
+    params: ConveyorParams,
+    packages: Sequence[BoxBody] = (),
+    obstacles: Sequence[BoxBody] = (),
+    n_slots: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> mujoco.MjSpec:
-    """The full floor (n_slots None) or a window of n_slots wheel slots."""
+    """The full floor (n_slots None; progress as in :func:`build_floor_spec`) or a window of n_slots wheel slots."""
     if n_slots is None:
-        return build_floor_spec(floor, params, packages, obstacles)
+        return build_floor_spec(floor, params, packages, obstacles, progress)
     return build_window_spec(floor, params, n_slots, packages, obstacles)
 
 
 # --- Files for inspection ---------------------------------------------------------------------------
-def scene_xml(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] = (), obstacles: Sequence[BoxBody] = (), n_slots: int | None = None) -> str:
-    """MJCF text of the scene, meshes referenced from ``assets/``."""
-    spec = build_spec(floor, params, packages, obstacles, n_slots)
-    spec.meshdir = "assets"
-    return spec.to_xml()
+def scene_xml(
+    floor: Floor,
+    params: ConveyorParams,
+    packages: Sequence[BoxBody] = (),
+    obstacles: Sequence[BoxBody] = (),
+    n_slots: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """MJCF text of the scene (full floor: :func:`floor_xml`, progress as there), meshes from ``assets/``."""
+    if n_slots is None:
+        return floor_xml(floor, params, packages, obstacles, progress)
+    return spec_xml(build_window_spec(floor, params, n_slots, packages, obstacles))
+
+
+def spec_xml(spec: mujoco.MjSpec) -> str:
+    """MJCF text of a scene spec, meshes referenced from ``assets/``, saved as written in the spec
+    (savecompiled off: MjSpec.to_xml otherwise compiles the spec first, minutes on the full floor).
+    The spec is left as it was (compilable from its in-memory assets)."""
+    meshdir, savecompiled = spec.meshdir, spec.compiler.savecompiled
+    spec.meshdir, spec.compiler.savecompiled = "assets", False
+    try:
+        return spec.to_xml()
+    finally:
+        spec.meshdir, spec.compiler.savecompiled = meshdir, savecompiled
+
+
+ROW_XML_SKIP = ("sun", "ground_visual")  # a row spec's own scene elements, not copied into the floor's XML
+
+
+def floor_xml(
+    floor: Floor,
+    params: ConveyorParams,
+    packages: Sequence[BoxBody] = (),
+    obstacles: Sequence[BoxBody] = (),
+    progress: Callable[[int, int], None] | None = None,
+) -> str:
+    """MJCF text of :func:`build_floor_spec`'s scene without writing that spec: MjSpec.to_xml
+    compiles the spec first, and compiling the 10 m x 10 m floor costs minutes (mj_setConst grows
+    as bodies x dofs). The scene without modules and one spec per lattice row (same classes,
+    meshes and element names) are written by MjSpec, and the rows' bodies, geoms and actuators
+    are moved into the scene's XML tree in floor order (tests/test_mjcf.py compiles both and
+    compares the models). progress(done, total) after each row."""
+    n_total = n_bodies(floor.n_modules, params, len(packages) + len(obstacles))
+    extent = (floor.width_m, floor.height_m)
+    root = ET.fromstring(spec_xml(_scene_spec(params, extent, n_total, packages, obstacles)))
+    world, actuators = root.find("worldbody"), root.find("actuator")
+    if actuators is None:
+        actuators = ET.SubElement(root, "actuator")
+    centres = floor.module_centres_xy
+    row_of = np.round(centres[:, 1] / (floor.module.width_m * math.sqrt(3.0) / 2.0)).astype(int)
+    done = 0
+    for r in np.unique(row_of):  # modules are numbered row by row, so this keeps the floor order
+        members = np.flatnonzero(row_of == r)
+        row = _scene_spec(params, extent, n_bodies(len(members), params, 0), (), ())
+        for k in members:
+            _add_module(row, centres[k], params, _classes(row), names.module_prefix(int(k)))
+        tree = ET.fromstring(spec_xml(row))
+        world.extend(e for e in tree.find("worldbody") if e.get("name") not in ROW_XML_SKIP)
+        actuators.extend(tree.find("actuator"))
+        done += len(members)
+        if progress is not None:
+            progress(done, floor.n_modules)
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode") + "\n"
 
 
 def write_model(
@@ -457,14 +533,16 @@ def write_model(
     packages: Sequence[BoxBody] = (),
     obstacles: Sequence[BoxBody] = (),
     n_slots: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
-    """Write ``out_dir/scene.xml`` and its meshes to ``out_dir/assets/``; returns the scene path."""
+    """Write ``out_dir/scene.xml`` and its meshes to ``out_dir/assets/``; returns the scene path.
+    The full floor's text comes from :func:`floor_xml` (progress as there)."""
     out = Path(out_dir)
     (out / "assets").mkdir(parents=True, exist_ok=True)
     for name, data in parts.mesh_assets(params).items():
         (out / "assets" / name).write_bytes(data)
     path = out / "scene.xml"
-    path.write_text(scene_xml(floor, params, packages, obstacles, n_slots))
+    path.write_text(scene_xml(floor, params, packages, obstacles, n_slots, progress))
     return path
 
 

@@ -136,6 +136,7 @@ class MujocoPlant:
             model = compile_cached(floor, params, self.packages, self.obstacles, n_slots=n_slots if window else None, use_cache=use_cache)
         self.model = m = model
         m.opt.timestep = self.physics_dt_s
+        build.apply_contact_set(m, params.contact)
         if window and sleep_parked_slots:
             m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
         self.index = names.ModelIndex(m, prefixes, self.packages, with_base=window)
