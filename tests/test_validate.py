@@ -22,6 +22,11 @@ KNOWN_OPEN = {
     "slip 0.5/1/2 m/s: roller contact",
     "drift at rest in 5 s",
 }
+# Known misses of one set only (issue 22): the paper set's box slides with more lift, so its gap to
+# the rollers, mean normal force and traction miss (docs/validation.md); checked as strictly.
+KNOWN_OPEN_BY_SET = {
+    "paper": {"slip: box-roller clearance, mean", "slip: mean normal force / (m g), |err|", "slip: mean traction / (mu_c m g), |err|"},
+}
 ITEM_NAMES = [
     "motor step vs eq. 3-4, speed/current",
     "steady speed, 6 directions",
@@ -34,6 +39,10 @@ ITEM_NAMES = [
     "slip 0.5/1/2 m/s: lift",
     "slip 0.5/1/2 m/s: roller contact",
     "slip 0.5/1/2 m/s: |F/(mu_c N) - 1|",
+    "slip: box-roller clearance, mean",
+    "slip: box-roller clearance, max",
+    "slip: mean normal force / (m g), |err|",
+    "slip: mean traction / (mu_c m g), |err|",
     "drift at rest in 5 s",
     "transfer: speed at hand-overs",
     "transfer: distance",
@@ -63,7 +72,11 @@ def _cases():
 def test_item_within_budget(report, name):
     item = {i["name"]: i for i in report["items"]}[name]
     print(f"{report['params']}: {name}: {item['measured']:.4g} {item['unit']} (budget {item['budget']:.4g})")
-    assert item["measured"] >= item["budget"] if item["at_least"] else item["measured"] <= item["budget"]
+    within = item["measured"] >= item["budget"] if item["at_least"] else item["measured"] <= item["budget"]
+    if name in KNOWN_OPEN_BY_SET.get(report["params"], ()):
+        assert not within, f"{report['params']}: {name} now passes: update KNOWN_OPEN_BY_SET and docs/validation.md"
+        pytest.xfail(f"issue 22: open for the {report['params']} set, see docs/validation.md")
+    assert within
 
 
 def test_item_names_are_the_documented_ones():
@@ -74,6 +87,7 @@ def test_item_names_are_the_documented_ones():
 
 def _fake_result(probe: str) -> dict:
     keys = {"error_pct": 0, "yaw_rate_rad_s": 0, "ripple_mm": 0, "steps_positive_power": 0, "lift_max_mm": 0, "contact_fraction_min": 1}
+    keys |= {"clearance_mean_mm": 0, "clearance_max_mm": 0, "normal_error_pct": 0, "traction_error_pct": 0}
     keys |= {"friction_ratio_error_pct": 0, "drift_um": 0, "speed_deviation_pct": 0, "distance_m": 2, "pose_difference_m": 0, "path_m": 2}
     keys["error_pct_at"] = {"10ms": 0, "50ms": 0, "100ms": 0}
     return keys
@@ -87,6 +101,7 @@ def _fake_result(probe: str) -> dict:
         ["validate", "--step", "-1"],
         ["validate", "--step", "nan"],
         ["validate", "--params", "nonsense"],
+        ["validate", "--contact", "nonsense"],
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(argv, capsys):

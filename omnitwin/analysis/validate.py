@@ -35,6 +35,18 @@ TRANSIENT_POSITIVE_POWER_STEPS = 0
 SLIP_LIFT_MM = 0.2
 SLIP_CONTACT_FRACTION = 0.99
 SLIP_FRICTION_ERROR_PCT = 10.0
+# Contact under slip measured as contact (issue 22), beside the centre height above (which also counts
+# pitch): the true gap between box and nearest roller (mj_geomDistance) at most 1 mm on average, the
+# height-ripple budget (below sensing), and never more than a roller radius (8 mm: clearing the
+# rollers by more is hopping over them); the time-averaged normal force equals the weight by
+# vertical momentum balance, within 5 % (a 0.2 m/s change of the box's vertical speed over the
+# 0.4 s window); the time-averaged traction (summed |friction| of the contacts) is Coulomb's mu_c m g
+# for a sliding box, within 10 %
+# (the elliptic cone is exact only at convergence, as for the per-contact ratio above).
+SLIP_CLEARANCE_MEAN_MM = 1.0
+SLIP_CLEARANCE_MAX_MM = 8.0
+SLIP_NORMAL_ERROR_PCT = 5.0
+SLIP_TRACTION_ERROR_PCT = 10.0
 # A box at rest at 0 V must stay put: 10 um in 5 s is 2 um/s, invisible to any controller.
 DRIFT_UM = 10.0
 # Transfer between modules: the smoothed speed within 10 % of the no-slip speed at every hand-over,
@@ -87,6 +99,10 @@ def _items(name: str, r: dict) -> list[Item]:
             Item("slip 0.5/1/2 m/s: lift", r["lift_max_mm"], SLIP_LIFT_MM, "mm"),
             Item("slip 0.5/1/2 m/s: roller contact", r["contact_fraction_min"], SLIP_CONTACT_FRACTION, "of steps", at_least=True),
             Item("slip 0.5/1/2 m/s: |F/(mu_c N) - 1|", r["friction_ratio_error_pct"], SLIP_FRICTION_ERROR_PCT, "%"),
+            Item("slip: box-roller clearance, mean", r["clearance_mean_mm"], SLIP_CLEARANCE_MEAN_MM, "mm"),
+            Item("slip: box-roller clearance, max", r["clearance_max_mm"], SLIP_CLEARANCE_MAX_MM, "mm"),
+            Item("slip: mean normal force / (m g), |err|", r["normal_error_pct"], SLIP_NORMAL_ERROR_PCT, "%"),
+            Item("slip: mean traction / (mu_c m g), |err|", r["traction_error_pct"], SLIP_TRACTION_ERROR_PCT, "%"),
         ]
     if name == "drift":
         return [Item("drift at rest in 5 s", r["drift_um"], DRIFT_UM, "um")]
@@ -123,6 +139,7 @@ class Validation:
     items: list[Item]
     results: dict[str, dict]
     seconds: dict[str, float]
+    contact: str = "default"
 
     @property
     def passed(self) -> bool:
@@ -131,6 +148,7 @@ class Validation:
     def as_dict(self) -> dict:
         return {
             "params": self.params,
+            "contact": self.contact,
             "step_s": self.step_s,
             "passed": self.passed,
             "items": [i.as_dict() for i in self.items],
@@ -152,7 +170,7 @@ def run_validation(params: ConveyorParams, step_s: float, progress: Callable[[st
         items.extend(_items(name, r))
         warnings += int(r.get("warnings", 0))
     items.append(Item("MuJoCo warnings, all runs", warnings, MUJOCO_WARNINGS, "count"))
-    return Validation(params.name, step_s, items, results, seconds)
+    return Validation(params.name, step_s, items, results, seconds, params.contact)
 
 
 def _fmt(x: float) -> str:
@@ -163,7 +181,7 @@ def _fmt(x: float) -> str:
 
 def format_table(v: Validation) -> str:
     """The items as a plain-text table: item, measured, budget, unit, PASS/FAIL."""
-    head = f"validate: params {v.params}, physics step {1e3 * v.step_s:g} ms"
+    head = f"validate: params {v.params}, contact {v.contact}, physics step {1e3 * v.step_s:g} ms"
     width = max(len(i.name) for i in v.items)
     lines = [head, f"{'item':<{width}}  {'measured':>10}  {'budget':>12}  {'unit':<9} result"]
     for i in v.items:

@@ -189,6 +189,7 @@ def _slip_one(params: ConveyorParams, step_s: float, slip_m_s: float) -> dict:
     voltages = m.resistance_ohm * current + m.back_emf_v_s_per_rad * omega
     plant.set_state(wheel_speeds_rad_s=omega, wheel_currents_a=current)
     lift, slip, touching, f_sum, n_sum = [], [], 0, 0.0, 0.0
+    clearance, normal, traction = [], [], []
     n_skip, n_run = round(SLIP_RUN_IN_S / step_s), round(SLIP_MEASURE_S / step_s)
     for k in range(n_skip + n_run):
         plant.step(voltages, step_s)
@@ -199,6 +200,9 @@ def _slip_one(params: ConveyorParams, step_s: float, slip_m_s: float) -> dict:
         f_sum += c["sliding_friction_n"]
         n_sum += c["sliding_normal_n"]
         lift.append(1e3 * (float(plant.package_heights_m()[0]) - z_rest))
+        clearance.append(1e3 * max(0.0, plant.package_clearance_m(0)))
+        normal.append(c["normal_n"])
+        traction.append(c["friction_n"])
         slip.append(float(plant.diagnostics()["slip_m_per_s"][0]))
     return {
         "slip_target_m_s": slip_m_s,
@@ -207,6 +211,10 @@ def _slip_one(params: ConveyorParams, step_s: float, slip_m_s: float) -> dict:
         "lift_max_mm": float(np.max(np.abs(lift))),
         "contact_fraction": touching / n_run,
         "friction_ratio": f_sum / (mu_c * n_sum) if n_sum > 0 else float("nan"),
+        "clearance_mean_mm": float(np.mean(clearance)),
+        "clearance_max_mm": float(np.max(clearance)),
+        "normal_over_weight": float(np.mean(normal)) / (PACKAGE.mass_kg * GRAVITY_M_S2),
+        "traction_over_coulomb": float(np.mean(traction)) / (mu_c * PACKAGE.mass_kg * GRAVITY_M_S2),
         "warnings": plant.warning_count(),
     }
 
@@ -214,13 +222,21 @@ def _slip_one(params: ConveyorParams, step_s: float, slip_m_s: float) -> dict:
 def slip_lift(params: ConveyorParams, step_s: float) -> dict:
     """Rims slipping 0.5, 1 and 2 m/s under a box held back by a viscous drag (SLIP_BOX_SPEED_M_S):
     worst |z - z_rest| [mm], worst fraction of steps with roller contact, worst |F / (mu_c N) - 1|
-    over the contacts sliding > 5 cm/s (1 = exact Coulomb)."""
+    over the contacts sliding > 5 cm/s (1 = exact Coulomb); the true gap to the nearest roller
+    (mj_geomDistance, 0 in contact) mean and max [mm]; the time-averaged normal force over the
+    weight and traction (summed |friction| of every contact) over mu_c m g, worst |ratio - 1| [%].
+    (The vector sum of the friction is lower, 0.8-0.86 of mu_c m g: passive rollers push only
+    along their wheel's drive direction, three directions 120 deg apart.)"""
     rows = [_slip_one(params, step_s, s) for s in SLIP_SPEEDS_M_S]
     ratios = [r["friction_ratio"] for r in rows]
     return {
         "lift_max_mm": max(r["lift_max_mm"] for r in rows),
         "contact_fraction_min": min(r["contact_fraction"] for r in rows),
         "friction_ratio_error_pct": 100 * max(abs(x - 1) if math.isfinite(x) else math.inf for x in ratios),
+        "clearance_mean_mm": max(r["clearance_mean_mm"] for r in rows),
+        "clearance_max_mm": max(r["clearance_max_mm"] for r in rows),
+        "normal_error_pct": 100 * max(abs(r["normal_over_weight"] - 1) for r in rows),
+        "traction_error_pct": 100 * max(abs(r["traction_over_coulomb"] - 1) for r in rows),
         "warnings": sum(r["warnings"] for r in rows),
         "slips": rows,
     }

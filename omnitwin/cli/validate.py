@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 
@@ -10,7 +11,7 @@ from omnitwin.analysis.validate import format_table, run_validation
 from omnitwin.cli.args import EXIT_FAILED, UsageError, positive_float
 from omnitwin.engines.mujoco.build import MAX_PHYSICS_STEP_S
 from omnitwin.io.atomic import write_json_atomic
-from omnitwin.model.params import PARAMETER_SETS, parameter_set
+from omnitwin.model.params import CONTACT_SETS, PARAMETER_SETS, parameter_set
 
 CONTROL_STEP_S = 0.01  # the probes step in 10 ms control steps too: the physics step must divide it
 
@@ -28,8 +29,9 @@ def check_step(step_s: float) -> float:
 def cmd_validate(args: argparse.Namespace) -> int:
     step_s = check_step(args.step)
     if args.json is not None:
-        write_json_atomic(args.json, {"params": args.params, "step_s": step_s, "passed": None, "status": "running"})
-    result = run_validation(parameter_set(args.params), step_s, progress=lambda name: print(f"  {name} ...", file=sys.stderr, flush=True))
+        write_json_atomic(args.json, {"params": args.params, "contact": args.contact, "step_s": step_s, "passed": None, "status": "running"})
+    params = dataclasses.replace(parameter_set(args.params), contact=args.contact)
+    result = run_validation(params, step_s, progress=lambda name: print(f"  {name} ...", file=sys.stderr, flush=True))
     print(format_table(result))
     if args.json is not None:
         write_json_atomic(args.json, result.as_dict())
@@ -40,5 +42,6 @@ def add_validate_parser(sub) -> None:
     p = sub.add_parser("validate", help="measure the MuJoCo twin against its validation budgets (exit 1 if any fails)")
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
     p.add_argument("--step", type=positive_float("--step"), default=MAX_PHYSICS_STEP_S, help="physics step [s] (default: 0.002)")
+    p.add_argument("--contact", choices=CONTACT_SETS, default="default", help="the twin's contact set (default: default; low_damping for slip studies)")
     p.add_argument("--json", metavar="FILE", help="also write the items and raw results as JSON")
     p.set_defaults(func=cmd_validate)

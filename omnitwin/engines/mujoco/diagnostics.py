@@ -71,11 +71,11 @@ def _point_velocity(model: mujoco.MjModel, data: mujoco.MjData, body: int, point
 
 def package_friction(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> dict[str, float]:
     """The contacts of one package body now (for validation, not for controllers): count; summed
-    normal force [N]; friction force on the package, world x and y [N]; friction power [W] = sum
+    normal force [N]; summed |friction| [N]; friction force on the package, world x and y [N]; friction power [W] = sum
     over contacts of friction force . slip velocity (the package's material point minus the other
     body's; Coulomb friction dissipates, so > 0 means the solver injects energy); and over the
     contacts sliding faster than SLIDING_SLIP_M_S: summed |friction| and normal force [N]."""
-    out = dict.fromkeys(("normal_n", "fx_n", "fy_n", "power_w", "sliding_friction_n", "sliding_normal_n"), 0.0)
+    out = dict.fromkeys(("normal_n", "friction_n", "fx_n", "fy_n", "power_w", "sliding_friction_n", "sliding_normal_n"), 0.0)
     out["n"] = 0
     f6 = np.zeros(6)
     for i in range(data.ncon):
@@ -93,6 +93,7 @@ def package_friction(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> d
         v_t = v_rel - normal * (v_rel @ normal)
         out["n"] += 1
         out["normal_n"] += float(f6[0])
+        out["friction_n"] += float(np.linalg.norm(f_t))
         out["fx_n"] += float(f_t[0])
         out["fy_n"] += float(f_t[1])
         out["power_w"] += float(f_t @ v_t)
@@ -100,3 +101,17 @@ def package_friction(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> d
             out["sliding_friction_n"] += float(np.linalg.norm(f_t))
             out["sliding_normal_n"] += float(f6[0])
     return out
+
+
+# package_clearance_m: geoms farther than this [m] from the box count as this far
+CLEARANCE_DISTMAX_M = 0.02
+
+
+def package_clearance_m(model: mujoco.MjModel, data: mujoco.MjData, package_geom: int, roller_geoms: np.ndarray) -> float:
+    """Smallest signed distance [m] (mj_geomDistance; < 0: penetration) between a package's box
+    and the roller geoms whose centres lie within its half-diagonal + CLEARANCE_DISTMAX_M in the
+    floor plane; CLEARANCE_DISTMAX_M when none is that close."""
+    centre = data.geom_xpos[package_geom, :2]
+    reach = float(np.linalg.norm(model.geom_size[package_geom, :2])) + CLEARANCE_DISTMAX_M
+    near = roller_geoms[np.linalg.norm(data.geom_xpos[roller_geoms, :2] - centre, axis=1) <= reach]
+    return min((mujoco.mj_geomDistance(model, data, package_geom, int(g), CLEARANCE_DISTMAX_M, None) for g in near), default=CLEARANCE_DISTMAX_M)

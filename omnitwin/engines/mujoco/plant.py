@@ -148,6 +148,9 @@ class MujocoPlant:
         self._wheels = WheelState.zeros(floor.n_wheels)  # authoritative for wheels without a slot
         self._free_wheels = FreeWheels(params)
         self._size_xy = np.array([p.size_xy for p in self.packages]).reshape(-1, 2)
+        # the rollers: a slot's geoms that can touch a package (broad phase, or an explicit pair)
+        can_touch = (m.geom_contype != 0) | np.isin(np.arange(m.ngeom), m.pair_geom2)
+        self._roller_geoms = np.flatnonzero((self.index.geom_slot >= 0) & can_touch)
         self._height_m = np.array([p.height_m for p in self.packages])
         self._r_w = params.wheel.radius_m
         self._fixed_window = None if fixed_window is None else [np.asarray(w, dtype=np.int64) for w in fixed_window]
@@ -310,6 +313,11 @@ class MujocoPlant:
         """Contact forces, friction power and sliding friction of package i now
         (:func:`omnitwin.engines.mujoco.diagnostics.package_friction`; for validation)."""
         return diagnostics.package_friction(self.model, self.data, int(self.index.pkg_body[i]))
+
+    def package_clearance_m(self, i: int) -> float:
+        """Gap [m] between package i and the nearest roller (< 0: penetration; for validation,
+        :func:`omnitwin.engines.mujoco.diagnostics.package_clearance_m`)."""
+        return diagnostics.package_clearance_m(self.model, self.data, int(self.index.pkg_geom[i]), self._roller_geoms)
 
     # --- internals ----------------------------------------------------------------------------
     def _update_parking(self) -> None:
