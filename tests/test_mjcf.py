@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 
 from omnitwin.cli.main import main
 from omnitwin.engines.mujoco import build as mjcf
-from omnitwin.engines.mujoco import cache, names, parts
+from omnitwin.engines.mujoco import cache, names, parts, scene_files
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -410,7 +410,7 @@ def test_floor_xml_compiles_to_the_floor_spec_model(floor):
     compiles the whole floor): it must compile to exactly the model of build_floor_spec."""
     box = BoxBody("box", 0.3, 0.2, 0.2, 2.0, (0.2, 0.15, 0.0))
     from_spec = mjcf.build_floor_spec(floor, PHYSICAL, [box]).compile()
-    from_xml = mujoco.MjModel.from_xml_string(mjcf.floor_xml(floor, PHYSICAL, [box]), {f"assets/{k}": v for k, v in parts.mesh_assets(PHYSICAL).items()})
+    from_xml = mujoco.MjModel.from_xml_string(scene_files.floor_xml(floor, PHYSICAL, [box]), {f"assets/{k}": v for k, v in parts.mesh_assets(PHYSICAL).items()})
     for attr in ("nbody", "njnt", "ngeom", "nu", "nv", "nmesh"):
         assert getattr(from_xml, attr) == getattr(from_spec, attr), attr
     for attr in (

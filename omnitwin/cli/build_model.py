@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from omnitwin.cli.args import UsageError, floor_size, positive_int
-from omnitwin.engines.mujoco import build
+from omnitwin.engines.mujoco import build, scene_files
 from omnitwin.engines.mujoco.cache import save_mjb_atomic
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PARAMETER_SETS
@@ -42,7 +42,7 @@ def cmd_build_model(args: argparse.Namespace) -> int:
     def say(what: str) -> None:  # progress of a long build, on stderr
         print(f"build-model: {what} ({time.perf_counter() - started:.0f} s)", file=sys.stderr, flush=True)
 
-    scene = build.write_model(floor, params, args.out, n_slots=n_slots, progress=lambda done, total: say(f"scene.xml: {done}/{total} modules"))
+    scene = scene_files.write_model(floor, params, args.out, n_slots=n_slots, progress=lambda done, total: say(f"scene.xml: {done}/{total} modules"))
     spec = build.build_spec(floor, params, n_slots=n_slots, progress=lambda done, total: say(f"scene.mjb: {done}/{total} modules added"))
     say("compiling")
     mjb = args.out / "scene.mjb"
