@@ -11,11 +11,14 @@ from omnitwin.model.kinematics import no_slip_twist
 
 def warning_counts(data: mujoco.MjData) -> dict[str, int]:
     """MuJoCo warning counts since the data was made, by mjtWarning name (e.g. 'mjWARN_BADQACC')."""
-    return {mujoco.mjtWarning(i).name: int(data.warning[i].number) for i in range(mujoco.mjtWarning.mjNWARNING.value)}
+    numbers = data.warning.number  # one array read: indexing the stats one by one costs ~0.1 ms a call
+    return {mujoco.mjtWarning(i).name: int(numbers[i]) for i in range(mujoco.mjtWarning.mjNWARNING.value)}
 
 
 def warning_message(data: mujoco.MjData) -> str | None:
     """None, or one line naming the MuJoCo warnings that fired."""
+    if not np.any(data.warning.number):
+        return None
     fired = {k: v for k, v in warning_counts(data).items() if v}
     return None if not fired else "MuJoCo warnings " + ", ".join(f"{k} x{v}" for k, v in fired.items())
 

@@ -279,7 +279,7 @@ class MujocoPlant:
 
     def warning_count(self) -> int:
         """MuJoCo warnings since construction, all kinds."""
-        return int(sum(w.number for w in self.data.warning))
+        return int(np.sum(self.data.warning.number))  # the array: iterating the stats costs ~0.1 ms a call
 
     def warning_message(self) -> str | None:
         """None, or which MuJoCo warnings fired (the run loop stops on it)."""
