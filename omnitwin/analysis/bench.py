@@ -257,7 +257,8 @@ def format_report(r: dict) -> str:
     for row in r.get("side_by_side", {}).get("rows", []):
         lines.append(
             f"  side by side [{row['label']}] mujoco {row['mujoco']}: loop real-time factor {row['loop_real_time_factor']:.2f}, "
-            f"{row['physics_ms_per_step']:.3f} ms/physics step, {row['speed_over_first']:.2f}x the first row's speed"
+            f"{row['physics_ms_per_step']:.3f} ms/physics step, {row['speed_over_first']:.2f}x the first row's speed "
+            f"(by CPU time {row['cpu_speed_over_first']:.2f}x)"
         )
     g = r["integrator"]
     lines.append(

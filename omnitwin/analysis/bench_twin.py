@@ -3,8 +3,8 @@ runs of other interpreters (MuJoCo versions) or code trees, each measured in the
 
 * physical limit (``twin.limit_ratio``): the scenario runs on the window layout for a while; from
   that state the window plant and a plant holding only the wheels under the boxes (a fixed window,
-  no pool) are stepped with the same voltages for the same control steps, one after the other, each
-  several times; the ratio of their best wall times per physics step is the window's overhead.
+  no pool) are stepped with the same voltages for the same control steps, in alternating blocks;
+  the ratio of their CPU times per physics step is the window's overhead.
 * side by side: each (label, python, code tree) runs the scenario in a subprocess (the snippet
   below uses only the API every tree since round 1 has), interleaved and repeated, so slow drifts
   of a shared machine reach every row alike.
@@ -50,10 +50,11 @@ def _applied_voltages(plant: MujocoPlant) -> np.ndarray:
 
 
 def _timed_steps(plant: MujocoPlant, voltages: np.ndarray, control_s: float, steps: int) -> float:
-    t0 = time.perf_counter()
+    """CPU time [s] of this process over the steps (wall time on a shared machine counts the others)."""
+    t0 = time.process_time()
     for _ in range(steps):
         plant.step(voltages, control_s)
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def limit_ratio(
@@ -62,7 +63,7 @@ def limit_ratio(
     """The window plant's wall time per physics step over that of a plant holding only the wheels
     under the boxes (at the start; a fixed window), both started from the same state (the scenario
     after warm_s on the window layout) and held at its last voltages; blocks of ``steps`` control
-    steps alternate between the two, ``repeats`` times, and the wall times are summed.
+    steps alternate between the two, ``repeats`` times, and their CPU times are summed.
     plant_options: extra MujocoPlant options of the window (e.g. sleep_parked_slots)."""
     params = parameter_set(scenario.parameter_set)
     warm = scenario.with_overrides(duration_s=min(warm_s, scenario.duration_s))
@@ -109,13 +110,14 @@ from omnitwin.sim.runner import run_scenario
 sc = load_scenario(sys.argv[1]).with_overrides(duration_s=float(sys.argv[2]))
 run_scenario(sc.with_overrides(duration_s=0.1), "mujoco")  # the model into the cache, the code warm
 stages = {}
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 r = run_scenario(sc, "mujoco", stage_times_s=stages)
-wall = time.perf_counter() - t0
+wall, cpu = time.perf_counter() - t0, time.process_time() - c0
 loop = sum(sum(v) for v in stages.values())
 steps = round(sc.duration_s / sc.physics_step_s)
 print(json.dumps({"mujoco": mujoco.__version__, "sim_s": float(r.t_s[-1]), "real_time_factor": float(r.t_s[-1]) / wall,
-                  "loop_real_time_factor": float(r.t_s[-1]) / loop, "physics_ms_per_step": 1e3 * sum(stages["physics"]) / steps}))
+                  "loop_real_time_factor": float(r.t_s[-1]) / loop, "physics_ms_per_step": 1e3 * sum(stages["physics"]) / steps,
+                  "cpu_real_time_factor": float(r.t_s[-1]) / cpu}))
 """
 
 
@@ -130,7 +132,8 @@ class SideRun:
 
 def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[SideRun], repeats: int = 2) -> dict:
     """Each run's twin speed on the scenario file (duration_s simulated), in subprocesses, rows
-    interleaved ``repeats`` times; per row the best of its repeats, and its speed over the first row's."""
+    interleaved ``repeats`` times; per row the best of its repeats, and its speed over the first row's,
+    by wall time (loop only) and by the process's CPU time (robust on a shared, overloaded machine)."""
     here = str(Path(__file__).resolve().parents[2])
     samples: dict[str, list[dict]] = {r.label: [] for r in runs}
     for _ in range(repeats):
@@ -146,4 +149,5 @@ def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[Si
         rows.append({"label": r.label, "python": r.python, "tree": r.tree or here, **best, "repeats": repeats})
     for row in rows:
         row["speed_over_first"] = row["loop_real_time_factor"] / rows[0]["loop_real_time_factor"]
+        row["cpu_speed_over_first"] = row["cpu_real_time_factor"] / rows[0]["cpu_real_time_factor"]
     return {"scenario": str(scenario_path), "duration_s": duration_s, "rows": rows}
