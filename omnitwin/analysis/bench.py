@@ -208,14 +208,15 @@ def lever_table(scenario: Scenario, params, record: bool) -> list[dict]:
     step_ms = 1e3 * scenario.physics_step_s
     control_ms = 1e3 * scenario.control_period_s
     row(
-        f"baseline: window layout, masked parked slots, {step_ms:g} ms physics, {control_ms:g} ms control, recording {'on' if record else 'off'}",
+        f"baseline: wheel window, parked pairs at the sink, {step_ms:g} ms physics, {control_ms:g} ms control, recording {'on' if record else 'off'}",
         scenario,
         record,
         {"layout": "window"},
     )
     row("recording off", scenario, False, {"layout": "window"})
     row("physics step 1 ms (before)", replace(scenario, physics_step_s=0.001), record, {"layout": "window"})
-    row("parked slots left in the broad phase (before)", scenario, record, {"layout": "window", "mask_parked_slots": False})
+    row("parked slots keep their pairs on their last boxes", scenario, record, {"layout": "window", "mask_parked_slots": False})
+    row("parked slots sleeping (MuJoCo sleeping islands; off by default)", scenario, record, {"layout": "window", "sleep_parked_slots": True})
     row("control period 20 ms", replace(scenario, control_period_s=0.02, ideal_step_s=0.02), record, {"layout": "window"})
     short = scenario.with_overrides(duration_s=min(1.0, scenario.duration_s))
     row("full layout, every module in MuJoCo (before; first 1 s only)", short, record, {"layout": "full"})
