@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import sys
+import time
 from pathlib import Path
 
 from omnitwin.cli.args import UsageError, floor_size, positive_int
-from omnitwin.engines.mujoco import build
+from omnitwin.engines.mujoco import build, scene_files
 from omnitwin.engines.mujoco.cache import save_mjb_atomic
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PARAMETER_SETS
@@ -16,8 +18,8 @@ def add_build_model_parser(sub) -> None:
     p = sub.add_parser("build-model", help="write a floor's scene.xml (+ assets/) and compiled scene.mjb")
     p.add_argument("--floor", type=floor_size, required=True, metavar="WxH", help="floor size in metres, e.g. 2x1.5")
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
-    p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable module slots (window)")
-    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of module slots (default 1)")
+    p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable wheel slots (window)")
+    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of wheel slots (default 1)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
     p.set_defaults(func=cmd_build_model)
 
@@ -35,9 +37,17 @@ def cmd_build_model(args: argparse.Namespace) -> int:
     n_slots = (args.slots or 1) if args.layout == "window" else None
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} exists and is not a directory")
-    scene = build.write_model(floor, params, args.out, n_slots=n_slots)
+    started = time.perf_counter()
+
+    def say(what: str) -> None:  # progress of a long build, on stderr
+        print(f"build-model: {what} ({time.perf_counter() - started:.0f} s)", file=sys.stderr, flush=True)
+
+    scene = scene_files.write_model(floor, params, args.out, n_slots=n_slots, progress=lambda done, total: say(f"scene.xml: {done}/{total} modules"))
+    spec = build.build_spec(floor, params, n_slots=n_slots, progress=lambda done, total: say(f"scene.mjb: {done}/{total} modules added"))
+    say("compiling")
     mjb = args.out / "scene.mjb"
-    save_mjb_atomic(build.build_spec(floor, params, n_slots=n_slots).compile(), mjb)
+    save_mjb_atomic(spec.compile(), mjb)
+    say(f"wrote {mjb}")
     print(scene)
     print(mjb)
     return 0

@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
 from typing import Self
 
 import numpy as np
@@ -262,7 +263,9 @@ class Simulation:
             raise ValueError("a Simulation needs at least one member")
         self.scenarios = list(scenarios)
         self.engine = engine
-        self.params = list(params) if params is not None else [parameter_set(s.parameter_set) for s in self.scenarios]
+        params = list(params) if params is not None else [parameter_set(s.parameter_set) for s in self.scenarios]
+        # the scenario's [twin] contact wins over the parameter set's
+        self.params = [p if p.contact == s.twin_contact else replace(p, contact=s.twin_contact) for s, p in zip(self.scenarios, params, strict=True)]
         first = self.scenarios[0]
         for s in self.scenarios[1:]:
             if (s.floor, s.control_period_s, len(s.packages)) != (first.floor, first.control_period_s, len(first.packages)):
