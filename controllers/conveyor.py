@@ -27,7 +27,7 @@ TRACKING_KINDS = ("fstc", "pid", "none")
 FAR_AWAY_M = 1e9
 
 
-class Reference:  # structural type: anything with position(t) and velocity(t)
+class Reference(Protocol):  # structural type: anything with position(t) and velocity(t)
     def position(self, t_s: float) -> np.ndarray: ...
     def velocity(self, t_s: float) -> np.ndarray: ...
 
@@ -66,8 +66,10 @@ class ControlOutput:
 class FloorQuery(Protocol):
     """What the controller may ask of the floor (``omnitwin.model.floor.Floor`` is one)."""
 
-    wheel_xy: np.ndarray  # (n_wheels, 2) wheel positions [m]
-    wheel_drive_xy: np.ndarray  # (n_wheels, 2) rows of D
+    @property
+    def wheel_xy(self) -> np.ndarray: ...  # (n_wheels, 2) wheel positions [m]
+    @property
+    def wheel_drive_xy(self) -> np.ndarray: ...  # (n_wheels, 2) rows of D
 
     def wheels_under(self, pose_xyyaw: np.ndarray, size_xy: np.ndarray) -> list[np.ndarray]: ...
     def wheel_owners(self, wheel_sets: list[np.ndarray], centres_xy: np.ndarray) -> np.ndarray: ...
@@ -177,7 +179,9 @@ class ConveyorController:
             command[rows], self._integral[rows] = pid_command(params, error[rows], error_rate[rows], self._integral[rows], self.period_s)
         if np.any(self.feedforward):
             for i in np.flatnonzero(self.feedforward & (self.kind != "none")):
-                command[i] += self.packages[i].reference.velocity(t_s) / self.settings.rim_speed_per_volt_m_per_s
+                ref = self.packages[i].reference
+                assert ref is not None  # ControllerConfig: a tracked package has a trajectory
+                command[i] += ref.velocity(t_s) / self.settings.rim_speed_per_volt_m_per_s
         return sigma, command
 
     def _fica(self, xy: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -319,6 +323,7 @@ class BatchConveyorController:
             command[rows], self._integral[rows] = pid_command(params, error[rows], error_rate[rows], self._integral[rows], self.period_s)
         for i, c in enumerate(self.configs):
             if c.feedforward and c.tracking != "none":
+                assert c.reference is not None  # ControllerConfig: a tracked package has a trajectory
                 command[i] += c.reference.velocity(t_s) / self.settings[i].rim_speed_per_volt_m_per_s
         return sigma, command
 

@@ -26,6 +26,7 @@ class FilteredDifferentiator:
         else:
             alpha = math.exp(-self.period_s / self.time_constant_s) if self.time_constant_s > 0 else 0.0
             raw = (value - self.previous) / self.period_s
+            assert self.derivative is not None  # set on the first update, together with previous
             self.derivative = alpha * self.derivative + (1.0 - alpha) * raw
         self.previous = value.copy()
         return self.derivative

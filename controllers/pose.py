@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -101,8 +102,9 @@ class PoseSettings:
             raise ValueError(f"control_period_s must be > 0, got {self.control_period_s!r}")
 
 
-class Reference:  # structural type: position(t), velocity(t), duration_s
-    duration_s: float
+class Reference(Protocol):  # structural type: position(t), velocity(t), duration_s
+    @property
+    def duration_s(self) -> float: ...
 
     def position(self, t_s: float) -> np.ndarray: ...
     def velocity(self, t_s: float) -> np.ndarray: ...
@@ -242,7 +244,9 @@ class PoseController:
         order = {}
         for key, members in groups.items():
             lane = self._lane(members[0])
-            start = np.asarray(self.packages[members[0]].reference.position(0.0))
+            first = self.packages[members[0]].reference
+            assert first is not None  # only packages with a reference join a lane
+            start = np.asarray(first.position(0.0))
             order[key] = sorted(members, key=lambda i: (-lane.progress(self.x_hat[i]), float(np.hypot(*(self.x_hat[i] - start))), i))
         return order
 
@@ -269,7 +273,7 @@ class PoseController:
         voltages = np.zeros(len(self.wheel_xy))
         acc_cmd = np.zeros((n, 2))
         scale = np.ones(n)
-        for i in np.flatnonzero(controlled):
+        for i in np.flatnonzero(controlled).tolist():
             acc_cmd[i], scale[i] = self._drive(i, np.flatnonzero(owner == i), np.flatnonzero(halo_owner == i), v_des[i], w_des[i], targets.accel[i], voltages)
         gain, deflection = _deflection(v_track, v_des, controlled)
         k_v = self.motor.rim_speed_per_volt_m_per_s
@@ -317,13 +321,16 @@ class PoseController:
         """Step 2: tau per package (followers yield to their leader); returns tau' in [0, 1]."""
         T = self.period_s
         tau_prev = self.tau.copy()
+        assert self._lane_order is not None  # update() orders the lanes before this step
         for members in self._lane_order.values():
             lane = self._lane(members[0])
             for rank, i in enumerate(members):
                 if not self.started[i]:
                     continue
                 if rank == 0:
-                    self.tau[i] = max(self.tau[i], min(t_s - self.packages[i].start_s, float(self.packages[i].reference.duration_s)))
+                    ref = self.packages[i].reference
+                    assert ref is not None  # only packages with a reference join a lane
+                    self.tau[i] = max(self.tau[i], min(t_s - self.packages[i].start_s, float(ref.duration_s)))
                     continue
                 lead = members[rank - 1]
                 lead_arc = min(lane.arc_at(self.tau[lead]), lane.progress(self.x_hat[lead]))
@@ -338,6 +345,7 @@ class PoseController:
         out = _Targets(meas_xy.copy(), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n))
         for i in np.flatnonzero(controlled):
             ref = self.packages[i].reference
+            assert ref is not None  # a controlled package has a reference
             out.reference[i] = ref.position(self.tau[i])
             d1 = np.asarray(ref.velocity(self.tau[i]), dtype=float)
             d2 = _acceleration(ref, self.tau[i])
@@ -385,7 +393,7 @@ class PoseController:
         for i in np.flatnonzero(controlled):
             share = np.ones(n + n_obs)
             share[:n] = np.where(controlled, masses / (masses[i] + masses), 1.0)
-            v_des[i], in_range[i] = self.avoid.adjust(i, v_track[i], poses, sizes, velocities, share, reactive, present, self.rim_cap)
+            v_des[i], in_range[i] = self.avoid.adjust(int(i), v_track[i], poses, sizes, velocities, share, reactive, present, self.rim_cap)
         return v_des, in_range
 
     def _wheel_sets(self, controlled: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

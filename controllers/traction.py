@@ -31,14 +31,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 GRAVITY_M_PER_S2 = 9.81
 
 
-def check_finite_fields(obj: object, positive: tuple[str, ...] = (), non_negative: tuple[str, ...] = (), fraction: tuple[str, ...] = ()) -> None:
-    for f in fields(obj):  # type: ignore[arg-type]
+def check_finite_fields(obj: DataclassInstance, positive: tuple[str, ...] = (), non_negative: tuple[str, ...] = (), fraction: tuple[str, ...] = ()) -> None:
+    for f in fields(obj):
         v = getattr(obj, f.name)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             continue

@@ -18,6 +18,7 @@ import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -86,7 +87,7 @@ def build_times(scenario: Scenario, params, plant_options: dict) -> dict:
 def timed_run(scenario: Scenario, engine: str, params, record: bool, plant_options: dict | None = None) -> dict:
 
     stages: dict[str, list[float]] = {}
-    recorders = ()
+    recorders: tuple[RerunRecorder, ...] = ()
     tmp = tempfile.TemporaryDirectory()
     if record:
         recorders = (RerunRecorder(Path(tmp.name) / "bench.rrd", 50.0),)
@@ -143,7 +144,7 @@ def bench(
 
     params = parameter_set(scenario.parameter_set)
     options = {"layout": layout}
-    report = {
+    report: dict[str, Any] = {
         "machine": machine_info(),
         "scenario": scenario.name,
         "floor_m": [scenario.floor.width_m, scenario.floor.height_m],

@@ -28,9 +28,9 @@ class CheckRow:
     members: int = 1  # ensemble size the statistic is over
 
     def as_dict(self) -> dict:
-        measured = self.measured
-        if measured is not None and not math.isfinite(measured):
-            measured = str(measured)  # JSON has no inf
+        measured: float | str | None = self.measured
+        if self.measured is not None and not math.isfinite(self.measured):
+            measured = str(self.measured)  # JSON has no inf
         return {
             "scenario": self.scenario,
             "engine": self.engine,
@@ -103,7 +103,7 @@ def evaluate_ensemble(scenario: Scenario, engine: str, members: list[dict], para
         pstats = package_statistics(members, pname) if any(k in PACKAGE_STATISTICS for k in ptable) else {}
         for metric, bound in ptable.items():
             if metric in PACKAGE_STATISTICS:
-                value = pstats[metric]
+                value: float | None = pstats[metric]
             else:
                 value = _worst([next(p for p in m["packages"] if p["name"] == pname).get(metric) for m in members], bound)
             row(f"{pname}.{metric}", bound, value)
@@ -145,7 +145,7 @@ def strip_expect_blocks(text: str, engine: str | None = None, parameter_set: str
     """The file's text without the [expect] tables of one engine and parameter set (engine None:
     every [expect] table), with the comment lines directly above each removed header."""
     lines = text.splitlines()
-    headers = [(i, _HEADER.match(line).group(1)) for i, line in enumerate(lines) if _HEADER.match(line)]
+    headers = [(i, header.group(1)) for i, line in enumerate(lines) if (header := _HEADER.match(line))]
 
     def doomed(name: str) -> bool:
         parts = name.split(".")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+from collections.abc import Callable
 from pathlib import Path
 
 from omnitwin.io.atomic import write_atomic
@@ -53,7 +54,7 @@ def dead_wheel_case(per_module: int) -> dict:
     return {"faults.dead_wheels": [int(k) for k in dead.nonzero()[0]]}
 
 
-SWEEPS = {
+SWEEPS: dict[str, tuple[Callable[..., dict], list[float]]] = {
     "camera dropout every 2 s [s]": (dropout_case, [0.1, 0.2, 0.5, 1.0, 1.5]),
     "latency at 25 fps [s]": (latency_case, [0.04, 0.08, 0.16, 0.32, 0.64]),
     "dead wheels per module along both paths": (dead_wheel_case, [1, 2, 3]),

@@ -162,7 +162,11 @@ def _seeds(raw: Any, fail) -> tuple[int, ...]:
         raise fail("sweep.seeds", f"expected a list of integers or {{ first = 0, count = N }}, got {show(raw)}")
     seed = Field("integer", lo=0, hi=2**63 - 1)
     for i, s in enumerate(raw):
-        validate({"s": s}, {"s": seed}, "", lambda _k, reason, i=i: fail(f"sweep.seeds[{i}]", reason))
+
+        def seed_fail(_k: str, reason: str, i: int = i) -> ScenarioError:
+            return fail(f"sweep.seeds[{i}]", reason)
+
+        validate({"s": s}, {"s": seed}, "", seed_fail)
     if len(raw) > MAX_VALUES:
         raise fail("sweep.seeds", f"at most {MAX_VALUES} seeds, got {len(raw)}")
     return _unique(tuple(raw), "sweep.seeds", fail)

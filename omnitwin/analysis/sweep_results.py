@@ -41,8 +41,8 @@ def flatten_metrics(metrics: dict) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in metrics.items():
         if key in _SPEC_METRICS:
-            if _SPEC_METRICS[key]:
-                out[_SPEC_METRICS[key]] = value
+            if column := _SPEC_METRICS[key]:
+                out[column] = value
         elif key == "packages":
             for package in value:
                 out.update({f"{package['name']}.{k}": _scalar(v) for k, v in package.items() if k != "name"})

@@ -79,7 +79,7 @@ def _delivered(row: dict) -> bool:
 
 def _convergence(row: dict) -> float:
     times = [row.get(f"{p}.convergence_time_s") for p in _packages(row)]
-    return math.inf if not times or any(t is None or (isinstance(t, float) and math.isnan(t)) for t in times) else max(times)
+    return math.inf if not times or any(t is None or (isinstance(t, float) and math.isnan(t)) for t in times) else max(t for t in times if t is not None)
 
 
 def group_rows(rows: list[dict], key: str | None) -> dict[tuple, Group]:
@@ -122,7 +122,7 @@ def markdown(rows: list[dict], varied: list[str], title: str) -> str:
         "Rates: k/n = rate [95 % Wilson interval]. Convergence [s]: the run's latest package; p50 and p90 "
         "[95 % distribution-free order-statistic interval]; inf = never converged.",
     ]
-    for key in varied or [None]:
+    for key in varied if varied else [None]:
         lines += ["", f"## {'`' + key + '`' if key else 'by scenario'}", ""]
         lines += [f"| engine | parameters | {key or 'scenario'} | runs | failed | delivery rate | collision rate | convergence p50 [s] | convergence p90 [s] |"]
         lines += ["|---|---|---|---|---|---|---|---|---|"]

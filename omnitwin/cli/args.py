@@ -6,6 +6,7 @@ import argparse
 import math
 import sys
 from collections.abc import Callable
+from typing import NoReturn
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
@@ -70,6 +71,6 @@ seed = non_negative_int("--seed")
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2
+    def error(self, message: str) -> NoReturn:  # one line, exit 2
         print(f"omnitwin: error: {message}", file=sys.stderr)
         raise SystemExit(EXIT_BAD_INPUT)

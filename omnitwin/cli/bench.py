@@ -36,7 +36,7 @@ def add_bench_parser(sub) -> None:
 def cmd_bench(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     if args.floor is not None:
-        scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))
+        scenario = replace(scenario, floor=Floor(args.floor[0], args.floor[1], margin_m=scenario.floor.margin_m))
     if args.packages is not None or args.floor is not None:
         scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
     if args.duration is not None:

@@ -8,6 +8,7 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from omnitwin.analysis.bounds import CI_MEMBERS, FIT_MEMBERS, suggest_block
 from omnitwin.analysis.check import (
@@ -61,7 +62,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     tasks = [spec for s, e, p, ks in groups for spec in member_specs(s, e, p, ks)]
     started = time.perf_counter()
     metrics = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
-    rows, runs, at = [], [], 0
+    runs: list[dict[str, Any]] = []
+    rows, at = [], 0
     for scenario, engine, pset, ks in groups:
         members = metrics[at : at + len(ks)]
         at += len(ks)

@@ -44,7 +44,7 @@ def _parse_engines(text: str) -> tuple[str, str]:
     parts = tuple(x.strip() for x in text.split(","))
     if len(parts) != 2 or any(x not in ENGINES for x in parts):
         raise UsageError(f"--engines takes two engine names separated by a comma (valid: {', '.join(ENGINES)}), got {text!r}")
-    return parts  # type: ignore[return-value]
+    return parts
 
 
 def cmd_compare(args: argparse.Namespace) -> int:

@@ -11,7 +11,7 @@ from collections import Counter
 from dataclasses import replace
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TaskID, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from omnitwin.analysis.sweep import SweepProgress, run_sweep
 from omnitwin.analysis.sweep_file import check_runs, load_sweep
@@ -38,7 +38,7 @@ def _bar() -> tuple[SweepProgress, Progress]:
         disable=not console.is_terminal,
     )
     counts: Counter[str] = Counter()
-    state: dict[str, int] = {}
+    state: dict[str, TaskID] = {}
 
     def start(total: int, skipped: int) -> None:
         state["task"] = bar.add_task("sweep", total=total, completed=skipped, failed=0)

@@ -66,7 +66,7 @@ class IdealPlant:
         self._coast_decay = math.exp(-step_s * params.wheel.axle_damping_nm_s_per_rad / params.wheel.inertia_kg_m2)
 
     # -- the linear system of one package and the wheels rolling on it --------------------------
-    def _package_system(self, rolling: tuple[int, int, int], live: tuple[int, int, int], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
+    def _package_system(self, rolling: tuple[int, ...], live: tuple[int, ...], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
         """ZOH of one package with `rolling` wheels per type rolling on it, `live` of them driven.
 
         State: x, y, vx, vy, S_0, S_1, S_2 (sums of live currents); input: U_0..U_2 (sums of live

@@ -30,7 +30,8 @@ def whole_steps(duration_s: float, step_s: float) -> int:
 class Plant(Protocol):
     """Physics of the floor and its packages. Arrays are over packages (n) or floor wheels (n_wheels)."""
 
-    time_s: float
+    @property
+    def time_s(self) -> float: ...
 
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
         """Hold the (n_wheels,) terminal voltages [V] for duration_s [s] and integrate.

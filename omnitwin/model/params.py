@@ -13,8 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 GRAVITY_M_PER_S2 = 9.81  # standard gravity, rounded as the paper's friction figures use it
 
@@ -188,10 +192,10 @@ def parameter_set(name: str) -> ConveyorParams:
         raise KeyError(f"unknown parameter set {name!r}; valid: {', '.join(PARAMETER_SETS)}") from None
 
 
-def as_dict(obj: object) -> dict:
+def as_dict(obj: DataclassInstance) -> dict:
     """Nested plain-dict view of a parameter dataclass (for hashing and metrics files)."""
     out = {}
-    for f in fields(obj):  # type: ignore[arg-type]
+    for f in fields(obj):
         v = getattr(obj, f.name)
         out[f.name] = as_dict(v) if hasattr(v, "__dataclass_fields__") else (list(v) if isinstance(v, tuple) else v)
     return out

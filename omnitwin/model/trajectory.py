@@ -48,8 +48,8 @@ class BezierTrajectory:
 
     def at_s(self, s: np.ndarray | float) -> np.ndarray:
         """Position(s) at curve parameter s in [0, 1]; shape (..., 2)."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
-        return self._bernstein(self.order, s) @ self._points()
+        clipped: np.ndarray = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+        return self._bernstein(self.order, clipped) @ self._points()
 
     def position(self, t_s: np.ndarray | float) -> np.ndarray:
         """B(t) [m]; held at the end point after the duration."""

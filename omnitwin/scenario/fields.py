@@ -114,6 +114,12 @@ def _vector(value: Any, f: Field, key: str, fail: Fail) -> tuple[float, ...]:
     return tuple(number(v, f, f"{key}[{i}]", fail) for i, v in enumerate(value))
 
 
+def _xy(value: Any, f: Field, key: str, fail: Fail) -> tuple[float, float]:
+    """_vector of a pair field (f.length 2), typed as a pair."""
+    x, y = _vector(value, f, key, fail)
+    return x, y
+
+
 def _points(value: Any, f: Field, key: str, fail: Fail) -> str | tuple[tuple[float, float], ...]:
     """A control polygon, or the name of one (f.choices): the name is returned as it is."""
     if isinstance(value, str):
@@ -123,14 +129,14 @@ def _points(value: Any, f: Field, key: str, fail: Fail) -> str | tuple[tuple[flo
     if not isinstance(value, list) or not 2 <= len(value) <= f.length:
         raise fail(key, f"expected a curve name or a list of 2 to {f.length} [x, y] points, got {show(value)}")
     pair = Field("number", lo=f.lo, hi=f.hi, length=2)
-    return tuple(_vector(p, pair, f"{key}[{j}]", fail) for j, p in enumerate(value))  # type: ignore[misc]
+    return tuple(_xy(p, pair, f"{key}[{j}]", fail) for j, p in enumerate(value))
 
 
 def _pairs(value: Any, f: Field, key: str, fail: Fail) -> tuple[tuple[float, float], ...]:
     if not isinstance(value, list) or len(value) > f.length:
         raise fail(key, f"expected a list of at most {f.length} [a, b] pairs, got {show(value)}")
     pair = Field("number", lo=f.lo, hi=f.hi, length=2)
-    return tuple(_vector(p, pair, f"{key}[{i}]", fail) for i, p in enumerate(value))  # type: ignore[misc]
+    return tuple(_xy(p, pair, f"{key}[{i}]", fail) for i, p in enumerate(value))
 
 
 def _list_of(value: Any, f: Field, key: str, fail: Fail, item: type, noun: str) -> tuple:

@@ -154,7 +154,10 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
         limits=limits,
         feed=feed,
         expect=top["expect"],
-        **timing,
+        duration_s=timing["duration_s"],
+        control_period_s=timing["control_period_s"],
+        physics_step_s=timing["physics_step_s"],
+        ideal_step_s=timing["ideal_step_s"],
     )
     check_run_size(scenario)
     return scenario
@@ -272,7 +275,7 @@ def _lane(lane: Any, i: int, floor: Floor, fail: Fail) -> tuple[tuple[float, flo
         raise fail(key, f"entry {list(a)} or exit {list(b)} is off the {floor.width_m:g} x {floor.height_m:g} m floor")
     if a == b:
         raise fail(key, "entry and exit are the same point")
-    return a, b  # type: ignore[return-value]
+    return (a[0], a[1]), (b[0], b[1])  # each has two numbers (_pair)
 
 
 def _pair(value: Any, key: str, fail: Fail) -> list:

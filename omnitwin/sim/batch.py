@@ -17,10 +17,11 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import cast
 
 import numpy as np
 
-from controllers.conveyor import BatchConveyorController, Obstacles
+from controllers.conveyor import BatchConveyorController, ConveyorController, Obstacles
 from omnitwin.engines.ideal_batch import BatchIdealPlant
 from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.scenario.limits import check_run_size, run_log_bytes
@@ -116,7 +117,8 @@ class _IdealBatch:
         faults = [wheel_faults(s) for s in scenarios]
         bodies = [[p.body for p in s.packages] for s in scenarios]
         self.plant = BatchIdealPlant(s0.floor, params, bodies, s0.ideal_step_s, faults)
-        singles = [build_controller(s, p) for s, p in zip(scenarios, params, strict=True)]
+        # _check_batchable let no pose scenario in, so every build_controller here is a ConveyorController
+        singles = cast(list[ConveyorController], [build_controller(s, p) for s, p in zip(scenarios, params, strict=True)])
         self.controller = BatchConveyorController(
             [c.packages for c in singles],
             self.plant.footprints,
@@ -181,7 +183,7 @@ class _IdealBatch:
                 self._check(t, true, applied, k + 1)
                 if k == self.n_steps or (stop_requested is not None and stop_requested()):
                     for m in np.flatnonzero(self.running):
-                        self._stop(m, None if k == self.n_steps else f"interrupted at t = {t:.3f} s", k + 1)
+                        self._stop(int(m), None if k == self.n_steps else f"interrupted at t = {t:.3f} s", k + 1)
                     break
                 self.plant.step(applied, self.period)
                 clock.lap("physics")

@@ -25,6 +25,7 @@ def wheel_faults(scenario: Scenario) -> WheelFaults:
     seized[list(scenario.faults.seized_wheels)] = True
     for pname in scenario.faults.dead_wheel_per_module_along:
         spec = next(p for p in scenario.packages if p.body.name == pname)
+        assert spec.trajectory is not None  # the loader accepts only packages with a trajectory here
         modules = modules_along(scenario.floor, spec.trajectory.polyline(DRAW_POINTS), 0.5 * float(np.hypot(spec.body.length_m, spec.body.width_m)))
         dead[3 * modules + modules % 3] = True
     return WheelFaults(dead, seized)

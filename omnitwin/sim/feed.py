@@ -63,7 +63,7 @@ class FeedState:
         for slot, ref in list(self.active.items()):
             if t_s < ref.end_s():
                 continue
-            end = ref.trajectory.position(ref.trajectory.duration_s)
+            end: np.ndarray | tuple[float, float] = ref.trajectory.position(ref.trajectory.duration_s)
             arrived = math.dist(true_xyyaw[slot, :2], end) <= spec.exit_tolerance_m
             if arrived or t_s >= ref.end_s() + spec.exit_grace_s:
                 if arrived:

@@ -123,7 +123,7 @@ def execute_batch(batch: SpecBatch) -> RunOutcome:
         for (i, _, _), outcome in zip(group, _group_outcomes([(spec, s) for _, spec, s in group], node, host), strict=True):
             outcomes[i] = outcome
     ordered = [outcomes[i] for i in range(len(batch.specs))]
-    return RunOutcome(batch, "ok", "", {"outcomes": ordered}, sum(o.wall_time_s for o in ordered), node, host)  # type: ignore[arg-type]
+    return RunOutcome(batch, "ok", "", {"outcomes": ordered}, sum(o.wall_time_s for o in ordered), node, host)  # type: ignore[arg-type]  # a batch's envelope: its spec is the SpecBatch (unpack opens it)
 
 
 def execute_unit(unit: RunSpec | SpecBatch, task: Task = execute_spec) -> RunOutcome:
@@ -165,7 +165,7 @@ def run_many(
 
     units: list[RunSpec | SpecBatch] = plan_spec_batches(specs, workers) if batch else list(specs)
     unit_task = functools.partial(execute_unit, task=task)
-    outcomes = [o for unit in dispatch(units, workers, address, task=unit_task, on_result=finished, backend=backend) for o in unpack(unit)]
+    outcomes = [o for unit in dispatch(units, workers, address, task=unit_task, on_result=finished, backend=backend) for o in unpack(unit)]  # type: ignore[arg-type]  # a SpecBatch travels as a spec: dispatch hands each unit to execute_unit
     planned = [spec for unit in units for spec in (unit.specs if isinstance(unit, SpecBatch) else (unit,))]  # the outcomes' order
     position = {id(spec): at for at, spec in enumerate(planned)}  # the caller's objects (a backend returns copies)
     return [outcomes[position[id(s)]] for s in specs]

@@ -11,12 +11,11 @@ import math
 import os
 import time
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
 from controllers.conveyor import ControlOutput
-from omnitwin.engines.plant import Plant
 from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams
 from omnitwin.model.trajectory import METRIC_POINTS
@@ -110,7 +109,7 @@ def assemble_result(context: RunContext, log: RunLog, recorded: int, aborted: st
     obstacle_sizes = np.array([[o.length_m, o.width_m] for o in scenario.obstacles]).reshape(-1, 2)
     clearance, overlap = clearance_series(arr["true"], sizes, obstacle_poses, obstacle_sizes)
     series = [arr[key] for key in ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")]
-    result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)
+    result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)  # type: ignore[call-arg, misc]  # *series is the 12 arrays t..under in field order; mypy cannot count a list
     result.wall_time_s = time.perf_counter() - wall_start_s
     result.metrics = compute_metrics(result, overlap, plant_warnings=plant_warnings)
     return result
@@ -185,7 +184,7 @@ class RunLog:
             store[k] = value
 
     def trimmed(self, count: int) -> dict:
-        out = {name: v[:count] for name, v in self.a.items()}
+        out: dict[str, Any] = {name: v[:count] for name, v in self.a.items()}
         out["diagnostics"] = {name: v[:count] for name, v in self.diagnostics.items()}
         return out
 
@@ -203,7 +202,14 @@ MAX_SPEED_M_S = 50.0  # no conveyor moves a box this fast: a faster one is a num
 MAX_VOLTAGE_V = 1e4
 
 
-def divergence(plant: Plant, true: np.ndarray, applied_v: np.ndarray | None, scenario: Scenario) -> str | None:
+class PlantMotion(Protocol):
+    """What divergence asks of a plant: a Plant, or one member's view of a batch (sim/batch.py)."""
+
+    def package_velocities(self) -> np.ndarray: ...
+    def warning_message(self) -> str | None: ...
+
+
+def divergence(plant: PlantMotion, true: np.ndarray, applied_v: np.ndarray | None, scenario: Scenario) -> str | None:
     """None, or why the state is not physical: NaN or inf, a package far off the floor (feed
     slots parked at their parking pose are exempt), a speed or a voltage beyond physical bounds,
     or a MuJoCo warning."""
@@ -248,7 +254,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     packages = []
     for i, spec in enumerate(s.packages):
         polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
-        m = {"name": spec.body.name, "controller": s.controller_ref or spec.controller}
+        m: dict[str, Any] = {"name": spec.body.name, "controller": s.controller_ref or spec.controller}
         m.update(package_metrics(result.t_s, result.true_xyyaw[:, i, :2], result.reference_xy[:, i], polyline, s.convergence_tolerance_m, s.settle_time_s))
         yaw = np.unwrap(result.true_xyyaw[:, i, 2])
         m["yaw_drift_rad"] = float(np.max(np.abs(yaw - yaw[0])))

@@ -47,6 +47,7 @@ def generator_source_sha256() -> str:
     h = hashlib.sha256()
     for module in GENERATOR_MODULES:
         h.update(module.__name__.encode() + b"\0")
+        assert module.__file__ is not None  # our own source modules: always loaded from a file
         h.update(Path(module.__file__).read_bytes())
     return h.hexdigest()
 

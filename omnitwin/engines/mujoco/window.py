@@ -132,11 +132,12 @@ class SlotPool:
             for s in release:
                 self.module_slot[self.slot_module[s]] = -1
                 self.slot_module[s] = -1
-                self._park(s)
+                self._park(int(s))
         new_modules = np.flatnonzero(needed & (self.module_slot < 0))
         free = np.flatnonzero(self.slot_module < 0)
         if len(new_modules) > len(free):
             raise RuntimeError(f"window pool of {self.n_slots} module slots exhausted ({len(new_modules) - len(free)} short): raise n_slots")
+        assert self.idx.base is not None  # update() runs in the window layout only, whose model has slot bases
         for s, k in zip(free[: len(new_modules)], new_modules, strict=True):
             self.slot_module[s] = k
             self.module_slot[k] = s
@@ -188,6 +189,7 @@ class SlotPool:
         self.model.body_conaffinity[bodies] = self._body_conaffinity[bodies] if on else 0
 
     def _park(self, s: int) -> None:
+        assert self.idx.base is not None  # parking moves slots: window layout only, whose model has slot bases
         if self._mask_parked:
             self._set_collisions(s, False)
         self.model.body_pos[self.idx.base[s]] = slot_parking_xyz(int(s))

@@ -71,7 +71,7 @@ def default_blueprint(scenario: Scenario, prefixes: Sequence[str] = ("",)) -> rr
     def series(name: str, sub: str, title: str) -> rrb.TimeSeriesView:
         return rrb.TimeSeriesView(origin="/", contents=[f"{p.plots(name)}/{sub}/**" for p in ps], name=title)
 
-    tabs = []
+    tabs: list[rrb.Container] = []
     for spec in scenario.packages:
         name = spec.body.name
         tabs.append(
