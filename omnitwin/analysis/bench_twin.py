@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import Plant
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.runner import run_scenario
@@ -69,12 +70,14 @@ def limit_ratio(
     warm = scenario.with_overrides(duration_s=min(warm_s, scenario.duration_s))
     out: dict = {}
 
-    def measure(window: MujocoPlant) -> None:  # before the run closes the plant
+    def measure(plant: Plant) -> None:  # before the run closes the plant
+        assert isinstance(plant, MujocoPlant)  # the twin's run
+        window = plant
         voltages = _applied_voltages(window)
         poses = window.package_poses()
         under = window.floor.wheels_under(poses, np.array([p.size_xy for p in window.packages]))
         out["n_under"] = n_under = len(np.unique(np.concatenate(under)))
-        boxes = [dataclasses.replace(b, start_xyyaw=tuple(float(c) for c in pose)) for b, pose in zip(window.packages, poses, strict=True)]
+        boxes = [dataclasses.replace(b, start_xyyaw=(float(pose[0]), float(pose[1]), float(pose[2]))) for b, pose in zip(window.packages, poses, strict=True)]
         limit = MujocoPlant(window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n_under, 1), fixed_window=under)
         _copy_package_state(window, limit)
         out["used"], out["slots"] = int(np.count_nonzero(window.slots.active())), window.n_slots

@@ -74,7 +74,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         return cmd_bench_envs(args)
     scenario = load_scenario(args.scenario)
     if args.floor is not None:
-        scenario = replace(scenario, floor=Floor(*args.floor, margin_m=scenario.floor.margin_m))
+        scenario = replace(scenario, floor=Floor(args.floor[0], args.floor[1], margin_m=scenario.floor.margin_m))
     if args.packages is not None or args.floor is not None:
         scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
     if args.duration is not None:

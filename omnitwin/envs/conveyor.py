@@ -72,6 +72,7 @@ class ConveyorParallelEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         if self.tracker is not None:
             self.tracker.close()
+        assert self.task is not None  # set in __init__
         task = self.task if seed is None else self.task.with_overrides(seed=seed)
         self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
         self.episodes += 1

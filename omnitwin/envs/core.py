@@ -105,7 +105,9 @@ class Tracker:
         self.v_cap = voltage_cap_v(info.limits.max_voltage_v, info.limits.max_rim_speed_m_per_s, k_v)
         self.speed_limit = k_v * self.v_cap
         self.traction = params.friction.contact_friction * GRAVITY_M_PER_S2
-        self.trajs = [scenario.packages[i].trajectory for i in self.agents]
+        self.trajs = [tr for i in self.agents if (tr := scenario.packages[i].trajectory) is not None]
+        if len(self.trajs) != len(self.agents):
+            raise ValueError(f"{scenario.name}: every agent needs a trajectory")
         self.sizes = info.package_sizes_m
         self.arm = 0.5 * np.hypot(self.sizes[:, 0], self.sizes[:, 1])
         self.end_xy = np.array([tr.position(tr.duration_s) for tr in self.trajs])

@@ -84,7 +84,7 @@ class TrackEnv(gym.Env):
     * v0: initial version (omnitwin 0.1.0, Gymnasium 1.4).
     """
 
-    metadata: ClassVar[dict] = {"render_modes": [], "render_fps": 100}
+    metadata: ClassVar[dict] = {"render_modes": [], "render_fps": 100}  # type: ignore[misc]  # Gymnasium reads metadata from the class, as its own envs set it
 
     def __init__(
         self,

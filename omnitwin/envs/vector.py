@@ -31,7 +31,7 @@ class TrackVectorEnv(VectorEnv):
     ``record=PATH``, env i writes NAME.envI.epE.rrd), plus ``threads`` (default 2 on the twin, 1 on
     the ideal engine)."""
 
-    metadata: ClassVar[dict] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata: ClassVar[dict] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}  # type: ignore[misc]  # Gymnasium reads metadata from the class
 
     def __init__(self, num_envs: int = 1, engine: str = "ideal", threads: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
         if num_envs < 1:

@@ -6,6 +6,8 @@ log would hold, assembled by run_log.result_from_arrays as a single run's are.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from controllers.conveyor import BatchControlOutput
@@ -73,7 +75,7 @@ class BatchLog:
 
     def result(self, m: int, count: int, context: RunContext, aborted: str | None, wall_time_s: float) -> RunResult:
         slots = self.slots[m]
-        arr = {name: v[:count] if name == "t" else v[m, :count] for name, v in self.a.items()}
+        arr: dict[str, Any] = {name: v[:count] if name == "t" else v[m, :count] for name, v in self.a.items()}
         for name in ("wheel_ids", "commanded_v", "applied_v"):
             arr[name] = np.ascontiguousarray(arr[name][..., :slots])
         arr["diagnostics"] = {"wheels_under_count": arr.pop("wheels_under_count")}

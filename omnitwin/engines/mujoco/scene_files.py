@@ -67,6 +67,7 @@ def floor_xml(
     world, actuators = root.find("worldbody"), root.find("actuator")
     if actuators is None:
         actuators = ET.SubElement(root, "actuator")
+    assert world is not None  # spec_xml always writes a worldbody
     centres = floor.module_centres_xy
     row_of = np.round(centres[:, 1] / (floor.module.width_m * math.sqrt(3.0) / 2.0)).astype(int)
     done = 0
@@ -76,8 +77,10 @@ def floor_xml(
         for k in members:
             _add_module(row, centres[k], params, _classes(row), names.module_prefix(int(k)))
         tree = ET.fromstring(spec_xml(row))
-        world.extend(e for e in tree.find("worldbody") if e.get("name") not in ROW_XML_SKIP)
-        actuators.extend(tree.find("actuator"))
+        row_world, row_actuators = tree.find("worldbody"), tree.find("actuator")
+        assert row_world is not None and row_actuators is not None  # spec_xml always writes both
+        world.extend(e for e in row_world if e.get("name") not in ROW_XML_SKIP)
+        actuators.extend(row_actuators)
         done += len(members)
         if progress is not None:
             progress(done, floor.n_modules)

@@ -212,12 +212,13 @@ class SlotPool:
             for s in release:
                 self.unit_slot[self.slot_unit[s]] = -1
                 self.slot_unit[s] = -1
-                self._park(s)
+                self._park(int(s))
         new_wheels = np.flatnonzero(needed & (self.unit_slot < 0))
         free = np.flatnonzero(self.slot_unit < 0)
         if len(new_wheels) > len(free):
             raise RuntimeError(f"window pool of {self.n_slots} wheel slots exhausted ({len(new_wheels) - len(free)} short): raise n_slots")
         slots = free[: len(new_wheels)]
+        assert self.idx.base is not None  # update() runs in the window layout only, whose model has slot bases
         self.slot_unit[slots] = new_wheels
         self.unit_slot[new_wheels] = slots
         bodies = self.idx.base[slots]
@@ -326,6 +327,7 @@ class SlotPool:
         self.model.dof_damping[self.idx.axle_dof[s]] = np.where(self.faults.seized[k], SEIZED_DAMPING_NM_S_PER_RAD, self._axle_damping)
 
     def _park(self, s: int) -> None:
+        assert self.idx.base is not None  # parking moves slots: window layout only, whose model has slot bases
         self.model.body_pos[self.idx.base[s]] = self._park_pos[s]
         self.model.body_quat[self.idx.base[s]] = self._park_quat[s]
         self.model.tree_sleep_policy[self.idx.slot_tree[s]] = SLEEP_PARKED
