@@ -16,7 +16,7 @@ from controllers.pose import YAW_MODES
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.model.trajectory import NAMED_CURVES
 from omnitwin.scenario.fields import NAME_RULE, REQUIRED, Field
-from omnitwin.scenario.schema import DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, DROPOUT_POLICIES
+from omnitwin.scenario.schema import DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, DROPOUT_POLICIES, SENSING_MODELS
 
 DAY_S = 86400.0
 MAX_COORD_M = 1e4  # any x, y or yaw in the file; the floor checks then apply
@@ -31,6 +31,10 @@ MAX_PACKAGE_SPEED_M_S = 50.0  # a trajectory may not ask for more; the run stops
 MIN_MASS_KG = 1e-3  # MuJoCo's mjMINVAL is 1e-15: far below any box, so the box's inertia stays well above it
 MIN_SIZE_M = 1e-3
 MUJOCO_MAX_PHYSICS_STEP_S = 0.002  # the largest step at which every twin validation test passes (README "Speed")
+MAX_CAMERAS = 16
+MIN_RESOLUTION_PX = 16  # below this no marker is ever decoded
+MAX_RESOLUTION_PX = 4096  # per side: software rendering of one 4096^2 frame already takes seconds
+MAX_RIG_PIXELS = 16 * 2**20  # all cameras of one frame together: frames are rendered every few control steps
 
 
 def _pos(doc: str, hi: float, default=None) -> Field:
@@ -79,6 +83,19 @@ SENSING = {
     "dropouts": Field("pairs", "[start_s, duration_s] camera outages, at most 1000", lo=0.0, hi=DAY_S, length=1000),
     "dropout_policy": Field("choice", "what the controller sees in an outage", choices=DROPOUT_POLICIES, what="policy"),
     "yaw_noise_std_deg": _nonneg("camera yaw noise, std [deg]", 180.0),
+    "model": Field("choice", "'gaussian' (noise on the true pose) or 'camera' (rendered frames, markers)", "gaussian", choices=SENSING_MODELS, what="model"),
+    "cameras": Field("tables", f"[[sensing.cameras]] of the camera model, at most {MAX_CAMERAS} (default: one overhead camera)", [], length=MAX_CAMERAS),
+    "exposure_s": _nonneg("camera model: exposure [s], at most the control period", 1.0),
+    "processing_s": _nonneg("camera model: detection time [s]; latency = exposure + processing", 60.0),
+    "blur_subframes": Field("integer", "camera model: renders averaged over the exposure (motion blur)", lo=1, hi=16),
+    "ground_sample_m": _pos("camera model, default rig: metres per pixel on the floor", 1.0),
+}
+CAMERA = {
+    "name": Field("name", f"{NAME_RULE} (default C1, C2, ...)"),
+    "position_m": Field("vector", "camera position x, y, z [m] (z above the conveying plane)", REQUIRED, lo=-MAX_COORD_M, hi=MAX_COORD_M, length=3),
+    "look_at_m": Field("vector", "point the optical axis goes through [m] (default: straight below)", lo=-MAX_COORD_M, hi=MAX_COORD_M, length=3),
+    "fovy_deg": Field("number", "vertical field of view [deg]", 60.0, lo=0.0, hi=170.0, lo_open=True),
+    "resolution_px": Field("vector", "image width, height [px]", [640, 480], lo=MIN_RESOLUTION_PX, hi=MAX_RESOLUTION_PX, length=2),
 }
 FAULTS = {
     "dead_wheels": Field("ints", "wheel indices with no drive", length=10**6),
@@ -135,6 +152,7 @@ SECTIONS = {
     "": TOP,
     "floor.": FLOOR,
     "sensing.": SENSING,
+    "sensing.cameras[i].": CAMERA,
     "packages[i].": PACKAGE,
     "obstacles[i].": OBSTACLE,
     "feed.": FEED,

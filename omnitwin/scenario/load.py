@@ -27,6 +27,7 @@ from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody, parking_pose, rectangle_corners, rectangles_overlap
 from omnitwin.model.params import DriveLimits
 from omnitwin.model.trajectory import DRAW_POINTS, NAMED_CURVES, BezierTrajectory
+from omnitwin.scenario.camera import camera_values
 from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.fields import Fail, check_name, number, reject_huge_integers, show, validate
 from omnitwin.scenario.keys import (
@@ -116,7 +117,7 @@ def parse_scenario(data: dict, path: Path) -> Scenario:
     name = check_name(top.get("name", path.stem), "name" if "name" in top else "name (the file name)", fail)
     timing = _timing(top, fail)
     floor = Floor(**validate(top["floor"], FLOOR, "floor.", fail))
-    sensing = _sensing(top["sensing"], fail)
+    sensing = _sensing(top["sensing"], floor, timing["control_period_s"], fail)
     limits = DriveLimits(**validate(top["limits"], LIMITS, "limits.", fail))
     fstc = FstcParams(**validate(top["fstc"], FSTC, "fstc.", fail))
     pid = validate(top["pid"], PID, "pid.", fail)
@@ -174,8 +175,8 @@ def _timing(top: dict, fail: Fail) -> dict[str, float]:
     return {"duration_s": duration, "control_period_s": period, **steps}
 
 
-def _sensing(table: dict, fail: Fail) -> SensingSpec:
-    values = validate(table, SENSING, "sensing.", fail)
+def _sensing(table: dict, floor: Floor, control_period_s: float, fail: Fail) -> SensingSpec:
+    values = camera_values(validate(table, SENSING, "sensing.", fail), table, floor, control_period_s, fail)
     dropouts = values.pop("dropouts", ())
     for i, (start, length) in enumerate(dropouts):
         if start < 0 or length <= 0:

@@ -10,6 +10,7 @@ from typing import Any
 from controllers.fstc import FstcParams
 from omnitwin.model.floor import Floor
 from omnitwin.model.geometry import BoxBody
+from omnitwin.model.optics import CameraPose
 from omnitwin.model.params import DriveLimits
 from omnitwin.model.trajectory import BezierTrajectory
 
@@ -46,6 +47,7 @@ class PackageSpec:
 
 
 DROPOUT_POLICIES = ("hold", "predict")
+SENSING_MODELS = ("gaussian", "camera")
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,12 @@ class SensingSpec:
     dropouts_s: tuple[tuple[float, float], ...] = ()  # (start, duration): no new frame meanwhile
     dropout_policy: str = "hold"  # "hold" the last frame, or "predict" at its constant velocity
     yaw_noise_std_deg: float = 0.0  # Gaussian, on the measured yaw
+    # model "camera" (omnitwin/sim/vision): rendered frames, fiducials detected with OpenCV
+    model: str = "gaussian"
+    cameras: tuple[CameraPose, ...] = ()  # the rig (the loader fills in the default one)
+    exposure_s: float = 0.004  # shutter open; frames blur over it
+    processing_s: float = 0.02  # detection time: latency = exposure + processing
+    blur_subframes: int = 2  # renders averaged over the exposure (1: a sharp frame at its end)
 
 
 @dataclass(frozen=True)

@@ -62,8 +62,10 @@ BATCH_LOG_BUDGET_BYTES = 2 * 2**30  # the run logs of one batch together: one ru
 
 def can_batch(scenario: Scenario) -> bool:
     """Whether the ideal batch can step this scenario (with others of the same batch_key):
-    packages on the paper's controllers, no continuous feed."""
-    return bool(scenario.packages) and scenario.feed is None and not any(p.fed for p in scenario.packages) and not uses_pose(scenario)
+    packages on the paper's controllers, no continuous feed, the Gaussian camera (a rendered
+    camera runs alone: its metrics carry a camera section the batch log does not keep)."""
+    plain = scenario.feed is None and not any(p.fed for p in scenario.packages) and not uses_pose(scenario)
+    return bool(scenario.packages) and plain and scenario.sensing.model == "gaussian"
 
 
 def batch_key(scenario: Scenario) -> tuple:
@@ -86,7 +88,7 @@ def _check_batchable(scenarios: list[Scenario]) -> None:
             if mine != first:
                 raise ValueError(f"batched runs must share the {name}: {s.name} has {mine!r}, {scenarios[0].name} {first!r}")
         if not can_batch(s):
-            raise ValueError(f"{s.name}: a continuous feed, a pose controller or a run without packages is not batched; run it alone")
+            raise ValueError(f"{s.name}: a continuous feed, a pose controller, the camera model or a run without packages is not batched; run it alone")
     if sum(run_log_bytes(s) for s in scenarios) > BATCH_LOG_BUDGET_BYTES:
         raise ValueError(f"{len(scenarios)} run logs exceed the batch's {BATCH_LOG_BUDGET_BYTES / 2**30:g} GiB; batch fewer (members_per_batch)")
 

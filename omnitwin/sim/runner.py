@@ -32,7 +32,7 @@ from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
 from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics, yaw_and_delivery_metrics
 from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
-from omnitwin.sim.sensing import Camera
+from omnitwin.sim.sensing import Camera, make_camera
 
 
 class RunAborted(RuntimeError):
@@ -52,6 +52,7 @@ class StepFrame:
     wheel_currents_a: np.ndarray
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
+    camera_frame: object | None = None  # model "camera": the frame the rig took at this step (vision.pipeline.Frame)
 
 
 class Recorder(Protocol):
@@ -142,7 +143,7 @@ def run_scenario(
     faults = wheel_faults(scenario)
     plant = make_plant(scenario, engine, params, plant_options, faults)
     controller = build_controller(scenario, params)
-    camera = Camera(scenario.sensing, scenario.control_period_s, camera_rng(scenario.seed, scenario.member))
+    camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member))
     drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, scenario.control_period_s, scenario.floor.n_wheels, faults)
     loop = _RunLoop(scenario, plant, controller, camera, drive, recorders, StageClock(stage_times_s))
     try:
@@ -156,6 +157,7 @@ def run_scenario(
         if inspect_plant is not None:
             inspect_plant(plant)
         plant.close()
+        camera.close()
         for r in recorders:  # a crash still leaves a valid partial recording
             close = getattr(r, "close", None)
             if close is not None:
@@ -217,7 +219,8 @@ class _RunLoop:
         control = self.controller.update(t, measured)
         applied_v = self._applied_v = self.drive.apply(control.wheel_voltages_v)
         clock.lap("controllers")
-        frame = StepFrame(k, t, true, measured, control, applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+        currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
+        frame = StepFrame(k, t, true, measured, control, applied_v, currents, speeds, plant.diagnostics(), self.camera.frame_taken)
         self.log.record(k, t, true, measured, control, applied_v, plant.package_velocities(), frame.diagnostics)
         self.recorded = k + 1
         clock.lap("logging")
@@ -244,6 +247,8 @@ def _result(context: RunContext, loop: _RunLoop, aborted: str | None, wall_start
     result = RunResult(context, *series, clearance, arr["diagnostics"], arr["wheel_ids"], arr["commanded_v"], arr["applied_v"], aborted=aborted)
     result.wall_time_s = time.perf_counter() - wall_start_s
     result.metrics = compute_metrics(result, overlap, plant_warnings=loop.plant.warning_count())
+    if (camera := loop.camera.metrics()) is not None:
+        result.metrics["camera"] = camera
     if loop.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
         result.metrics["feed"] = loop.feed.metrics(float(result.t_s[-1]))
         after_first_minute = loop.memory_mb[1:] if len(loop.memory_mb) > 2 else loop.memory_mb[-1:]

@@ -11,21 +11,39 @@ During a dropout no frame is taken. Policy "hold": the controller keeps getting 
 Policy "predict": the last frame extrapolated to the present at the velocity between the last
 two frames (a constant-velocity predictor: it also bridges latency and the gaps between frames
 of a slow camera; with noisy frames it extrapolates the noise too).
+
+Model "camera" (omnitwin/sim/vision): the frames come from a :class:`FrameSource` (rendered,
+detected) instead of the noise above, stamped at the start of their exposure, with latency
+exposure_s + processing_s. A package the source missed (a NaN row) is a dropout of that package
+alone, under the same policy: "hold" fills it with its value in the previous frame, "predict" with
+that value moved on at the velocity between the previous two frames; before any frame exists the
+camera saw the start pose, as above.
 """
 
 from __future__ import annotations
 
 from collections import deque
+from typing import Protocol
 
 import numpy as np
 
-from omnitwin.scenario.schema import SensingSpec
+from omnitwin.scenario.schema import Scenario, SensingSpec
+
+
+class FrameSource(Protocol):
+    def observe(self, true_xyyaw: np.ndarray) -> None: ...
+    def frame(self, t_s: float, true_xyyaw: np.ndarray) -> tuple[float, np.ndarray]: ...
+    def metrics(self) -> dict: ...
+    def close(self) -> None: ...
 
 
 class Camera:
-    def __init__(self, spec: SensingSpec, control_period_s: float, rng: np.random.Generator) -> None:
+    def __init__(self, spec: SensingSpec, control_period_s: float, rng: np.random.Generator, source: FrameSource | None = None) -> None:
         self.spec = spec
         self.rng = rng
+        self.source = source
+        self.latency_s = spec.latency_s if source is None else spec.exposure_s + spec.processing_s
+        self.frame_taken = None  # the source's frame taken by the last measure() call, or None (for recorders)
         self.frame_period_s = 1.0 / spec.rate_hz if spec.rate_hz > 0 else control_period_s
         self._next_frame_s = 0.0
         self._frames: deque[tuple[float, np.ndarray]] = deque()
@@ -37,17 +55,17 @@ class Camera:
 
     def measure(self, t_s: float, true_xyyaw: np.ndarray) -> np.ndarray:
         """(n, 3) measured poses at control time t_s, given the (n, 3) true poses now."""
+        self.frame_taken = None
         if t_s + self._eps >= self._next_frame_s:
             if not self.in_dropout(t_s) or not self._frames:
-                frame = true_xyyaw.copy()
-                if self.spec.noise_std_m > 0:
-                    frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
-                if self.spec.yaw_noise_std_deg > 0:
-                    frame[:, 2] += self.rng.normal(0.0, np.radians(self.spec.yaw_noise_std_deg), size=len(frame))
-                self._frames.append((t_s, frame))
+                self._frames.append(self._take(t_s, true_xyyaw))
+            elif self.source is not None:
+                self.source.observe(true_xyyaw)
             while self._next_frame_s <= t_s + self._eps:
                 self._next_frame_s += self.frame_period_s
-        cutoff = t_s - self.spec.latency_s + self._eps
+        elif self.source is not None:
+            self.source.observe(true_xyyaw)
+        cutoff = t_s - self.latency_s + self._eps
         while len(self._frames) > 1 and self._frames[1][0] <= cutoff:
             self._previous_delivered = self._frames.popleft()
         taken_s, frame = self._frames[0]
@@ -58,3 +76,50 @@ class Camera:
             if taken_s > t0:
                 frame[:, :2] += (frame[:, :2] - f0[:, :2]) / (taken_s - t0) * stale_s
         return frame
+
+    def _take(self, t_s: float, true_xyyaw: np.ndarray) -> tuple[float, np.ndarray]:
+        if self.source is None:
+            frame = true_xyyaw.copy()
+            if self.spec.noise_std_m > 0:
+                frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
+            if self.spec.yaw_noise_std_deg > 0:
+                frame[:, 2] += self.rng.normal(0.0, np.radians(self.spec.yaw_noise_std_deg), size=len(frame))
+            return t_s, frame
+        taken_s, frame = self.source.frame(t_s, true_xyyaw)
+        self.frame_taken = getattr(self.source, "last_frame", None)
+        missed = ~np.isfinite(frame[:, 0])
+        if missed.any():
+            frame = frame.copy()
+            frame[missed] = self._fill(taken_s, missed, true_xyyaw)
+        return taken_s, frame
+
+    def _fill(self, taken_s: float, missed: np.ndarray, true_xyyaw: np.ndarray) -> np.ndarray:
+        """The missed packages' rows of a new frame: a per-package dropout (module docstring)."""
+        if not self._frames:
+            return true_xyyaw[missed]
+        t1, f1 = self._frames[-1]
+        held = f1[missed]
+        if self.spec.dropout_policy == "predict" and len(self._frames) > 1:
+            t0, f0 = self._frames[-2]
+            if t1 > t0:
+                held = held.copy()
+                held[:, :2] += (f1[missed, :2] - f0[missed, :2]) / (t1 - t0) * (taken_s - t1)
+        return held
+
+    def metrics(self) -> dict | None:
+        """The camera model's statistics (the ``camera`` section of the metrics), or None."""
+        return None if self.source is None else self.source.metrics()
+
+    def close(self) -> None:
+        if self.source is not None:
+            self.source.close()
+
+
+def make_camera(scenario: Scenario, rng: np.random.Generator) -> Camera:
+    """The scenario's camera: Gaussian, or rendered and detected (model "camera")."""
+    source = None
+    if scenario.sensing.model == "camera":
+        from omnitwin.sim.vision.pipeline import VisionSource  # noqa: PLC0415  (OpenCV and the renderer load only for camera runs)
+
+        source = VisionSource(scenario, rng)
+    return Camera(scenario.sensing, scenario.control_period_s, rng, source)
