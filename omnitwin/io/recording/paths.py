@@ -110,6 +110,9 @@ class Paths:
     def package(self, name: str) -> str:
         return f"{self.world}/packages/{safe_name(name)}"
 
+    def camera(self, name: str) -> str:
+        return f"{self.prefix}/camera/{safe_name(name)}"
+
     def plots(self, name: str) -> str:
         return f"{self.prefix}/plots/{safe_name(name)}"
 
@@ -159,6 +162,10 @@ def entity_paths(scenario: Scenario, prefix: str = "", diagnostics: Sequence[str
             out[f"{p.plots(name)}/{signal.path}"] = "Scalars"
         for key in diagnostics:
             out[p.diagnostic(name, key)] = "Scalars"
+    if scenario.sensing.model == "camera":
+        for camera in scenario.sensing.cameras:
+            out[f"{p.camera(camera.name)}/image"] = "EncodedImage"
+            out[f"{p.camera(camera.name)}/detections"] = "LineStrips2D"
     return out
 
 

@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Self
 
+from omnitwin.io.recording.camera import CameraImages
 from omnitwin.io.recording.file import RrdFile
 from omnitwin.io.recording.layout import Layout
 from omnitwin.io.recording.paths import Paths, log_text, normalise_prefix, recording_id
@@ -50,6 +51,7 @@ class RerunRecorder:
         self._shared = file
         self._file: RrdFile | None = None
         self._series: TimeSeries | None = None
+        self._camera: CameraImages | None = None
         self._closed = False
         self._ended = False
 
@@ -67,6 +69,8 @@ class RerunRecorder:
             log_scene(rec, self.paths, s, layout)
             self._series = TimeSeries(rec, self.paths, layout, self.record_hz, self.trail_hz, self.flush_every_s)
             self._series.log_styles()
+            if s.sensing.model == "camera":
+                self._camera = CameraImages(rec, self.paths, list(layout.names))
             text = f"run {s.name} on {run.engine}, parameter set {run.params.name}, seed {run.seed}, record {self.record_hz:g} Hz"
             log_text(rec, self.paths, 0, 0.0, text, "INFO")
         except BaseException:
@@ -79,6 +83,8 @@ class RerunRecorder:
         if self._series is None or self._closed:
             return
         self._series.offer(frame)
+        if self._camera is not None:
+            self._camera.offer(frame)
 
     def end(self, result: RunResult) -> None:
         if self._series is None or self._file is None or self._closed:

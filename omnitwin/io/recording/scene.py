@@ -87,6 +87,9 @@ def default_blueprint(scenario: Scenario, prefixes: Sequence[str] = ("",)) -> rr
                 name=name,
             )
         )
+    if scenario.sensing.model == "camera":
+        views = [rrb.Spatial2DView(origin=p.camera(c.name), name=f"camera {c.name}{p.series_suffix}") for p in ps for c in scenario.sensing.cameras]
+        tabs.append(rrb.Grid(*views, name="camera"))
     tabs.append(
         rrb.Vertical(
             rrb.TimeSeriesView(
