@@ -123,6 +123,7 @@ class Validation:
     items: list[Item]
     results: dict[str, dict]
     seconds: dict[str, float]
+    title: str = ""  # the table's first line, if not the physics probes' (validate --camera)
 
     @property
     def passed(self) -> bool:
@@ -163,7 +164,7 @@ def _fmt(x: float) -> str:
 
 def format_table(v: Validation) -> str:
     """The items as a plain-text table: item, measured, budget, unit, PASS/FAIL."""
-    head = f"validate: params {v.params}, physics step {1e3 * v.step_s:g} ms"
+    head = v.title or f"validate: params {v.params}, physics step {1e3 * v.step_s:g} ms"
     width = max(len(i.name) for i in v.items)
     lines = [head, f"{'item':<{width}}  {'measured':>10}  {'budget':>12}  {'unit':<9} result"]
     for i in v.items:

@@ -7,6 +7,7 @@ import math
 import sys
 
 from omnitwin.analysis.validate import format_table, run_validation
+from omnitwin.analysis.validate_camera import run_camera_validation
 from omnitwin.cli.args import EXIT_FAILED, UsageError, positive_float
 from omnitwin.engines.mujoco.build import MAX_PHYSICS_STEP_S
 from omnitwin.io.atomic import write_json_atomic
@@ -28,8 +29,9 @@ def check_step(step_s: float) -> float:
 def cmd_validate(args: argparse.Namespace) -> int:
     step_s = check_step(args.step)
     if args.json is not None:
-        write_json_atomic(args.json, {"params": args.params, "step_s": step_s, "passed": None, "status": "running"})
-    result = run_validation(parameter_set(args.params), step_s, progress=lambda name: print(f"  {name} ...", file=sys.stderr, flush=True))
+        write_json_atomic(args.json, {"params": "camera" if args.camera else args.params, "step_s": step_s, "passed": None, "status": "running"})
+    progress = lambda name: print(f"  {name} ...", file=sys.stderr, flush=True)  # noqa: E731
+    result = run_camera_validation(progress) if args.camera else run_validation(parameter_set(args.params), step_s, progress=progress)
     print(format_table(result))
     if args.json is not None:
         write_json_atomic(args.json, result.as_dict())
@@ -41,4 +43,5 @@ def add_validate_parser(sub) -> None:
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
     p.add_argument("--step", type=positive_float("--step"), default=MAX_PHYSICS_STEP_S, help="physics step [s] (default: 0.002)")
     p.add_argument("--json", metavar="FILE", help="also write the items and raw results as JSON")
+    p.add_argument("--camera", action="store_true", help="instead: the camera model's detection errors, rate and cost per frame (analysis/validate_camera.py)")
     p.set_defaults(func=cmd_validate)

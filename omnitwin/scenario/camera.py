@@ -21,7 +21,7 @@ CAMERA_ONLY = ("cameras", "exposure_s", "processing_s", "blur_subframes", "groun
 GAUSSIAN_ONLY = ("noise_std_m", "yaw_noise_std_deg", "latency_s")
 DEFAULT_RATE_HZ = 25.0  # a machine-vision camera on a conveyor: 25-30 fps
 DEFAULT_FOVY_DEG = 60.0
-DEFAULT_GROUND_SAMPLE_M = 0.02  # 3 px per cell of a 4x4 marker 0.36 m across (omnitwin/sim/vision/markers.py)
+DEFAULT_GROUND_SAMPLE_M = 0.016  # 3.4 px per cell of the 0.33 m marker on a 0.4 m box (omnitwin/sim/vision/markers.py)
 DEFAULT_RIG_MAX_PX = 1024
 RIG_BORDER_M = 0.3  # the default rig also sees a box that overhangs the floor's edge by this much
 

@@ -12,7 +12,7 @@ controller gets it exposure_s + processing_s later.
 
 Statistics against the truth at mid-exposure (what the frame shows): detection rate over the
 packages on the floor (parked feed slots are not), position and yaw errors, render and detect
-wall time per frame. They are the ``camera`` section of a run's metrics.
+time per frame (wall and CPU). They are the ``camera`` section of a run's metrics.
 """
 
 from __future__ import annotations
@@ -62,8 +62,7 @@ class VisionSource:
         self._expected = 0
         self._position_errors: list[np.ndarray] = []
         self._yaw_errors: list[np.ndarray] = []
-        self._render_s = 0.0
-        self._detect_s = 0.0
+        self._cost_s = np.zeros(4)  # render, detect: wall and CPU (the process's, renderer threads included) [s]
 
     def observe(self, true_xyyaw: np.ndarray) -> None:
         """The true poses at a control step without a frame: the next frame's blur starts from them."""
@@ -79,13 +78,12 @@ class VisionSource:
         ends = np.linspace(0.0, 1.0, self.spec.blur_subframes) if self.spec.blur_subframes > 1 else np.ones(1)
         back = e / self.period_s if e > 0 else 0.0
         subposes = [true_xyyaw - delta * back * (1.0 - a) for a in ends]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         images = [self._noisy(im) for im in self.scene.render(subposes)]
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         found = tuple(detect.detect(self.detector, c, im, self.n) for c, im in zip(self.scene.cameras, images, strict=True))
         poses = self._fuse(found)
-        self._detect_s += time.perf_counter() - t1
-        self._render_s += t1 - t0
+        self._cost_s += np.array([t1 - t0, time.perf_counter() - t1, c1 - c0, time.process_time() - c1])
         self._score(poses, true_xyyaw - delta * back * 0.5)
         self.last_frame = Frame(t_s - e, tuple(images), found, poses)
         return t_s - e, poses
@@ -134,7 +132,7 @@ class VisionSource:
             "frames": self._frames,
             "cameras": [c.name for c in self.scene.cameras],
             "resolution_px": [list(c.resolution_px) for c in self.scene.cameras],
-            "ms_per_frame": {"render": 1e3 * self._render_s / frames, "detect": 1e3 * self._detect_s / frames},
+            "ms_per_frame": dict(zip(("render", "detect", "render_cpu", "detect_cpu"), (1e3 * self._cost_s / frames).tolist(), strict=True)),
         }
 
     def close(self) -> None:
