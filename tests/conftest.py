@@ -4,6 +4,8 @@ from pathlib import Path
 
 import pytest
 
+import omnitwin  # noqa: F401  (first: it picks MuJoCo's headless EGL backend before any test imports mujoco)
+
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_SCENARIOS = sorted((ROOT / "scenarios" / "paper").glob("*.toml"))
 

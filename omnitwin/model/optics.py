@@ -88,9 +88,11 @@ class CameraPose:
         return float(np.linalg.norm(centre - np.asarray(self.position_m))) / self.focal_px
 
     def sees(self, points_xyz: np.ndarray) -> np.ndarray:
-        """(...,) whether each world point projects inside the image, in front of the camera."""
+        """(...,) whether each world point projects inside the image, in front of the camera and
+        below it (a camera under the floor sees its underside, not the box tops)."""
         uv, front = self.project(points_xyz)
         w, h = self.resolution_px
+        front &= np.asarray(points_xyz)[..., 2] < self.position_m[2]
         return front & (uv[..., 0] >= -0.5) & (uv[..., 0] <= w - 0.5) & (uv[..., 1] >= -0.5) & (uv[..., 1] <= h - 0.5)
 
 

@@ -44,6 +44,7 @@ class Camera:
         self.source = source
         self.latency_s = spec.latency_s if source is None else spec.exposure_s + spec.processing_s
         self.frame_taken = None  # the source's frame taken by the last measure() call, or None (for recorders)
+        self._taken: deque[tuple[float, np.ndarray]] = deque(maxlen=2)  # the newest two frames, delivered or not
         self.frame_period_s = 1.0 / spec.rate_hz if spec.rate_hz > 0 else control_period_s
         self._next_frame_s = 0.0
         self._frames: deque[tuple[float, np.ndarray]] = deque()
@@ -91,16 +92,17 @@ class Camera:
         if missed.any():
             frame = frame.copy()
             frame[missed] = self._fill(taken_s, missed, true_xyyaw)
+        self._taken.append((taken_s, frame))
         return taken_s, frame
 
     def _fill(self, taken_s: float, missed: np.ndarray, true_xyyaw: np.ndarray) -> np.ndarray:
         """The missed packages' rows of a new frame: a per-package dropout (module docstring)."""
-        if not self._frames:
+        if not self._taken:
             return true_xyyaw[missed]
-        t1, f1 = self._frames[-1]
+        t1, f1 = self._taken[-1]
         held = f1[missed]
-        if self.spec.dropout_policy == "predict" and len(self._frames) > 1:
-            t0, f0 = self._frames[-2]
+        if self.spec.dropout_policy == "predict" and len(self._taken) > 1:
+            t0, f0 = self._taken[0]
             if t1 > t0:
                 held = held.copy()
                 held[:, :2] += (f1[missed, :2] - f0[missed, :2]) / (t1 - t0) * (taken_s - t1)
