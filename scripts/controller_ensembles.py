@@ -1,11 +1,13 @@
 """Issue 17's tables: each controller on the same ensemble members, with rates and percentiles.
 
     python scripts/controller_ensembles.py --engine mujoco --controllers pose,fstc,pid --members 8 \
-        --workers 2 --out docs/pose/twin [--duration 60] FILE...
+        --workers 2 --out docs/pose/twin [--duration 60] [--sensing camera] FILE...
 
 Every tracked package of each file (and a feed's packages) is switched to each controller
 (scenario.schema.with_controller) and run as ensemble members 0..N-1 (omnitwin/scenario/members.py)
-through the check's executor, with the physical parameter set (or --params). The members' metrics
+through the check's executor, with the physical parameter set (or --params); with --sensing
+camera, seen by the camera model's default rig instead of the file's sensing
+(omnitwin/scenario/camera.py:with_camera_model; the JSON's name ends in .camera). The members' metrics
 go to OUT/<scenario>.<engine>.<controller>.<set>.json (reused when it holds at least N members,
 its first N taken; delete it to rerun); the
 table has, per scenario and controller, over the N members:
@@ -30,6 +32,7 @@ import numpy as np
 
 from controllers.traction import GRAVITY_M_PER_S2, time_optimal_bound_s
 from omnitwin.model.params import parameter_set
+from omnitwin.scenario.camera import with_camera_model
 from omnitwin.scenario.load import load_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.drive import combine_limits
@@ -57,11 +60,13 @@ def package_bounds(scenario, params) -> dict[str, float | None]:
     return out
 
 
-def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, workers: int, duration: float | None, out: Path) -> dict:
+def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, workers: int, duration: float | None, out: Path, sensing: str) -> dict:
     base = load_scenario(path, engine=engine)
     if duration is not None:
         base = base.with_overrides(duration_s=min(duration, base.duration_s))
-    file = out / f"{base.name}.{engine}.{controller}.{pset}.json"
+    if sensing == "camera":
+        base = with_camera_model(base)
+    file = out / f"{base.name}.{engine}.{controller}.{pset}{'.camera' if sensing == 'camera' else ''}.json"
     if file.exists():  # reused: its first `members` members (a smaller table on the same runs)
         data = json.loads(file.read_text())
         if len(data["members"]) >= members and data["duration_s"] == base.duration_s:
@@ -71,7 +76,7 @@ def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, 
     params = parameter_set(pset)
     metrics = run_members([MemberTask(scenario, engine, pset, k) for k in range(members)], workers=workers)
     bounds = [package_bounds(member_scenario(scenario, k), params) for k in range(members)]
-    data = {"scenario": base.name, "engine": engine, "controller": controller, "parameter_set": pset, "duration_s": base.duration_s}
+    data = {"scenario": base.name, "engine": engine, "controller": controller, "parameter_set": pset, "duration_s": base.duration_s, "sensing": sensing}
     data.update(members=metrics, bounds_s=bounds)
     file.write_text(json.dumps(data, indent=1, default=repr))
     return data
@@ -150,13 +155,14 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--duration", type=float, help="cap the simulated time [s] (the soak's first minute: 60)")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--sensing", default="file", choices=("file", "camera"), help="the file's sensing, or the camera model's default rig")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     print(HEADER, flush=True)
     for f in a.files:
         for c in a.controllers.split(","):
-            print(table_row(ensemble(Path(f), a.engine, c, a.params, a.members, a.workers, a.duration, out)), flush=True)
+            print(table_row(ensemble(Path(f), a.engine, c, a.params, a.members, a.workers, a.duration, out, a.sensing)), flush=True)
     return 0
 
 

@@ -2,8 +2,10 @@
 
 The rig under test is the one a paper scenario gets (scenarios/paper: a 10 m x 10 m floor with a
 0.5 m margin, the default overhead camera, 0.8 x 0.4 x 0.2 m boxes). Each case renders FRAMES
-frames of PACKAGES boxes at random poses over the whole floor (uniform position, uniform yaw),
-each moving at the case's speed in a random direction, through the run's own pipeline
+frames of PACKAGES boxes at random poses over the whole floor, uniform in position, and in yaw
+either uniform ("random", moving in a random direction) or square to the camera ("aligned": a
+multiple of 90 degrees, moving along x or y, as boxes mostly do on a conveyor; the case where
+the pixel grid quantises edges worst), at the case's speed, through the run's own pipeline
 (omnitwin/sim/vision: render with blur, read noise, detection, back-projection), and compares
 the detections with the truth at mid-exposure. Seeded: the same figures on one machine, except
 the wall times.
@@ -23,7 +25,7 @@ from omnitwin.scenario.load import parse_scenario
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.vision.pipeline import VisionSource
 
-SPEEDS_M_S = (0.0, 0.5, 1.0)
+CASES = ((0.0, "random"), (0.0, "aligned"), (0.5, "random"), (1.0, "random"), (1.0, "aligned"))  # speed [m/s], yaw
 FRAMES = 30
 PACKAGES = 4
 SEED = 2026
@@ -59,25 +61,28 @@ def calibration_scenario() -> Scenario:
     return parse_scenario(data, Path("validate-camera"))
 
 
-def random_poses(rng: np.random.Generator, scenario: Scenario) -> np.ndarray:
-    """(PACKAGES, 3) poses over the tiled floor with no two boxes overlapping (redrawn until so)."""
+def random_poses(rng: np.random.Generator, scenario: Scenario, aligned: bool = False) -> np.ndarray:
+    """(PACKAGES, 3) poses over the tiled floor with no two boxes overlapping (redrawn until so);
+    aligned: yaw a multiple of 90 degrees."""
     floor = scenario.floor
     lo, hi = -floor.margin_m, (floor.width_m + floor.margin_m, floor.height_m + floor.margin_m)
     while True:
-        poses = np.column_stack([rng.uniform(lo, hi[0], PACKAGES), rng.uniform(lo, hi[1], PACKAGES), rng.uniform(-math.pi, math.pi, PACKAGES)])
+        yaw = rng.integers(-1, 3, PACKAGES) * (math.pi / 2) if aligned else rng.uniform(-math.pi, math.pi, PACKAGES)
+        poses = np.column_stack([rng.uniform(lo, hi[0], PACKAGES), rng.uniform(lo, hi[1], PACKAGES), yaw])
         corners = rectangle_corners(poses, BOX.size_xy)
         if not any(rectangles_overlap(corners[i : i + 1], corners[j : j + 1])[0] for i in range(PACKAGES) for j in range(i)):
             return poses
 
 
-def measure(speed_m_s: float, scenario: Scenario, rng: np.random.Generator) -> dict:
-    """The camera statistics of FRAMES frames at speed_m_s (VisionSource.metrics)."""
+def measure(speed_m_s: float, yaw: str, scenario: Scenario, rng: np.random.Generator) -> dict:
+    """The camera statistics of FRAMES frames of one case (VisionSource.metrics)."""
     source = VisionSource(scenario, rng)
     period = scenario.control_period_s
+    aligned = yaw == "aligned"
     try:
         for k in range(FRAMES):
-            now = random_poses(rng, scenario)
-            heading = rng.uniform(-math.pi, math.pi, PACKAGES)
+            now = random_poses(rng, scenario, aligned)
+            heading = rng.integers(0, 4, PACKAGES) * (math.pi / 2) if aligned else rng.uniform(-math.pi, math.pi, PACKAGES)
             before = now - np.column_stack([np.cos(heading), np.sin(heading), np.zeros(PACKAGES)]) * speed_m_s * period
             source.observe(before)
             source.frame(k * period, now)
@@ -86,8 +91,8 @@ def measure(speed_m_s: float, scenario: Scenario, rng: np.random.Generator) -> d
         source.close()
 
 
-def _items(speed: float, m: dict) -> list[Item]:
-    at = f"camera at {speed:g} m/s"
+def _items(speed: float, yaw: str, m: dict) -> list[Item]:
+    at = f"camera at {speed:g} m/s, {yaw} yaw"
     mm = 1e3
     return [
         Item(f"{at}: position error mean", m["position_error_mean_m"] * mm, POSITION_MEAN_MM[speed], "mm"),
@@ -99,17 +104,18 @@ def _items(speed: float, m: dict) -> list[Item]:
 
 
 def run_camera_validation(progress=None) -> Validation:
-    """Every case of SPEEDS_M_S on the paper rig; the wall times over all cases."""
+    """Every case of CASES on the paper rig; the cost per frame over all cases."""
     scenario = calibration_scenario()
     rng = np.random.default_rng(SEED)
     items, results, seconds = [], {}, {}
-    for speed in SPEEDS_M_S:
+    for speed, yaw in CASES:
+        case = f"{speed:g}_m_s_{yaw}"
         if progress is not None:
-            progress(f"camera at {speed:g} m/s")
+            progress(f"camera at {speed:g} m/s, {yaw} yaw")
         t0 = time.perf_counter()
-        results[f"{speed:g}_m_s"] = m = measure(speed, scenario, rng)
-        seconds[f"{speed:g}_m_s"] = time.perf_counter() - t0
-        items.extend(_items(speed, m))
+        results[case] = m = measure(speed, yaw, scenario, rng)
+        seconds[case] = time.perf_counter() - t0
+        items.extend(_items(speed, yaw, m))
     render = float(np.mean([r["ms_per_frame"]["render_cpu"] for r in results.values()]))
     detect = float(np.mean([r["ms_per_frame"]["detect_cpu"] for r in results.values()]))
     items += [Item("camera: render per frame, CPU", render, RENDER_MS, "ms"), Item("camera: detect per frame, CPU", detect, DETECT_MS, "ms")]

@@ -10,12 +10,14 @@ whole floor (:func:`omnitwin.model.optics.overhead_rig`).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from omnitwin.model.floor import Floor
 from omnitwin.model.optics import CameraPose, floor_grid_xyz, overhead_rig
 from omnitwin.scenario.fields import Fail, check_name, validate
 from omnitwin.scenario.keys import CAMERA, MAX_RESOLUTION_PX, MAX_RIG_PIXELS
+from omnitwin.scenario.schema import Scenario, ScenarioError, SensingSpec
 
 CAMERA_ONLY = ("cameras", "exposure_s", "processing_s", "blur_subframes", "ground_sample_m")
 GAUSSIAN_ONLY = ("noise_std_m", "yaw_noise_std_deg", "latency_s")
@@ -90,3 +92,16 @@ def _check_rig(rig: tuple[CameraPose, ...], floor: Floor, fail: Fail) -> None:
     for i, c in enumerate(rig):
         if not c.sees(grid).any():
             raise fail(f"sensing.cameras[{i}]", f"camera {c.name} at {list(c.position_m)} looking at {list(c.look_at_m)} sees no floor")
+
+
+def with_camera_model(scenario: Scenario) -> Scenario:
+    """The scenario seen by the camera model's default rig and defaults instead of its Gaussian
+    sensing (its noise and latency dropped; its dropouts and policy kept): the same scenario file
+    under a real vision pipeline (scripts/controller_ensembles.py --sensing camera)."""
+    s = scenario.sensing
+
+    def fail(key: str, reason: str) -> ScenarioError:
+        return ScenarioError(scenario.path, key, reason)
+
+    values = camera_values({"model": "camera", "cameras": []}, {}, scenario.floor, scenario.control_period_s, fail)
+    return replace(scenario, sensing=SensingSpec(dropouts_s=s.dropouts_s, dropout_policy=s.dropout_policy, **values))

@@ -98,7 +98,7 @@ class VisionSource:
         for d, camera in zip(found, self.scene.cameras, strict=True):
             if not len(d.ids):
                 continue
-            estimates = detect.marker_poses(camera, d.corners_px, self.label_z_m[d.ids])
+            estimates = detect.marker_poses(camera, d.corners_px, self.label_z_m[d.ids], d.centre_corners_px)
             for i, dist, pose in zip(d.ids, detect.off_centre(camera, d.corners_px), estimates, strict=True):
                 if dist < best[i]:
                     best[i], poses[i] = dist, pose
