@@ -116,8 +116,8 @@ def run_camera_validation(progress=None) -> Validation:
         results[case] = m = measure(speed, yaw, scenario, rng)
         seconds[case] = time.perf_counter() - t0
         items.extend(_items(speed, yaw, m))
-    render = float(np.mean([r["ms_per_frame"]["render_cpu"] for r in results.values()]))
-    detect = float(np.mean([r["ms_per_frame"]["detect_cpu"] for r in results.values()]))
+    render = float(np.mean([r["ms_per_frame_stages"]["render_cpu"] for r in results.values()]))
+    detect = float(np.mean([r["ms_per_frame_stages"]["detect_cpu"] for r in results.values()]))
     items += [Item("camera: render per frame, CPU", render, RENDER_MS, "ms"), Item("camera: detect per frame, CPU", detect, DETECT_MS, "ms")]
     camera = scenario.sensing.cameras[0]
     rig = f"camera {camera.resolution_px[0]}x{camera.resolution_px[1]} px, {1e3 * camera.ground_sample_m(BOX.height_m):.1f} mm/px"

@@ -132,7 +132,8 @@ class VisionSource:
             "frames": self._frames,
             "cameras": [c.name for c in self.scene.cameras],
             "resolution_px": [list(c.resolution_px) for c in self.scene.cameras],
-            "ms_per_frame": dict(zip(("render", "detect", "render_cpu", "detect_cpu"), (1e3 * self._cost_s / frames).tolist(), strict=True)),
+            "ms_per_frame": 1e3 * float(self._cost_s[:2].sum()) / frames,  # wall, render + detect
+            "ms_per_frame_stages": dict(zip(("render", "detect", "render_cpu", "detect_cpu"), (1e3 * self._cost_s / frames).tolist(), strict=True)),
         }
 
     def close(self) -> None:
