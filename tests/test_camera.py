@@ -10,14 +10,16 @@ import pytest
 from omnitwin.cli.main import main
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
-from omnitwin.model.optics import CameraPose
-from omnitwin.scenario.load import ScenarioError, parse_scenario
+from omnitwin.model.optics import CameraPose, floor_grid_xyz
+from omnitwin.scenario.camera import floor_extent, with_camera_model
+from omnitwin.scenario.load import ScenarioError, load_scenario, parse_scenario
 from omnitwin.scenario.schema import SensingSpec
 from omnitwin.sim.runner import run_scenario
 from omnitwin.sim.sensing import Camera
 from omnitwin.sim.vision import detect, markers
 from omnitwin.sim.vision.scene import RenderScene, label_height_m
 
+from .conftest import ROOT
 from .test_recording import read
 
 CAMERA = {"position_m": [0.9, 0.8, 2.0], "resolution_px": [320, 288]}  # 7 mm per pixel on the 1.8 m x 1.6 m floor
@@ -177,3 +179,16 @@ def test_bad_camera_exits_2_with_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "sensing.cameras[0].resolution_px[0]" in err[0], err
     assert not (tmp_path / "out").exists()
+
+
+def test_default_rig_sees_the_whole_floor_at_box_height():
+    """The paper floor under the camera model's default rig (with_camera_model): one camera that
+    sees every point of the tiled floor at the height of a 0.2 m box top, dropouts kept."""
+    base = load_scenario(ROOT / "scenarios" / "faults" / "camera_dropout_100ms.toml")
+    scenario = with_camera_model(base)
+    assert scenario.sensing.model == "camera" and scenario.sensing.dropouts_s == base.sensing.dropouts_s
+    (camera,) = scenario.sensing.cameras
+    grid = floor_grid_xyz(*floor_extent(scenario.floor))
+    grid[:, 2] = 0.2
+    assert camera.sees(grid).all()
+    assert camera.ground_sample_m(0.2) <= 0.016

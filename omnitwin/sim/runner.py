@@ -11,7 +11,7 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from omnitwin.sim.metrics import clearance_series, count_intervals, package_metr
 from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.sensing import Camera, make_camera
 
+if TYPE_CHECKING:
+    from omnitwin.sim.vision.pipeline import Frame
+
 
 class RunAborted(RuntimeError):
     """The physics diverged (NaN or a MuJoCo warning); the message gives sim time and cause."""
@@ -52,7 +55,7 @@ class StepFrame:
     wheel_currents_a: np.ndarray
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
-    camera_frame: object | None = None  # model "camera": the frame the rig took at this step (vision.pipeline.Frame)
+    camera_frame: Frame | None = None  # model "camera": the frame the rig took at this step
 
 
 class Recorder(Protocol):
