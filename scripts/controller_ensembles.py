@@ -36,7 +36,7 @@ from omnitwin.scenario.camera import with_camera_model
 from omnitwin.scenario.load import load_scenario, with_controller
 from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.drive import combine_limits
-from omnitwin.sim.ensemble import MemberTask, run_members
+from omnitwin.sim.ensemble import member_specs, run_members
 
 
 def package_bounds(scenario, params) -> dict[str, float | None]:
@@ -74,7 +74,7 @@ def ensemble(path: Path, engine: str, controller: str, pset: str, members: int, 
             return data
     scenario = with_controller(base, controller)
     params = parameter_set(pset)
-    metrics = run_members([MemberTask(scenario, engine, pset, k) for k in range(members)], workers=workers)
+    metrics = run_members(member_specs(scenario, engine, pset, range(members)), workers=workers)
     bounds = [package_bounds(member_scenario(scenario, k), params) for k in range(members)]
     data = {"scenario": base.name, "engine": engine, "controller": controller, "parameter_set": pset, "duration_s": base.duration_s, "sensing": sensing}
     data.update(members=metrics, bounds_s=bounds)
