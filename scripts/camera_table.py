@@ -1,11 +1,11 @@
 """Issue 26's comparison: the same ensemble members under the file's (Gaussian) sensing and under
 the camera model, from controller_ensembles.py's JSON files.
 
-    python scripts/camera_table.py DIR [--members N] SCENARIO.CONTROLLER...
+    python scripts/camera_table.py DIR [--gaussian GDIR] [--members N] SCENARIO.CONTROLLER...
 
-DIR holds <scenario>.mujoco.<controller>.physical.json (the file's sensing) and the same name
-ending in .camera.json (``controller_ensembles.py --sensing camera``); both are cut to their
-first N members (default: the camera file's), so the rows compare the same members.
+DIR holds <scenario>.mujoco.<controller>.physical.camera.json (``controller_ensembles.py
+--sensing camera``), GDIR (default DIR) the same name without .camera (the file's sensing); both
+are cut to their first N members (default: the camera file's), so the rows compare the same members.
 """
 
 from __future__ import annotations
@@ -44,13 +44,15 @@ def main(argv: list[str]) -> int:
     ap.add_argument("dir")
     ap.add_argument("cases", nargs="+", help="scenario.controller, e.g. four_packages.pose")
     ap.add_argument("--members", type=int)
+    ap.add_argument("--gaussian", help="folder of the file-sensing JSON (default: DIR)")
     a = ap.parse_args(argv)
     print(HEADER)
     for case in a.cases:
         scenario, controller = case.rsplit(".", 1)
-        base = Path(a.dir) / f"{scenario}.mujoco.{controller}.physical"
-        camera = json.loads(base.with_name(base.name + ".camera.json").read_text())
-        gaussian = json.loads(base.with_name(base.name + ".json").read_text())
+        name = f"{scenario}.mujoco.{controller}.physical"
+        base = Path(a.dir) / name
+        camera = json.loads((Path(a.dir) / f"{name}.camera.json").read_text())
+        gaussian = json.loads((Path(a.gaussian or a.dir) / f"{name}.json").read_text())
         n = a.members or len(camera["members"])
         for data, sensing in ((gaussian, "file (Gaussian)"), (camera, "camera")):
             if len(data["members"]) < n:
