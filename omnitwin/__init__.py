@@ -17,7 +17,13 @@ use, so ``import omnitwin`` (and the ``omnitwin`` command's start) stays cheap.
 from __future__ import annotations
 
 import importlib
+import os
 from typing import Any
+
+# The camera model renders offscreen; MuJoCo picks its OpenGL backend when it is first imported,
+# so choose Mesa's EGL (headless, no display) before anything imports mujoco. A user's own
+# MUJOCO_GL wins.
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 __version__ = "0.1.0"
 

@@ -11,7 +11,7 @@ import math
 import os
 import time
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from omnitwin.model.params import ConveyorParams
 from omnitwin.model.trajectory import METRIC_POINTS
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics, yaw_and_delivery_metrics
+
+if TYPE_CHECKING:
+    from omnitwin.sim.vision.pipeline import Frame
 
 
 class RunAborted(RuntimeError):
@@ -40,6 +43,7 @@ class StepFrame:
     wheel_currents_a: np.ndarray
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
+    camera_frame: Frame | None = None  # model "camera": the frame the rig took at this step
 
 
 class Recorder(Protocol):

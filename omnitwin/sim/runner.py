@@ -50,7 +50,7 @@ from omnitwin.sim.run_log import (  # noqa: F401  (re-exported: the run's types 
     voltage_divergence,
     wheel_slots_per_package,
 )
-from omnitwin.sim.sensing import Camera
+from omnitwin.sim.sensing import make_camera
 
 
 def pid_params(scenario: Scenario, params: ConveyorParams, mass_kg: float) -> PidParams:
@@ -137,7 +137,7 @@ class MemberRun:
         faults = wheel_faults(scenario)
         self.plant = make_plant(scenario, engine, params, plant_options, faults)
         self.period = scenario.control_period_s
-        self.camera = Camera(scenario.sensing, self.period, camera_rng(scenario.seed, scenario.member))
+        self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member))
         self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
         n = len(scenario.packages)
         self.n_steps = round(scenario.duration_s / self.period)
@@ -188,7 +188,8 @@ class MemberRun:
         self.applied_v = self.drive.apply(control.wheel_voltages_v)
         self.clock.lap("controllers")
         plant = self.plant
-        frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, plant.wheel_currents_a(), plant.wheel_speeds_rad_s(), plant.diagnostics())
+        currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
+        frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, plant.diagnostics(), self.camera.frame_taken)
         self.log.record(k, t, self.true, self.measured, control, self.applied_v, plant.package_velocities(), frame.diagnostics)
         self.recorded = k + 1
         self.clock.lap("logging")
@@ -217,6 +218,8 @@ class MemberRun:
         if self.feed is not None:
             self.memory_mb.append(resident_memory_mb())
         result = assemble_result(self.context, self.log, self.recorded, self.aborted, self.wall_start, self.plant.warning_count())
+        if (camera := self.camera.metrics()) is not None:
+            result.metrics["camera"] = camera
         if self.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
             result.metrics["feed"] = self.feed.metrics(float(result.t_s[-1]))
             after_first_minute = self.memory_mb[1:] if len(self.memory_mb) > 2 else self.memory_mb[-1:]
@@ -227,6 +230,7 @@ class MemberRun:
 
     def close(self) -> None:
         self.plant.close()
+        self.camera.close()
         for r in self.recorders:  # a crash still leaves a valid partial recording
             close = getattr(r, "close", None)
             if close is not None:
