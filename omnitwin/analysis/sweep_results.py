@@ -22,7 +22,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from omnitwin.io.atomic import make_temp, publish, remove_stale_temporaries, write_atomic
+from omnitwin.io.atomic import remove_stale_temporaries, write_atomic
 from omnitwin.sim.executor import RunOutcome
 
 PARTS = "parts"
@@ -96,14 +96,9 @@ class Journal:
         return {p.stem for p in self.parts.glob("*.parquet")} if self.parts.is_dir() else set()
 
     def write(self, row: dict[str, Any]) -> None:
-        path = self.parts / f"{row['run_id']}.parquet"
-        tmp = make_temp(path)
-        try:
-            pq.write_table(pa.Table.from_pylist([row]), tmp)
-            publish(tmp, path)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
+        sink = pa.BufferOutputStream()
+        pq.write_table(pa.Table.from_pylist([row]), sink)
+        write_atomic(self.parts / f"{row['run_id']}.parquet", sink.getvalue().to_pybytes())
 
     def compact(self, order: list[str]) -> pa.Table:
         """All parts as one table, in the order of run ids given (others after), to results.parquet."""

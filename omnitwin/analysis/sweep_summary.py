@@ -16,6 +16,7 @@ which needs no assumption on the distribution and stays valid with never-converg
 
 from __future__ import annotations
 
+import io
 import math
 import re
 from dataclasses import dataclass
@@ -26,7 +27,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from scipy.stats import binom
 
-from omnitwin.io.atomic import make_temp, publish, write_atomic
+from omnitwin.io.atomic import write_atomic
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 
 Z_95 = 1.959963984540054
@@ -182,12 +183,9 @@ def plot_key(rows: list[dict], key: str, path: Path) -> None:
         ax.legend(fontsize=8)
     axes[0].set_ylim(-0.05, 1.05)
     axes[1].set_ylim(-0.05, 1.05)
-    tmp = make_temp(path)
-    try:
-        fig.savefig(tmp, format="png", dpi=110)
-        publish(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    write_atomic(path, buf.getvalue())
 
 
 def write_summary(rows: list[dict], varied: list[str], out_dir: Path, title: str) -> list[Path]:

@@ -1,7 +1,8 @@
 """The `omnitwin` command: one parser, one module per subcommand, one error boundary.
 
 The boundary: bad input (scenario, flags, output paths) is one line and exit 2; any other exception
-that escapes a command is one line `omnitwin: error: ...` and exit 1, with the traceback only under
+that escapes a command is one line `omnitwin: error: ...` and exit 1 (a write the disk refused:
+`omnitwin: error: disk full writing FILE`), with the traceback only under
 the global ``--debug``; Ctrl-C outside a run's own handling is exit 130. A message is always one
 line: newlines in a path or a key are escaped.
 """
@@ -21,6 +22,7 @@ from omnitwin.cli.compare import add_compare_parser
 from omnitwin.cli.run import add_run_parser
 from omnitwin.cli.sweep import add_sweep_parser
 from omnitwin.cli.validate import add_validate_parser
+from omnitwin.io.atomic import WriteError
 from omnitwin.io.paths import OutputPathError
 from omnitwin.scenario.schema import ScenarioError, one_line
 
@@ -58,6 +60,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("omnitwin: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except WriteError as exc:  # a full disk or an I/O error: nothing was published (io/atomic.py)
+        _error(str(exc), debug)
+        return EXIT_FAILED
     except BAD_INPUT as exc:
         _error(str(exc), debug)
         return EXIT_BAD_INPUT

@@ -1,23 +1,65 @@
 """Output files: written atomically so a failed or interrupted run never leaves half a file.
 
+Every write takes the route git and SQLite take for their own files: a temporary beside the
+destination, every byte written (a short write is retried), flushed and fsynced, its size checked
+against what was meant to be written, renamed onto the destination, and the folder fsynced so the
+rename itself survives a power cut. A write that fails on the way (ENOSPC, EIO, a quota) removes
+its temporary and raises :class:`WriteError` (the CLI prints ``omnitwin: error: disk full writing
+FILE`` and exits 1): nothing is ever published under the final name that was not whole on disk.
+
 A temporary file carries its writer's process id in its name (``.NAME.pid<PID>.<random>.tmp``):
 kill -9 cannot be caught, so the next command writing into that folder removes the temporaries
-whose writer is gone (:func:`remove_stale_temporaries`), never a live writer's.
+whose writer is gone (:func:`remove_stale_temporaries`), never a live writer's. The temporaries
+a process holds open are listed in :data:`LIVE_TEMPORARIES`, so a forced exit (a second Ctrl-C
+in a phase that cannot stop) can remove them first (:func:`remove_live_temporaries`).
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
 import re
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 _TEMP_RE = re.compile(r"^\..*\.pid(\d+)\.[^.]+\.tmp$")
+_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
+LIVE_TEMPORARIES: set[Path] = set()
+
+
+class WriteError(OSError):
+    """A file could not be written whole (disk full, I/O error); nothing was published."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        super().__init__(f"{reason} writing {path}")
+        self.path = path
+
+
+def write_error(path: Path, exc: BaseException | None = None) -> WriteError:
+    """The WriteError for a failed write of path: 'disk full' when the errno (or, without one, the
+    folder's free space) says so, else 'I/O error' (with the errno's text when it is another one)."""
+    code = getattr(exc, "errno", None)
+    if code in _FULL:
+        return WriteError(path, "disk full")
+    if code is None:
+        try:
+            st = os.statvfs(path.parent)
+            full = st.f_bavail * st.f_frsize < 2**16 or (st.f_files > 0 and st.f_favail == 0)
+        except OSError:
+            full = False
+        return WriteError(path, "disk full" if full else "I/O error")
+    return WriteError(path, "I/O error" if code == errno.EIO else f"{os.strerror(code).lower()} (errno {code})")
+
+
+def is_write_failure(exc: BaseException) -> bool:
+    """An OSError that means the disk refused the bytes (not a missing folder or a permission)."""
+    return isinstance(exc, OSError) and exc.errno in (*_FULL, errno.EIO)
 
 
 def _default(obj: Any) -> Any:
@@ -34,32 +76,102 @@ def temp_prefix(path: Path) -> str:
 
 
 def make_temp(path: Path) -> Path:
-    """An empty temporary file beside path (closed), to be renamed onto path."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=temp_prefix(path), suffix=".tmp")
+    """An empty temporary file beside path (closed), to be renamed onto path by :func:`publish` or
+    removed by :func:`discard`."""
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=temp_prefix(path), suffix=".tmp")
+    except OSError as exc:
+        raise write_error(path, exc) if is_write_failure(exc) else exc from None
     os.close(fd)
+    LIVE_TEMPORARIES.add(Path(tmp))
     return Path(tmp)
 
 
-def publish(tmp: Path, path: Path) -> None:
-    """Give tmp the usual file mode (mkstemp makes 0600) and rename it onto path."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
+def discard(tmp: Path) -> None:
+    """Remove a temporary (if it is still there)."""
+    LIVE_TEMPORARIES.discard(tmp)
+    try:
+        tmp.unlink(missing_ok=True)
+    except OSError:
+        pass  # its folder went away, or it is no longer ours to remove
+
+
+def remove_live_temporaries() -> None:
+    """Remove every temporary this process still holds (before a forced exit)."""
+    for tmp in list(LIVE_TEMPORARIES):
+        discard(tmp)
+
+
+def fsync_dir(folder: Path) -> None:
+    """fsync a folder, so a rename in it is on disk (file systems that cannot are let be)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError as exc:
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
+
+
+def publish(tmp: Path, path: Path, size: int | None = None, check: Callable[[Path], bool] | None = None) -> None:
+    """Make tmp (written by anyone) path: fsync it, check its size (size None: any) and, if given,
+    check(tmp); give it the usual file mode (mkstemp makes 0600), rename it onto path, fsync the
+    folder. A failure removes tmp and raises WriteError (or the OSError that is not a write failure)."""
+    try:
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+            written = os.fstat(fd).st_size
+        finally:
+            os.close(fd)
+        if (size is not None and written != size) or (check is not None and not check(tmp)):
+            raise write_error(path)  # while tmp still fills the disk, if that is what cut it short
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+        LIVE_TEMPORARIES.discard(tmp)
+        fsync_dir(path.parent)
+    except OSError as exc:
+        discard(tmp)
+        if isinstance(exc, WriteError) or not is_write_failure(exc):
+            raise
+        raise write_error(path, exc) from None
+    except BaseException:
+        discard(tmp)
+        raise
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        n = os.write(fd, view)
+        if n <= 0:  # no progress and no errno: treat as a full disk rather than loop
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        view = view[n:]
 
 
 def write_atomic(path: str | Path, data: bytes) -> None:
+    """Write data to path atomically (see the module docstring); WriteError if the disk refuses it."""
     path = Path(path)
     tmp = make_temp(path)
     try:
-        with open(tmp, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        publish(tmp, path)
+        fd = os.open(tmp, os.O_WRONLY | os.O_TRUNC)
+        try:
+            _write_all(fd, data)
+        finally:
+            os.close(fd)
+    except OSError as exc:
+        discard(tmp)
+        raise write_error(path, exc) if is_write_failure(exc) else exc from None
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        discard(tmp)
         raise
+    publish(tmp, path, size=len(data))
 
 
 def _finite_or_none(obj: Any) -> Any:

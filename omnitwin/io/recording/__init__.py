@@ -20,7 +20,14 @@ Modules, one job each:
   with :mod:`.trails` (travelled paths) and :mod:`.diagnostics` (engine diagnostics);
 - :mod:`.summary`: the end of a run (clearance, collision intervals, metrics);
 - :mod:`.recorder`: :class:`RerunRecorder`, which runs them in order.
+
+Rerun's Rust logger is silenced (``RUST_LOG=off`` unless the user set RUST_LOG) before rerun is
+imported: a failed sink is reported once, as the CLI's one line, never as a coloured ERROR line.
 """
+
+import os
+
+os.environ.setdefault("RUST_LOG", "off")
 
 from omnitwin.io.recording.file import RrdFile
 from omnitwin.io.recording.paths import SIGNALS, Paths, entity_paths, normalise_prefix, recording_id
