@@ -14,12 +14,18 @@ import subprocess
 import sys
 from pathlib import Path
 
+import mujoco
+import numpy as np
 import pytest
 
 from omnitwin.cli.main import main
+from omnitwin.engines.mujoco import cache
+from omnitwin.engines.plant import BoxBody
 from omnitwin.io import atomic
 from omnitwin.io.atomic import WriteError, write_atomic
 from omnitwin.io.recording import RrdFile
+from omnitwin.model.floor import Floor
+from omnitwin.model.params import PAPER, PHYSICAL
 
 from .conftest import ROOT, rerun_cli
 from .test_hostile import BASE, to_toml
@@ -140,3 +146,86 @@ def test_a_torn_rrd_is_not_published(tmp_path):
     with pytest.raises(WriteError):
         rrd.close()
     assert not list(tmp_path.iterdir())
+
+
+# --- rows 4 and 5: a cache that checks what it loads -----------------------------------------------
+SMALL_FLOOR = (0.6, 0.4)
+CACHE_BOX = BoxBody("P1", 0.3, 0.2, 0.1, 1.0, (0.3, 0.2, 0.0))
+
+
+def _cached(params=PHYSICAL, packages=(CACHE_BOX,)):
+    return cache.compile_cached(Floor(*SMALL_FLOOR), params, list(packages), [], n_slots=None)
+
+
+def _entry(params=PHYSICAL) -> Path:
+    return cache.cache_dir() / f"floor_{cache.model_key(Floor(*SMALL_FLOOR), params, [CACHE_BOX], [], None)}.mjb"
+
+
+def _damage(path: Path, how: str) -> None:
+    data = bytearray(path.read_bytes())
+    if how.startswith("random"):
+        at = int(len(data) * int(how[6:]) / 100)
+        data[at : at + 65536] = np.random.default_rng(0).bytes(len(data[at : at + 65536]))
+    elif how == "truncated":
+        del data[len(data) // 8 :]
+    elif how == "foreign":
+        data = bytearray(cache.mjb_bytes(mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='1 1 .1' type='box'/></worldbody></mujoco>")))
+    elif how == "empty":
+        data = bytearray()
+    path.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("how", ["random5", "random30", "random70", "truncated", "foreign", "empty"])
+def test_a_damaged_cache_file_is_rebuilt_with_one_warning(tmp_path, monkeypatch, capsys, how):
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path / "cache"))
+    clean = cache.mjb_bytes(_cached())
+    _damage(_entry(), how)
+    capsys.readouterr()
+    model = _cached()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"omnitwin: warning: model cache {_entry()}: ") and err[0].endswith("; rebuilt"), err
+    assert cache.mjb_bytes(model) == clean
+    assert cache.read_cache_entry(_entry(), _entry().stem.removeprefix("floor_")) == clean  # repaired on disk
+    _cached()
+    assert capsys.readouterr().err == ""  # and loaded quietly from then on
+
+
+def test_another_parameter_sets_model_under_this_key_is_refused(tmp_path, monkeypatch, capsys):
+    """Row 5: the paper set's file copied under the physical key."""
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path / "cache"))
+    physical = cache.mjb_bytes(_cached(PHYSICAL))
+    _cached(PAPER)
+    shutil.copyfile(_entry(PAPER), _entry(PHYSICAL))
+    capsys.readouterr()
+    assert cache.mjb_bytes(_cached(PHYSICAL)) == physical
+    assert "another model's key" in capsys.readouterr().err
+
+
+def test_a_forged_header_still_meets_the_floor_check(tmp_path, monkeypatch, capsys):
+    """A whole, well-formed entry of another floor's model under this key: the counts refuse it."""
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path / "cache"))
+    clean = cache.mjb_bytes(_cached())
+    other = cache.compile_cached(Floor(0.9, 0.4), PHYSICAL, [CACHE_BOX], [], n_slots=None)
+    key = _entry().stem.removeprefix("floor_")
+    _entry().write_bytes(cache.cache_entry(key, cache.mjb_bytes(other)))
+    capsys.readouterr()
+    assert cache.mjb_bytes(_cached()) == clean
+    assert "bodies" in capsys.readouterr().err
+
+
+def test_check_model_names_the_missing_box():
+    model = _cached()
+    with pytest.raises(ValueError, match="no body 'package_P2'"):
+        cache.check_model(model, Floor(*SMALL_FLOOR), PHYSICAL, [CACHE_BOX, BoxBody("P2", 0.3, 0.2, 0.1, 1.0, (0.1, 0.1, 0.0))][1:], [], None)
+    with pytest.raises(ValueError, match="is not the"):
+        cache.check_model(model, Floor(*SMALL_FLOOR), PHYSICAL, [BoxBody("P1", 0.4, 0.2, 0.1, 1.0, (0.3, 0.2, 0.0))], [], None)
+
+
+def test_a_cache_on_a_full_disk_is_a_warning_and_leaves_no_file(monkeypatch, capsys, full_disk):
+    """Row 4: the run goes on with the model it compiled; nothing torn is published."""
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(full_disk))
+    model = _cached()
+    assert model.nbody > 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "disk full writing" in err[0], err
+    assert not list(full_disk.iterdir())

@@ -5,6 +5,15 @@ Building and compiling the 10 m x 10 m floor takes minutes, so the engine compil
 model once. A stale hit would silently simulate another model, so the key covers the inputs
 (floor, parameters, boxes, window size), every module-level constant of the generator's modules,
 and the sha256 of their source files: editing the generator invalidates the cache by itself.
+
+A cache file checks itself. It is a header line ``omnitwin-mjb 1 <key> <sha256 of the model bytes>
+<size>`` then MuJoCo's .mjb bytes, written in one atomic write (omnitwin/io/atomic.py). On load the
+header must name the key that was asked for and the bytes must hash to its checksum, and the
+model must have the bodies, actuators and boxes of the floor it was asked for
+(:func:`check_model`), before the first step. A file that fails any of these (torn by a full
+disk, damaged, another model copied under this key) is removed and rebuilt, with one warning line
+on stderr. A cache that cannot be written (a full disk) is a warning too: the run goes on with
+the model it compiled.
 """
 
 from __future__ import annotations
@@ -13,15 +22,17 @@ import functools
 import hashlib
 import json
 import os
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 
 import mujoco
+import numpy as np
 
 from omnitwin.engines.mujoco import build, names, parts
 from omnitwin.engines.plant import BoxBody
-from omnitwin.io.atomic import make_temp, publish
+from omnitwin.io.atomic import WriteError, write_atomic
 from omnitwin.model import floor as floor_module
 from omnitwin.model import geometry
 from omnitwin.model import params as params_module
@@ -30,6 +41,9 @@ from omnitwin.model.params import ConveyorParams, as_dict
 
 # Bump to invalidate every cached model by hand (the source hash below usually does it already).
 GENERATOR_VERSION = "3"
+HEADER_MAGIC = b"omnitwin-mjb 1"
+MAX_HEADER_BYTES = 256
+WHEELS_PER_MODULE = 3
 
 # Modules whose code or constants shape the compiled model.
 GENERATOR_MODULES: tuple[ModuleType, ...] = (build, names, parts, floor_module, geometry, params_module)
@@ -84,16 +98,81 @@ def model_key(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody] 
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
 
 
+def mjb_bytes(model: mujoco.MjModel) -> bytes:
+    """MuJoCo's .mjb serialisation of model."""
+    buf = np.empty(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buf)
+    return buf.tobytes()
+
+
 def save_mjb_atomic(model: mujoco.MjModel, path: Path) -> None:
-    """Write the compiled model to path (.mjb) through the project's one atomic-file route
-    (omnitwin/io/atomic.py): a temporary naming this process, renamed into place."""
+    """Write the compiled model to path (a plain .mjb) through the project's one atomic-file route
+    (omnitwin/io/atomic.py): temporary, fsync, size check, rename, folder fsync."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = make_temp(path)
+    write_atomic(path, mjb_bytes(model))
+
+
+def cache_entry(key: str, payload: bytes) -> bytes:
+    """A cache file's bytes: the self-checking header line, then the .mjb payload."""
+    header = b" ".join((HEADER_MAGIC, key.encode(), hashlib.sha256(payload).hexdigest().encode(), str(len(payload)).encode()))
+    return header + b"\n" + payload
+
+
+def read_cache_entry(path: Path, key: str) -> bytes:
+    """The .mjb payload of a cache file, checked against its header; ValueError says what is wrong."""
+    data = path.read_bytes()
+    end = data.find(b"\n", 0, MAX_HEADER_BYTES)
+    fields = data[:end].split(b" ") if end > 0 else []
+    if len(fields) != 5 or b" ".join(fields[:2]) != HEADER_MAGIC:
+        raise ValueError("no omnitwin cache header")
+    payload = data[end + 1 :]
+    if fields[2].decode(errors="replace") != key:
+        raise ValueError("its header names another model's key")
+    if fields[4] != str(len(payload)).encode():
+        raise ValueError(f"{len(payload)} model bytes, its header says {fields[4].decode(errors='replace')}")
+    if hashlib.sha256(payload).hexdigest().encode() != fields[3]:
+        raise ValueError("the model bytes do not match their checksum")
+    return payload
+
+
+def check_model(
+    model: mujoco.MjModel, floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody], obstacles: Sequence[BoxBody], n_slots: int | None
+) -> None:
+    """ValueError unless model has the bodies and actuators of this floor (or window) and every
+    package and obstacle body, by name, with its size [m] and mass [kg]."""
+    units = floor.n_modules if n_slots is None else n_slots
+    boxes = [*packages, *obstacles]
+    bodies = build.n_bodies(units, params, len(boxes)) + (0 if n_slots is None else n_slots)  # a window adds a base per slot
+    if model.nbody != bodies or model.nu != WHEELS_PER_MODULE * units:
+        raise ValueError(f"{model.nbody} bodies and {model.nu} actuators; this floor needs {bodies} and {WHEELS_PER_MODULE * units}")
+    for box, body_name in [(b, names.package_body_name(b.name)) for b in packages] + [(b, names.obstacle_body_name(b.name)) for b in obstacles]:
+        body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body_name)
+        if body_id < 0:
+            raise ValueError(f"no body {body_name!r}")
+        geom = model.body_geomadr[body_id]
+        size_ok = np.allclose(2.0 * model.geom_size[geom], (box.length_m, box.width_m, box.height_m), rtol=1e-9)
+        if not size_ok or (box in packages and not np.isclose(model.body_mass[body_id], box.mass_kg)):
+            raise ValueError(f"body {body_name!r} is not the {box.length_m:g} x {box.width_m:g} x {box.height_m:g} m box asked for")
+
+
+def _warn(path: Path, reason: str) -> None:
+    print(f"omnitwin: warning: model cache {path}: {reason}; rebuilt", file=sys.stderr)
+
+
+def _load(path: Path, key: str, check) -> mujoco.MjModel | None:
+    """The cached model at path if it passes every check; else None (the file is removed, one warning)."""
     try:
-        mujoco.mj_saveModel(model, str(tmp), None)
-        publish(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+        payload = read_cache_entry(path, key)
+        model = mujoco.MjModel.from_binary_path(path.name, {path.name: payload})
+        check(model)
+        return model
+    except (OSError, ValueError) as exc:
+        _warn(path, str(exc) if isinstance(exc, ValueError) else f"cannot be read ({exc.strerror or exc})")
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass
+    return None
 
 
 def compile_cached(
@@ -106,15 +185,25 @@ def compile_cached(
     use_cache: bool = True,
 ) -> mujoco.MjModel:
     """Compiled model of the full floor (n_slots None) or of a window of n_slots module slots,
-    loaded from ``cache_dir()/floor_<model_key>.mjb`` when present, else built, compiled and saved
-    there (temp file + os.replace, so a crash never leaves a torn file)."""
-    path = cache_dir() / f"floor_{model_key(floor, params, packages, obstacles, n_slots)}.mjb"
+    loaded from ``cache_dir()/floor_<model_key>.mjb`` when present and whole (module docstring),
+    else built, compiled and saved there atomically."""
+    key = model_key(floor, params, packages, obstacles, n_slots)
+    path = cache_dir() / f"floor_{key}.mjb"
+
+    def check(model: mujoco.MjModel) -> None:
+        check_model(model, floor, params, packages, obstacles, n_slots)
+
     if use_cache and path.is_file():
-        try:
-            return mujoco.MjModel.from_binary_path(str(path))
-        except ValueError:  # a file from an incompatible MuJoCo build: rebuild it
-            path.unlink(missing_ok=True)
+        model = _load(path, key, check)
+        if model is not None:
+            return model
     model = build.build_spec(floor, params, packages, obstacles, n_slots).compile()
+    check(model)  # the generator and this check agree, or the check is wrong: fail loudly
     if use_cache:
-        save_mjb_atomic(model, path)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(path, cache_entry(key, mjb_bytes(model)))
+        except OSError as exc:  # WriteError included: the run goes on with the model it compiled
+            reason = exc if isinstance(exc, WriteError) or not exc.strerror else exc.strerror
+            print(f"omnitwin: warning: model cache {path}: not saved ({reason})", file=sys.stderr)
     return model
