@@ -8,27 +8,34 @@ skipped and the same path is covered by a monkeypatched ``os.write`` that fails 
 from __future__ import annotations
 
 import errno
+import glob
 import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
+from omnitwin.analysis.sweep_file import MAX_RUNS, MAX_SEED, SWEEP, confined_glob, load_sweep
 from omnitwin.cli.main import main
 from omnitwin.engines.mujoco import cache
 from omnitwin.engines.plant import BoxBody
 from omnitwin.io import atomic
 from omnitwin.io.atomic import WriteError, write_atomic
+from omnitwin.io.lock import folder_lock
 from omnitwin.io.recording import RrdFile
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PAPER, PHYSICAL
+from omnitwin.scenario.load import ENGINES, ScenarioError
 
 from .conftest import ROOT, rerun_cli
-from .test_hostile import BASE, to_toml
+from .test_hostile import BASE, VALUES, to_toml
 
 
 @pytest.fixture
@@ -229,3 +236,189 @@ def test_a_cache_on_a_full_disk_is_a_warning_and_leaves_no_file(monkeypatch, cap
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "disk full writing" in err[0], err
     assert not list(full_disk.iterdir())
+
+
+# --- rows 6-9 and 12-14, 20: sweeps with the checks scenarios have --------------------------------
+SCENARIO = str(ROOT / "scenarios" / "paper" / "two_packages.toml")
+
+
+def _sweep_file(tmp_path: Path, body: str = "", name: str = "sw.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(f'[sweep]\nscenarios = ["{SCENARIO}"]\nengines = ["ideal"]\nduration_s = 2.0\n{body}')
+    return path
+
+
+def _sweep_fails(capsys, argv: list[str], needle: str, code: int = 2) -> str:
+    assert main(argv) == code
+    line = _one_error_line(capsys.readouterr().err)
+    assert line.startswith("omnitwin: error: ") and needle in line, line
+    return line
+
+
+def _fifo(tmp_path: Path) -> Path:
+    path = tmp_path / "fifo.toml"
+    os.mkfifo(path)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("make", "needle"),
+    [
+        (_fifo, "(file): not a regular file"),  # row 7: would hang on read
+        (lambda tmp: Path("/dev/zero"), "(file): not a regular file"),  # row 7: MemoryError before
+        (
+            lambda tmp: _sweep_file(tmp, name="g.toml").write_text('[sweep]\nscenarios = ["/proc/**/*.toml"]\n') and tmp / "g.toml",
+            "reaches into /proc",
+        ),  # row 8
+        (lambda tmp: _sweep_file(tmp, "seeds = {first = 9223372036854775806, count = 3}\n"), "sweep.seeds.count: the last seed"),  # row 9
+        (lambda tmp: _sweep_file(tmp, "seeds = [9223372036854775808]\n"), "integer out of range"),
+        (lambda tmp: _sweep_file(tmp, "[sweep.vary]\n" + "a" + ".a" * 3000 + " = [1]\n"), "nested more than 32 deep"),  # row 6
+        (lambda tmp: _sweep_file(tmp, "x = " + "[" * 3000 + "]" * 3000 + "\n"), "nested more than 32 deep"),
+        (lambda tmp: tmp, "(file): is a directory, not a sweep file"),
+    ],
+    ids=["fifo", "dev_zero", "proc_glob", "seed_overflow", "huge_seed", "deep_dotted", "deep_arrays", "directory"],
+)
+def test_hostile_sweep_file_is_one_line_exit_2(tmp_path, capsys, make, needle):
+    _sweep_fails(capsys, ["sweep", str(make(tmp_path)), "--out", str(tmp_path / "out")], needle)
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("where", ["scenario", "expect"])
+def test_deep_nesting_in_a_scenario_is_file_key_reason(tmp_path, capsys, where):
+    """Row 6: 2,000-5,000 deep tables are FILE: KEY: REASON and exit 2, not a RecursionError."""
+    text = to_toml(BASE) + ("\n[expect]\n" + "a" + ".a" * 4000 + " = 1\n" if where == "expect" else "\n[" + ".".join(["t"] * 2000) + "]\nz = 1\n")
+    path = tmp_path / "deep.toml"
+    path.write_text(text)
+    line = _sweep_fails(capsys, ["run", str(path), "--engine", "ideal", "--out", str(tmp_path / "out"), "--no-record"], "nested more than 32 deep")
+    assert line.startswith(f"omnitwin: error: {path}: ")
+
+
+def test_a_glob_matches_only_regular_files_and_the_same_as_glob(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for rel in ("a/x.toml", "a/b/y.toml", "a/.hidden/z.toml", "c.toml", "a/b/c/d.toml"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text("")
+    os.mkfifo(tmp_path / "a" / "pipe.toml")
+    (tmp_path / "a" / "loop").symlink_to(tmp_path / "a")  # a symlinked folder is not walked
+
+    def fail(key, reason):
+        return AssertionError(f"{key}: {reason}")
+
+    for pattern in ("**/*.toml", "a/*.toml", "a/**/*.toml", "*/*/*.toml", "a/b/*", str(tmp_path / "a" / "*.toml")):
+        expected = sorted(p for p in glob.glob(pattern, recursive=True) if os.path.isfile(p) and "loop" not in p and not p.endswith("pipe.toml"))
+        assert confined_glob(pattern, "k", fail) == expected, pattern
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused(tmp_path, capsys):
+    """Row 12: one sweep at a time per --out (the lock is the kernel's: held here by a child)."""
+    out = tmp_path / "out"
+    out.mkdir()
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from omnitwin.io.lock import folder_lock\nwith folder_lock(sys.argv[1], 'sweep'):\n print('held', flush=True); time.sleep(60)",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        line = _sweep_fails(capsys, ["sweep", str(_sweep_file(tmp_path)), "--out", str(out)], "another sweep is writing into this folder")
+        assert f"(pid {holder.pid})" in line
+        assert sorted(p.name for p in out.iterdir()) == [".omnitwin.lock"]
+    finally:
+        holder.kill()
+        holder.communicate()
+    with folder_lock(out, "sweep"):  # released with its holder, even by kill -9
+        pass
+
+
+def test_resume_refuses_another_sweep_file(tmp_path, capsys):
+    """Row 12: --resume compares the sweep file's sha256 with the folder's copy."""
+    out = tmp_path / "out"
+    (out / "parts").mkdir(parents=True)
+    (out / "parts" / "somerun.parquet").write_bytes(b"row")
+    (out / "sweep.toml").write_text("[sweep]\nscenarios = ['other.toml']\n")
+    _sweep_fails(capsys, ["sweep", str(_sweep_file(tmp_path)), "--out", str(out), "--resume"], "holds the rows of another sweep file")
+    (out / "sweep.toml").write_bytes(_sweep_file(tmp_path).read_bytes())
+    _sweep_fails(capsys, ["sweep", str(_sweep_file(tmp_path)), "--out", str(out), "--resume"], "1 rows in")  # same file, foreign rows
+    assert (out / "parts" / "somerun.parquet").read_bytes() == b"row"
+
+
+@pytest.mark.parametrize("planted", ["parts", "plots", "recordings", "summary.md", "results.parquet", "sweep.toml"])
+def test_a_planted_symlink_in_a_sweep_folder_is_refused_before_any_run(tmp_path, capsys, planted):
+    """Row 13: nothing is written through a symlink out of --out."""
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / planted).symlink_to(victim if "." not in planted else victim / "file")
+    _sweep_fails(capsys, ["sweep", str(_sweep_file(tmp_path)), "--out", str(out)], "is not inside the output folder")
+    assert not list(victim.iterdir())
+
+
+@pytest.mark.parametrize("planted", ["scene.xml", "scene.mjb", "assets"])
+def test_build_model_writes_nothing_through_a_planted_symlink(tmp_path, capsys, planted):
+    """Row 14: build-model overwrote the victim."""
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    out = tmp_path / "m"
+    out.mkdir()
+    (out / planted).symlink_to(victim if planted != "assets" else tmp_path)
+    _sweep_fails(capsys, ["build-model", "--floor", "0.54x0.32", "--out", str(out)], "is not inside the output folder")
+    assert victim.read_text() == "precious"
+    assert sorted(p.name for p in out.iterdir()) == [planted]
+
+
+def test_build_model_on_a_read_only_folder_is_one_line(tmp_path, capsys):
+    """Row 17 (read-only file system: a read-only folder as root is not read-only, so a read-only bind mount)."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    if subprocess.run(["mount", "--bind", "-o", "ro", str(ro), str(ro)], capture_output=True).returncode != 0:
+        pytest.skip("cannot make a read-only mount")
+    try:
+        subprocess.run(["mount", "-o", "remount,bind,ro", str(ro)], check=False)
+        _sweep_fails(capsys, ["build-model", "--floor", "0.54x0.32", "--out", str(ro / "m")], "not writable")
+    finally:
+        subprocess.run(["umount", "-l", str(ro)], check=False)
+
+
+def test_an_unreachable_address_fails_within_30_s(tmp_path, capsys):
+    """Row 10: more than 120 s of Ray's retries before."""
+    started = time.monotonic()
+    _sweep_fails(capsys, ["sweep", str(_sweep_file(tmp_path)), "--out", str(tmp_path / "out"), "--address", "127.0.0.1:1"], "no Ray cluster answers there")
+    assert time.monotonic() - started < 30
+    assert not (tmp_path / "out").exists()
+
+
+# --- property: the sweep loader, as the scenario loader has one ------------------------------------
+SWEEP_KEYS = [*(f"sweep.{k}" for k in SWEEP if k != "vary"), "sweep.seeds.first", "sweep.seeds.count", "sweep.vary.sensing.noise_std_m", "sweep.vary.seed"]
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(key=st.sampled_from(SWEEP_KEYS), value=VALUES)
+def test_random_values_in_every_sweep_key(tmp_path_factory, key, value):
+    """load_sweep returns a Sweep inside every limit, or raises ScenarioError naming the file: never
+    another exception, never a hang."""
+    data = {"sweep": {"scenarios": [SCENARIO], "engines": ["ideal"], "duration_s": 2.0, "seeds": {"first": 0, "count": 2}}}
+    table, _, sub = key.removeprefix("sweep.").partition(".")
+    if table == "seeds" and sub:
+        data["sweep"]["seeds"][sub] = value
+    elif table == "vary":
+        data["sweep"]["vary"] = {sub: value}
+    else:
+        data["sweep"][table] = value
+    path = tmp_path_factory.mktemp("sweep") / "s.toml"
+    path.write_text(to_toml(data))
+    try:
+        sweep = load_sweep(path)
+    except ScenarioError as exc:
+        assert exc.path == path or str(path) in str(exc)
+        return
+    assert 1 <= sweep.n_runs <= MAX_RUNS
+    assert all(isinstance(s, int) and 0 <= s <= MAX_SEED for s in sweep.seeds)
+    assert set(sweep.engines) <= set(ENGINES)
+    assert all(Path(s).is_file() for s in sweep.scenarios)

@@ -16,26 +16,34 @@
     "controller" = ["fstc", "pose"]    # not a scenario key: every tracked package (and a feed) switched
 
 Validated as a scenario is: every error is a ScenarioError naming the sweep file, the key and the
-reason (the CLI prints one line and exits 2). Each varied value is checked against every scenario
-and engine by loading the scenario with it, before any run starts.
+reason (the CLI prints one line and exits 2). The file is read with the scenario loader's checks
+(a regular file, its size, UTF-8, nesting depth); integers are in range, seeds included (the last
+seed of a range too); a glob matches regular files only and walks a bounded tree (no symlinked
+folder, no /proc, /sys or /dev, at most MAX_GLOB_ENTRIES entries). Each varied value is checked
+against every scenario and engine by loading the scenario with it, before any run starts.
 """
 
 from __future__ import annotations
 
+import fnmatch
 import glob
 import itertools
-import tomllib
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from omnitwin.model.params import PARAMETER_SETS
-from omnitwin.scenario.fields import REQUIRED, Field, check_keys, show, validate
-from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario
+from omnitwin.scenario.fields import REQUIRED, Field, check_keys, reject_huge_integers, show, validate
+from omnitwin.scenario.load import ENGINES, ScenarioError, load_scenario, read_toml
 from omnitwin.sim.executor import RunSpec, load_with_overrides
 
 MAX_RUNS = 1_000_000
 MAX_VALUES = 10_000  # per varied key, and seeds
+MAX_SEED = 2**63 - 1
+MAX_GLOB_ENTRIES = 20_000  # files and folders a glob may visit
+PSEUDO_FILE_SYSTEMS = ("/proc", "/sys", "/dev")
 RESERVED = {"seed": "sweep.seeds", "parameter_set": "sweep.parameter_sets"}
 
 SWEEP = {
@@ -48,7 +56,7 @@ SWEEP = {
     "vary": Field("table", "[sweep.vary]", {}),
 }
 SEED_RANGE = {
-    "first": Field("integer", "first seed", 0, lo=0, hi=2**63 - 1),
+    "first": Field("integer", "first seed", 0, lo=0, hi=MAX_SEED),
     "count": Field("integer", "number of seeds", REQUIRED, lo=1, hi=MAX_VALUES),
 }
 
@@ -92,16 +100,8 @@ def load_sweep(path: str | Path) -> Sweep:
     def fail(key: str, reason: str) -> ScenarioError:
         return ScenarioError(path, key, reason)
 
-    try:
-        data = tomllib.loads(path.read_text("utf-8"))
-    except FileNotFoundError:
-        raise fail("(file)", "no such file") from None
-    except IsADirectoryError:
-        raise fail("(file)", "is a directory, not a sweep file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise fail("(file)", f"cannot be read ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise fail("(file)", f"not valid TOML: {exc}") from None
+    data = read_toml(path, "sweep")
+    reject_huge_integers(data, "", fail)
     top = validate(data, {"sweep": Field("table", "[sweep]", REQUIRED)}, "", fail)
     raw = dict(top["sweep"])
     check_keys(raw, SWEEP, "sweep.", fail)
@@ -140,10 +140,58 @@ def _unique(items: tuple, key: str, fail) -> tuple:
     return tuple(items)
 
 
+def _matches(parts: list[str], names: list[str]) -> bool:
+    """names (a path's components) match the glob's parts, as glob.glob(recursive=True) has it:
+    ``**`` any number of folders, a hidden name only where the part starts with a dot."""
+    if not parts:
+        return not names
+    if parts[0] == "**":
+        return any(_matches(parts[1:], names[k:]) for k in range(len(names) + 1) if not any(n.startswith(".") for n in names[:k]))
+    if not names or (names[0].startswith(".") and not parts[0].startswith(".")):
+        return False
+    return fnmatch.fnmatchcase(names[0], parts[0]) and _matches(parts[1:], names[1:])
+
+
+def confined_glob(pattern: str, key: str, fail) -> list[str]:
+    """The regular files a glob matches, sorted, named as glob.glob names them; the walk follows no
+    symlinked folder, never enters /proc, /sys or /dev, and visits at most MAX_GLOB_ENTRIES entries."""
+    parts = pattern.split("/")
+    literal = next(k for k, part in enumerate(parts) if glob.has_magic(part))
+    root = "/".join(parts[:literal]) or ("/" if pattern.startswith("/") else "")
+    rest = parts[literal:]
+    real = os.path.realpath(root or ".")
+    if any(real == p or real.startswith(p + "/") for p in PSEUDO_FILE_SYSTEMS):
+        raise fail(key, f"the glob {show(pattern)} reaches into {real}: only real files can be scenarios")
+    max_depth = None if "**" in rest else len(rest)
+    found, visited = [], 0
+    for folder, dirs, files in os.walk(root or ".", followlinks=False):
+        rel = os.path.relpath(folder, root or ".")
+        names = [] if rel == "." else rel.split(os.sep)
+        here = os.path.abspath(folder)  # the walk follows no symlink: a path's text says where it is
+        dirs[:] = sorted(d for d in dirs if os.path.join(here, d) not in PSEUDO_FILE_SYSTEMS)
+        if max_depth is not None and len(names) + 1 >= max_depth:
+            dirs.clear()
+        visited += len(dirs) + len(files)
+        if visited > MAX_GLOB_ENTRIES:
+            raise fail(key, f"the glob {show(pattern)} visits more than {MAX_GLOB_ENTRIES:,} files and folders; give a narrower one")
+        for name in files:
+            full = os.path.join(folder, name)
+            if _matches(rest, [*names, name]) and _is_regular(full):
+                found.append(os.path.join(root, *names, name) if root else os.path.join(*names, name))
+    return sorted(found)
+
+
+def _is_regular(path: str) -> bool:
+    try:
+        return stat.S_ISREG(os.stat(path).st_mode)
+    except (OSError, ValueError):
+        return False
+
+
 def _scenarios(patterns: tuple[str, ...], fail) -> tuple[str, ...]:
     found: list[str] = []
     for i, pattern in enumerate(patterns):
-        matches = sorted(glob.glob(pattern, recursive=True)) if glob.has_magic(pattern) else [pattern]
+        matches = confined_glob(pattern, f"sweep.scenarios[{i}]", fail) if glob.has_magic(pattern) else [pattern]
         if not matches:
             raise fail(f"sweep.scenarios[{i}]", f"the glob {show(pattern)} matches no file (paths are relative to the current folder)")
         for match in matches:
@@ -157,10 +205,12 @@ def _seeds(raw: Any, fail) -> tuple[int, ...]:
         return (0,)
     if isinstance(raw, dict):
         rng = validate(raw, SEED_RANGE, "sweep.seeds.", fail)
+        if rng["first"] + rng["count"] - 1 > MAX_SEED:
+            raise fail("sweep.seeds.count", f"the last seed, first + count - 1 = {rng['first'] + rng['count'] - 1}, is beyond 2^63 - 1")
         return tuple(range(rng["first"], rng["first"] + rng["count"]))
     if not isinstance(raw, list) or not raw:
         raise fail("sweep.seeds", f"expected a list of integers or {{ first = 0, count = N }}, got {show(raw)}")
-    seed = Field("integer", lo=0, hi=2**63 - 1)
+    seed = Field("integer", lo=0, hi=MAX_SEED)
     for i, s in enumerate(raw):
         validate({"s": s}, {"s": seed}, "", lambda _k, reason, i=i: fail(f"sweep.seeds[{i}]", reason))
     if len(raw) > MAX_VALUES:

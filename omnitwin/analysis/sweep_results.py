@@ -23,6 +23,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from omnitwin.io.atomic import remove_stale_temporaries, write_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.sim.executor import RunOutcome
 
 PARTS = "parts"
@@ -83,7 +84,7 @@ class Journal:
 
     def __init__(self, out_dir: Path) -> None:
         self.out_dir = out_dir
-        self.parts = out_dir / PARTS
+        self.parts = output_path(out_dir, PARTS)  # a symlink out of the folder is refused here
 
     def exists(self) -> bool:
         return self.parts.is_dir() and any(self.parts.glob("*.parquet"))
@@ -98,7 +99,7 @@ class Journal:
     def write(self, row: dict[str, Any]) -> None:
         sink = pa.BufferOutputStream()
         pq.write_table(pa.Table.from_pylist([row]), sink)
-        write_atomic(self.parts / f"{row['run_id']}.parquet", sink.getvalue().to_pybytes())
+        write_atomic(output_path(self.parts, f"{row['run_id']}.parquet"), sink.getvalue().to_pybytes())
 
     def compact(self, order: list[str]) -> pa.Table:
         """All parts as one table, in the order of run ids given (others after), to results.parquet."""
@@ -112,5 +113,5 @@ class Journal:
             table = table.take(sorted(range(len(ids)), key=lambda i: (rank.get(ids[i], len(rank)), ids[i])))
         sink = pa.BufferOutputStream()
         pq.write_table(table, sink)
-        write_atomic(self.out_dir / RESULTS, sink.getvalue().to_pybytes())
+        write_atomic(output_path(self.out_dir, RESULTS), sink.getvalue().to_pybytes())
         return table

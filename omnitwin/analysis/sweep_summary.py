@@ -28,6 +28,7 @@ from matplotlib.figure import Figure
 from scipy.stats import binom
 
 from omnitwin.io.atomic import write_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 
 Z_95 = 1.959963984540054
@@ -190,13 +191,13 @@ def plot_key(rows: list[dict], key: str, path: Path) -> None:
 
 def write_summary(rows: list[dict], varied: list[str], out_dir: Path, title: str) -> list[Path]:
     """summary.md and the plots; returns the paths written."""
-    written = [out_dir / "summary.md"]
+    written = [output_path(out_dir, "summary.md")]
     write_atomic(written[0], markdown(rows, varied, title).encode())
     finished = [r for r in rows if r["status"] != "failed"]
     if varied and finished:
-        (out_dir / "plots").mkdir(exist_ok=True)
+        output_path(out_dir, "plots").mkdir(exist_ok=True)
         for key in varied:
-            path = out_dir / "plots" / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', key)}.png"
+            path = output_path(out_dir, "plots", f"{re.sub(r'[^A-Za-z0-9_.-]', '_', key)}.png")
             plot_key(finished, key, path)
             written.append(path)
     return written

@@ -6,8 +6,10 @@ import argparse
 from pathlib import Path
 
 from omnitwin.cli.args import UsageError, floor_size, positive_int
-from omnitwin.engines.mujoco import build
-from omnitwin.engines.mujoco.cache import save_mjb_atomic
+from omnitwin.engines.mujoco import build, parts
+from omnitwin.engines.mujoco.cache import mjb_bytes
+from omnitwin.io.atomic import ensure_writable_dir, write_atomic
+from omnitwin.io.paths import output_path
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PARAMETER_SETS
 
@@ -35,9 +37,20 @@ def cmd_build_model(args: argparse.Namespace) -> int:
     n_slots = (args.slots or 1) if args.layout == "window" else None
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} exists and is not a directory")
-    scene = build.write_model(floor, params, args.out, n_slots=n_slots)
-    mjb = args.out / "scene.mjb"
-    save_mjb_atomic(build.build_spec(floor, params, n_slots=n_slots).compile(), mjb)
+    assets = parts.mesh_assets(params)
+    # every path checked (no symlink out of --out) before anything is built or written
+    scene, mjb = output_path(args.out, "scene.xml"), output_path(args.out, "scene.mjb")
+    asset_paths = {name: output_path(args.out, "assets", name) for name in assets}
+    spec = build.build_spec(floor, params, n_slots=n_slots)
+    model = spec.compile()
+    spec.meshdir = "assets"
+    xml = spec.to_xml()
+    out = ensure_writable_dir(args.out)
+    ensure_writable_dir(output_path(out, "assets"))
+    for name, data in assets.items():
+        write_atomic(asset_paths[name], data)
+    write_atomic(scene, xml.encode())
+    write_atomic(mjb, mjb_bytes(model))
     print(scene)
     print(mjb)
     return 0

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import socket
 import sys
 from collections import Counter
 from dataclasses import replace
@@ -21,6 +22,22 @@ from omnitwin.io.atomic import ensure_writable_dir
 from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
 
 _ADDRESS_RE = re.compile(r"auto|[A-Za-z0-9_.-]+:\d{1,5}|ray://[A-Za-z0-9_.-]+:\d{1,5}")
+CONNECT_TIMEOUT_S = 10.0  # per address tried; Ray itself would retry for minutes
+
+
+def check_reachable(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """UsageError unless something accepts a TCP connection at --address HOST:PORT, within
+    timeout_s: an unreachable cluster is one line in seconds, not minutes of Ray's retries.
+    "auto" is left to Ray (it reads the address of a cluster started on this machine)."""
+    if address == "auto":
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout_s):
+            return
+    except (OSError, ValueError) as exc:
+        reason = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc))
+        raise UsageError(f"--address {address}: no Ray cluster answers there ({reason})") from None
 
 
 def _bar() -> tuple[SweepProgress, Progress]:
@@ -59,6 +76,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         check_runs(sweep)
     if args.address is not None and not _ADDRESS_RE.fullmatch(args.address):
         raise UsageError(f"--address must be auto or HOST:PORT, got {args.address!r}")
+    if args.address is not None:
+        check_reachable(args.address)
     workers = args.workers if args.workers is not None else (0 if args.address else os.cpu_count() or 1)
     if workers == 0 and args.address is None:
         raise UsageError("--workers 0 (the cluster's CPU count) needs --address")

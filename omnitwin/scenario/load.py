@@ -60,16 +60,17 @@ from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's
 )
 
 MAX_FILE_BYTES = 16 * 2**20
+MAX_DEPTH = 32  # tables and arrays inside one another; the deepest real key ([expect] bounds) is 6
 
 
-def _read_text(path: Path) -> str:
+def _read_text(path: Path, kind: str) -> str:
     def fail(reason: str) -> ScenarioError:
         return ScenarioError(path, "(file)", reason)
 
     try:
         st = path.stat()
         if stat.S_ISDIR(st.st_mode):
-            raise fail("is a directory, not a scenario file")
+            raise fail(f"is a directory, not a {kind} file")
         if not stat.S_ISREG(st.st_mode):
             raise fail("not a regular file")
         if st.st_size > MAX_FILE_BYTES:
@@ -80,7 +81,7 @@ def _read_text(path: Path) -> str:
     except FileNotFoundError:
         raise fail("no such file") from None
     except IsADirectoryError:
-        raise fail("is a directory, not a scenario file") from None
+        raise fail(f"is a directory, not a {kind} file") from None
     except PermissionError:
         raise fail("not readable (permission denied)") from None
     except UnicodeDecodeError as exc:
@@ -91,17 +92,41 @@ def _read_text(path: Path) -> str:
         raise fail(f"not a usable path ({exc})") from None
 
 
-def load_scenario(path: str | Path, engine: str | None = None) -> Scenario:
-    """Load and validate a scenario file; with engine, also that engine's own limits."""
+def check_depth(data: dict, path: Path) -> None:
+    """ScenarioError naming the key where tables and arrays nest more than MAX_DEPTH deep (checked
+    without recursion, before any recursive validation sees the data)."""
+    stack: list[tuple[Any, list[str]]] = [(data, [])]
+    while stack:
+        value, keys = stack.pop()
+        if len(keys) > MAX_DEPTH:
+            shown = ".".join(keys[:4]) + "..."
+            raise ScenarioError(path, shown, f"tables or arrays nested more than {MAX_DEPTH} deep")
+        if isinstance(value, dict):
+            stack.extend((v, [*keys, str(k)]) for k, v in value.items())
+        elif isinstance(value, list):
+            stack.extend((v, [*keys, f"[{i}]"]) for i, v in enumerate(value))
+
+
+def read_toml(path: str | Path, kind: str = "scenario") -> dict:
+    """A TOML file's data, or ScenarioError (path, "(file)" or the deep key, reason): a regular file
+    of at most MAX_FILE_BYTES, UTF-8, valid TOML, nested at most MAX_DEPTH deep. kind names the
+    file in the messages (scenario, sweep)."""
     path = Path(path)
-    text = _read_text(path)
+    text = _read_text(path, kind)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(path, "(file)", f"not valid TOML: {exc}") from None
     except RecursionError:
-        raise ScenarioError(path, "(file)", "nested too deeply") from None
-    scenario = parse_scenario(data, path)
+        raise ScenarioError(path, "(file)", f"tables or arrays nested more than {MAX_DEPTH} deep") from None
+    check_depth(data, path)
+    return data
+
+
+def load_scenario(path: str | Path, engine: str | None = None) -> Scenario:
+    """Load and validate a scenario file; with engine, also that engine's own limits."""
+    path = Path(path)
+    scenario = parse_scenario(read_toml(path), path)
     if engine is not None:
         check_engine_limits(scenario, engine)
     return scenario

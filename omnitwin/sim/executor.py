@@ -22,7 +22,11 @@ import hashlib
 import json
 import multiprocessing
 import os
+import secrets
+import shutil
 import socket
+import sys
+import tempfile
 import time
 import tomllib
 import traceback
@@ -271,17 +275,46 @@ def run_specs(
 
 
 def start_ray(workers: int, address: str | None) -> bool:
-    """Initialise Ray unless it already is; True if this call started (and so must shut down) it."""
+    """Initialise Ray unless it already is; True if this call started (and so must stop_ray) it.
+    A local Ray keeps its session folder in a temporary folder of its own, removed by stop_ray.
+    Where Ray is not imported yet (a CLI command) and the user chose no token or auth mode, its
+    token lives in this process's environment (inherited by its workers), not under ~/.ray: Ray
+    reads the auth settings once, when it is imported."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
+    if address is None and "ray" not in sys.modules and not any(k in os.environ for k in _RAY_AUTH):
+        _RAY_SESSION["token"] = secrets.token_hex(32)
+        os.environ.update(RAY_AUTH_MODE="token", RAY_AUTH_TOKEN=_RAY_SESSION["token"])
     if _ray().is_initialized():
         return False
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report leaves the machine
     if address is None:
         # Ray binds its GCS and raylet to this node's own IP (it maps a loopback address to it), so
         # the ports are guarded by Ray's token authentication, on by default since 2.5x.
-        _ray().init(num_cpus=workers, include_dashboard=False, log_to_driver=False, configure_logging=False)
+        _RAY_SESSION["dir"] = tempfile.mkdtemp(prefix="omnitwin-ray-")  # short: Ray's socket paths must stay < 108 bytes
+        try:
+            _ray().init(num_cpus=workers, include_dashboard=False, log_to_driver=False, configure_logging=False, _temp_dir=_RAY_SESSION["dir"])
+        except BaseException:
+            stop_ray()
+            raise
     else:
         _ray().init(address=address, log_to_driver=False, configure_logging=False)
     return True
+
+
+_RAY_SESSION: dict[str, str] = {}
+_RAY_AUTH = ("RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH", "RAY_AUTH_MODE")
+
+
+def stop_ray() -> None:
+    """Shut down the Ray this process started; remove its session folder and its token."""
+    try:
+        if _ray().is_initialized():
+            _ray().shutdown()
+    finally:
+        if "dir" in _RAY_SESSION:
+            shutil.rmtree(_RAY_SESSION.pop("dir"), ignore_errors=True)
+        if "token" in _RAY_SESSION and os.environ.get("RAY_AUTH_TOKEN") == _RAY_SESSION.pop("token"):
+            os.environ.pop("RAY_AUTH_TOKEN")  # Ray has read it: a later Ray in this process starts as this one did
+            os.environ.pop("RAY_AUTH_MODE", None)
 
 
 def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: Task, finish: Callable[[int, RunOutcome], None]) -> None:
@@ -311,7 +344,7 @@ def _run_on_ray(specs: list[RunSpec], workers: int, address: str | None, task: T
             finish(i, outcome)
     finally:
         if started:
-            _ray().shutdown()
+            stop_ray()
 
 
 def _run_on_processes(specs: list[Any], workers: int, task: Task, finish: Callable[[int, RunOutcome], None]) -> None:
