@@ -31,8 +31,10 @@ from omnitwin.io.atomic import WriteError, write_atomic
 from omnitwin.io.lock import folder_lock
 from omnitwin.io.recording import RrdFile
 from omnitwin.model.floor import Floor
+from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.params import PAPER, PHYSICAL
 from omnitwin.scenario.load import ENGINES, ScenarioError
+from omnitwin.sim.metrics import candidate_pairs, clearance_series
 
 from .conftest import ROOT, rerun_cli
 from .test_hostile import BASE, VALUES, to_toml
@@ -422,3 +424,46 @@ def test_random_values_in_every_sweep_key(tmp_path_factory, key, value):
     assert all(isinstance(s, int) and 0 <= s <= MAX_SEED for s in sweep.seeds)
     assert set(sweep.engines) <= set(ENGINES)
     assert all(Path(s).is_file() for s in sweep.scenarios)
+
+
+# --- rows 1 and 2: every phase can be interrupted; the clearance pass is cheap ----------------------
+def _clearance_all_pairs(poses, sizes, obstacle_poses, obstacle_sizes):
+    """The reference: every pair at every step (the pass before issue 25)."""
+    t_count, n = poses.shape[:2]
+    min_clear, overlap = np.full(t_count, np.inf), np.zeros(t_count, dtype=bool)
+    corners = [rectangle_corners(poses[:, i], sizes[i]) for i in range(n)]
+    fixed = [np.broadcast_to(rectangle_corners(obstacle_poses[j], obstacle_sizes[j]), (t_count, 4, 2)) for j in range(len(obstacle_poses))]
+    pairs = [(corners[i], corners[j]) for i in range(n) for j in range(i + 1, n)] + [(corners[i], oc) for i in range(n) for oc in fixed]
+    for a, b in pairs:
+        c = rectangle_clearance(a, b)
+        min_clear = np.minimum(min_clear, c)
+        overlap |= c <= 0.0
+    return min_clear, overlap
+
+
+@pytest.mark.parametrize(("n", "m", "spread"), [(1, 0, 5.0), (2, 1, 3.0), (4, 3, 2.0), (40, 5, 6.0), (70, 8, 4.0), (60, 0, 1.0)])
+def test_the_pruned_clearance_pass_equals_every_pair_bit_for_bit(n, m, spread):
+    rng = np.random.default_rng(n * 100 + m)
+    t_count = 30
+    poses = np.concatenate([rng.uniform(0, spread, (t_count, n, 2)), rng.uniform(-np.pi, np.pi, (t_count, n, 1))], axis=2)
+    sizes = np.sort(rng.uniform(0.05, 0.6, (n, 2)), axis=1)[:, ::-1]
+    obstacle_poses = np.column_stack([rng.uniform(0, spread, (m, 2)), rng.uniform(-np.pi, np.pi, m)]).reshape(-1, 3)
+    obstacle_sizes = np.sort(rng.uniform(0.05, 0.6, (m, 2)), axis=1)[:, ::-1].reshape(-1, 2)
+    got = clearance_series(poses, sizes, obstacle_poses, obstacle_sizes)
+    want = _clearance_all_pairs(poses, sizes, obstacle_poses, obstacle_sizes)
+    np.testing.assert_array_equal(got[0], want[0])
+    np.testing.assert_array_equal(got[1], want[1])
+    if n * spread < 5:
+        assert got[1].any()  # the case has overlaps, so both answers are tested
+
+
+def test_the_clearance_pass_of_a_thousand_parked_packages_measures_few_pairs():
+    """Row 1: 1,000 packages (a pool of 999 parked 3 m apart) took minutes in the pairwise pass."""
+    n, t_count = 1000, 3
+    poses = np.zeros((t_count, n, 3))
+    poses[:, :, 0] = -50.0 - 3.0 * np.arange(n)
+    steps, _, _ = candidate_pairs(poses[:, :, :2], np.full(n, 0.45), n)
+    assert len(steps) <= 2 * n * t_count  # neighbours only, not n^2 / 2 = 499,500 per step
+    clear, overlap = clearance_series(poses, np.tile([0.8, 0.4], (n, 1)), np.zeros((0, 3)), np.zeros((0, 2)))
+    np.testing.assert_allclose(clear, 3.0 - 0.8)
+    assert not overlap.any()

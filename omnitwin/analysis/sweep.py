@@ -121,12 +121,16 @@ def _run_sweep(
         progress.update(outcome)
 
     start = time.perf_counter()
-    if task is None and batch and not record:
-        run_specs_batched(todo, workers, address, on_result=on_result)
-    else:
-        if task is None:
-            task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
-        run_specs(todo, workers, address, task=task, on_result=on_result)
+    try:
+        if task is None and batch and not record:
+            run_specs_batched(todo, workers, address, on_result=on_result)
+        else:
+            if task is None:
+                task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
+            run_specs(todo, workers, address, task=task, on_result=on_result)
+    except KeyboardInterrupt:  # stopped: results.parquet holds the rows saved so far (--resume goes on)
+        journal.compact([s.run_id for s in specs])
+        raise
     wall = time.perf_counter() - start
     table = journal.compact([s.run_id for s in specs])
     summary = write_summary(rows_of(table), varied, out_dir, sweep.path.name)

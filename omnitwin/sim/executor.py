@@ -23,10 +23,12 @@ import json
 import multiprocessing
 import os
 import secrets
+import signal
 import shutil
 import socket
 import sys
 import tempfile
+import threading
 import time
 import tomllib
 import traceback
@@ -286,18 +288,40 @@ def start_ray(workers: int, address: str | None) -> bool:
         os.environ.update(RAY_AUTH_MODE="token", RAY_AUTH_TOKEN=_RAY_SESSION["token"])
     if _ray().is_initialized():
         return False
-    if address is None:
-        # Ray binds its GCS and raylet to this node's own IP (it maps a loopback address to it), so
-        # the ports are guarded by Ray's token authentication, on by default since 2.5x.
-        _RAY_SESSION["dir"] = tempfile.mkdtemp(prefix="omnitwin-ray-")  # short: Ray's socket paths must stay < 108 bytes
-        try:
+    saved = _signal_handlers()
+    try:
+        if address is None:
+            # Ray binds its GCS and raylet to this node's own IP (it maps a loopback address to it), so
+            # the ports are guarded by Ray's token authentication, on by default since 2.5x.
+            _RAY_SESSION["dir"] = tempfile.mkdtemp(prefix="omnitwin-ray-")  # short: Ray's socket paths must stay < 108 bytes
             _ray().init(num_cpus=workers, include_dashboard=False, log_to_driver=False, configure_logging=False, _temp_dir=_RAY_SESSION["dir"])
-        except BaseException:
-            stop_ray()
-            raise
-    else:
-        _ray().init(address=address, log_to_driver=False, configure_logging=False)
+        else:
+            _ray().init(address=address, log_to_driver=False, configure_logging=False)
+    except SystemExit as exc:  # Ray's own SIGTERM handler, while it starts: a stop like any other
+        stop_ray()
+        if exc.code == signal.SIGTERM:
+            raise KeyboardInterrupt from None
+        raise
+    except BaseException:
+        stop_ray()
+        raise
+    finally:
+        _restore_signal_handlers(saved)
     return True
+
+
+def _signal_handlers() -> dict[int, object]:
+    return {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+
+
+def _restore_signal_handlers(saved: dict[int, object]) -> None:
+    """ray.init installs its own SIGTERM handlers in the driver (Python's sys.exit, and at C level a
+    crash dump and abort, exit 134); give SIGTERM and SIGINT back to the caller's handlers."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    for sig, handler in saved.items():
+        if handler is not None:
+            signal.signal(sig, handler)  # re-registers Python's C-level handler too
 
 
 _RAY_SESSION: dict[str, str] = {}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.trajectory import distance_to_polyline
@@ -30,20 +31,67 @@ def count_intervals(flags: np.ndarray) -> int:
     return int(f[0]) + int(np.count_nonzero(f[1:] & ~f[:-1]))
 
 
+ALL_PAIRS_MAX = 64  # up to this many pairs every pair is measured at every step (vectorised over time)
+PAIR_CHUNK = 200_000  # (step, pair) rows measured at once: bounds the memory of one pass
+
+
+def candidate_pairs(centres_xy: np.ndarray, radius_m: np.ndarray, n_packages: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(step, i, j) of every pair that can be the nearest at its step, from (T, N, 2) centres and
+    (N,) bounding radii of N boxes, the first n_packages of them packages (the rest obstacles: an
+    obstacle pair is never measured). A pair's clearance is at least its centre distance less both
+    radii, and the nearest one is at most the smallest centre distance U of a package to any box
+    (two boxes are never further apart than their centres), so a pair whose lower bound exceeds
+    U cannot be the minimum. Up to ALL_PAIRS_MAX pairs, all are kept; beyond, a k-d tree per step
+    finds those within U + 2 max radius: O(N log N) per step instead of O(N^2)."""
+    t_count, n_boxes = centres_xy.shape[:2]
+    i, j = np.triu_indices(n_boxes, 1)
+    keep = i < n_packages
+    i, j = i[keep], j[keep]
+    if len(i) <= ALL_PAIRS_MAX:
+        return np.repeat(np.arange(t_count), len(i)), np.tile(i, t_count), np.tile(j, t_count)
+    out: list[np.ndarray] = []
+    slack = 2.0 * float(radius_m.max())
+    for t in range(t_count):
+        pts = centres_xy[t]
+        if not np.all(np.isfinite(pts)):  # no tree over NaN: every pair at this step
+            out.append(np.column_stack([np.full(len(i), t), i, j]))
+            continue
+        tree = cKDTree(pts)
+        nearest = tree.query(pts[:n_packages], k=2)[0][:, 1].min()
+        pairs = tree.query_pairs(nearest + slack + 1e-9 * (1.0 + nearest), output_type="ndarray")
+        if not len(pairs):
+            continue
+        a, b = np.sort(pairs, axis=1).T
+        lower = np.hypot(*(pts[a] - pts[b]).T) - radius_m[a] - radius_m[b]
+        near = (a < n_packages) & (lower <= nearest + 1e-9 * (1.0 + nearest))
+        out.append(np.column_stack([np.full(int(near.sum()), t), a[near], b[near]]))
+    rows = np.concatenate(out) if out else np.zeros((0, 3), dtype=np.int64)
+    return rows[:, 0], rows[:, 1], rows[:, 2]
+
+
 def clearance_series(poses: np.ndarray, sizes: np.ndarray, obstacle_poses: np.ndarray, obstacle_sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """poses (T, n, 3). Returns min clearance over all pairs (T,), and overlap of any pair (T,)."""
+    """poses (T, n, 3), sizes (n, 2), obstacle poses (m, 3) and sizes (m, 2). Returns the smallest
+    clearance [m] over every package pair and package-obstacle pair (T,), and whether any pair
+    overlaps (T,). Exact: only pairs that cannot be the nearest are skipped (candidate_pairs), and
+    each measured pair's value is the one rectangle_clearance gives it."""
     t_count, n = poses.shape[:2]
+    m = len(obstacle_poses)
     min_clear = np.full(t_count, np.inf)
-    overlap_any = np.zeros(t_count, dtype=bool)
-    corners = [rectangle_corners(poses[:, i], sizes[i]) for i in range(n)]
-    obstacle_corners = [np.broadcast_to(rectangle_corners(obstacle_poses[j], obstacle_sizes[j]), (t_count, 4, 2)) for j in range(len(obstacle_poses))]
-    pairs = [(corners[i], corners[j]) for i in range(n) for j in range(i + 1, n)]
-    pairs += [(corners[i], oc) for i in range(n) for oc in obstacle_corners]
-    for a, b in pairs:
-        c = rectangle_clearance(a, b)
-        min_clear = np.minimum(min_clear, c)
-        overlap_any |= c <= 0.0
-    return min_clear, overlap_any
+    if n == 0 or n + m < 2 or t_count == 0:
+        return min_clear, np.zeros(t_count, dtype=bool)
+    corners = np.stack([rectangle_corners(poses[:, k], sizes[k]) for k in range(n)], axis=1)  # (T, n, 4, 2)
+    fixed = np.stack([rectangle_corners(obstacle_poses[k], obstacle_sizes[k]) for k in range(m)]) if m else np.zeros((0, 4, 2))
+    centres = np.concatenate([poses[:, :, :2], np.broadcast_to(obstacle_poses[:, :2], (t_count, m, 2))], axis=1)
+    radius = 0.5 * np.hypot(*np.concatenate([sizes, obstacle_sizes]).reshape(-1, 2).T)
+    steps, first, second = candidate_pairs(centres, radius, n)
+    for k in range(0, len(steps), PAIR_CHUNK):
+        t, a, b = steps[k : k + PAIR_CHUNK], first[k : k + PAIR_CHUNK], second[k : k + PAIR_CHUNK]
+        obstacle = b >= n
+        other = np.empty((len(t), 4, 2))
+        other[~obstacle] = corners[t[~obstacle], b[~obstacle]]
+        other[obstacle] = fixed[b[obstacle] - n]
+        np.minimum.at(min_clear, t, rectangle_clearance(corners[t, a], other))
+    return min_clear, min_clear <= 0.0
 
 
 def package_metrics(
