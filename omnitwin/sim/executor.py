@@ -23,8 +23,8 @@ import json
 import multiprocessing
 import os
 import secrets
-import signal
 import shutil
+import signal
 import socket
 import sys
 import tempfile
