@@ -467,3 +467,92 @@ def test_the_clearance_pass_of_a_thousand_parked_packages_measures_few_pairs():
     clear, overlap = clearance_series(poses, np.tile([0.8, 0.4], (n, 1)), np.zeros((0, 3)), np.zeros((0, 2)))
     np.testing.assert_allclose(clear, 3.0 - 0.8)
     assert not overlap.any()
+
+
+# --- rows 15-19: every command's numbers capped before work starts --------------------------------
+PAPER_TWO = str(ROOT / "scenarios" / "paper" / "two_packages.toml")
+CAPPED = {
+    "validate_step": (["validate", "--step", "1e-9"], "--step must be >= 1e-05 s"),
+    "check_members": (["check", PAPER_TWO, "--members", "1000000000"], "--members must be between 1 and 10000"),
+    "check_workers": (["check", PAPER_TWO, "--workers", "100000"], "--workers must be between 1 and 1024"),
+    "suggest_members": (["suggest-expect", PAPER_TWO, "--members", "1000000000"], "--members must be between 1 and 10000"),
+    "suggest_ci_members": (["suggest-expect", PAPER_TWO, "--ci-members", "1000000000"], "--ci-members must be between 1 and 10000"),
+    "build_model_floor": (["build-model", "--floor", "1e9x1e9", "--out", "{tmp}/m"], "--floor sides must be between 0.1 and 100 m"),
+    "build_model_full_floor": (["build-model", "--floor", "100x100", "--out", "{tmp}/m"], "--floor: the model would have 4,551,139 bodies"),
+    "build_model_slots": (["build-model", "--floor", "10x10", "--layout", "window", "--slots", "100000000", "--out", "{tmp}/m"], "--slots must be between"),
+    "build_model_many_slots": (
+        ["build-model", "--floor", "10x10", "--layout", "window", "--slots", "10000", "--out", "{tmp}/m"],
+        "--slots: the model would have",
+    ),
+    "bench_floor": (["bench", "--floor", "1e9x1e9"], "--floor sides must be between 0.1 and 100 m"),
+    "bench_short": (["bench", "--short", "1e9"], "--short must be <= 600 s"),
+    "bench_duration": (["bench", "--duration", "1e9"], "duration_s: "),
+    "validate_json_folder": (["validate", "--json", "{tmp}/missing/x.json"], "the folder"),
+    "sweep_workers": (["sweep", "{tmp}/sw.toml", "--out", "{tmp}/o", "--workers", "100000"], "--workers must be between 0 and 1024"),
+    "run_seed": (["run", PAPER_TWO, "--seed", str(2**64)], "--seed must be between 0 and 9223372036854775807"),
+    "run_member": (["run", PAPER_TWO, "--member", str(10**12)], "--member must be between"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CAPPED))
+def test_numbers_are_capped_before_work_starts(tmp_path, capsys, case):
+    argv, needle = CAPPED[case]
+    _sweep_file(tmp_path)
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own errors: one line, exit 2 (cli/args.Parser)
+        code = exc.code
+    assert code == 2
+    line = _one_error_line(capsys.readouterr().err)
+    assert line.startswith("omnitwin: error: ") and needle in line, line
+    assert not (tmp_path / "m").exists() and not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(
+    ("content", "needle"),
+    [(None, "not a regular file"), ("{", "not JSON"), ('{"members": 3}', "expected {"), ("[1, 2]", "expected {"), ('{"members": []}', "expected {")],
+    ids=["fifo", "bad_json", "wrong_shape", "a_list", "empty"],
+)
+def test_members_from_a_hostile_file_is_one_line(tmp_path, capsys, content, needle):
+    """Row 18: /dev/zero, a FIFO or wrong JSON as --members-from (a hang or internal errors before)."""
+    path = tmp_path / "m.json"
+    if content is None:
+        os.mkfifo(path)
+    else:
+        path.write_text(content)
+    _sweep_fails(capsys, ["suggest-expect", PAPER_TWO, "--members-from", str(path)], needle)
+
+
+def test_expect_members_beyond_the_cap_is_file_key_reason(tmp_path, capsys):
+    """Row 15: [expect] members = 2^63 - 1 ran (or hung) an ensemble of that size."""
+    path = tmp_path / "e.toml"
+    path.write_text(to_toml(BASE) + f"\n[expect.ideal]\nmembers = {2**63 - 1}\n")
+    _sweep_fails(capsys, ["check", str(path), "--engine", "ideal", "--out", str(tmp_path / "o")], "expect.ideal.members: expected the ensemble size")
+
+
+def test_a_feed_box_longer_than_the_floor_is_refused(tmp_path, capsys):
+    """Row 19: [feed] size_m = [50, 0.4, 0.2] on a 4 x 4 m floor."""
+    feed = {"pool": 2, "interval_s": 1.0, "speed_m_per_s": 0.5, "lanes": [[[0.5, 3.0], [3.5, 3.0]]], "size_m": [50.0, 0.4, 0.2]}
+    path = _scenario(tmp_path, feed=feed)
+    _sweep_fails(
+        capsys, ["run", str(path), "--engine", "ideal", "--out", str(tmp_path / "o"), "--no-record"], "feed.size_m: box 50 m long is larger than the floor"
+    )
+
+
+@pytest.mark.parametrize(("size", "floor"), [([100.0, 100.0, 0.2], 100.0), ([0.3, 0.2, 0.1], 20.0)], ids=["one_huge_box", "thousand_boxes"])
+def test_a_twin_model_too_large_to_build_is_refused_before_the_build(tmp_path, capsys, size, floor):
+    """Rows 1 and 2 on the twin: a 100 x 100 m box, or 1,000 boxes, on the mujoco engine."""
+    n = 1 if size[0] > 1 else 1000
+    packages = [
+        {
+            "name": f"P{i}",
+            "size_m": size,
+            "start": [0.5 * floor if n == 1 else 0.5 + 0.6 * (i % 32), 0.5 * floor if n == 1 else 0.5 + 0.6 * (i // 32), 0.0],
+            "controller": "none",
+        }
+        for i in range(n)
+    ]
+    path = tmp_path / "big.toml"
+    path.write_text(to_toml({"name": "big", "duration_s": 0.01, "floor": {"width_m": floor, "height_m": floor}, "packages": packages}))
+    _sweep_fails(capsys, ["run", str(path), "--engine", "mujoco", "--out", str(tmp_path / "o"), "--no-record"], "packages: the twin's model would have")

@@ -6,10 +6,16 @@ import argparse
 import math
 import sys
 from collections.abc import Callable
+from pathlib import Path
+
+from omnitwin.scenario.expect import MAX_MEMBERS
+from omnitwin.scenario.keys import FLOOR
 
 EXIT_BAD_INPUT = 2
 EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
+MAX_WORKERS = 1024  # processes or Ray tasks at once
+MAX_MEMBER_INDEX = 10**9
 
 
 class UsageError(Exception):
@@ -57,16 +63,44 @@ def positive_int(name: str) -> Callable[[str], int]:
 
 
 def floor_size(text: str) -> tuple[float, float]:
-    """An argparse type: 'WxH' in metres, both sides finite and > 0."""
+    """An argparse type: 'WxH' in metres, each side in the scenario file's range for the floor."""
     sides = text.lower().split("x")
     if len(sides) != 2:
         raise argparse.ArgumentTypeError(f"--floor must look like WxH in metres (e.g. 10x10), got {text!r}")
     side = positive_float("--floor side")
     w, h = (side(s) for s in sides)
+    lo, hi = FLOOR["width_m"].lo, FLOOR["width_m"].hi
+    if not all(lo <= v <= hi for v in (w, h)):
+        raise argparse.ArgumentTypeError(f"--floor sides must be between {lo:g} and {hi:g} m, got {text!r}")
     return w, h
 
 
-seed = non_negative_int("--seed")
+def worker_count(name: str) -> Callable[[str], int]:
+    """An argparse type: a worker count, 1..MAX_WORKERS."""
+    return int_in_range(name, 1, MAX_WORKERS)
+
+
+def ensemble_size(name: str) -> Callable[[str], int]:
+    """An argparse type: an ensemble size, 1..MAX_MEMBERS."""
+    return int_in_range(name, 1, MAX_MEMBERS)
+
+
+def output_file(name: str) -> Callable[[str], Path]:
+    """An argparse type: a file to write, whose folder exists (checked before any work)."""
+
+    def parse(text: str) -> Path:
+        path = Path(text)
+        if not path.parent.is_dir():
+            raise argparse.ArgumentTypeError(f"{name}: the folder {path.parent} does not exist")
+        if path.is_dir():
+            raise argparse.ArgumentTypeError(f"{name}: {path} is a directory")
+        return path
+
+    return parse
+
+
+seed = int_in_range("--seed", 0, 2**63 - 1)  # the scenario file's range
+member_index = int_in_range("--member", 0, MAX_MEMBER_INDEX)
 
 
 class Parser(argparse.ArgumentParser):

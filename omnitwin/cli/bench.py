@@ -4,17 +4,18 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from pathlib import Path
 
 from omnitwin.analysis.bench import DEFAULT_SCENARIO, bench, format_report, lane_packages_scenario
-from omnitwin.cli.args import floor_size, int_in_range, positive_float
+from omnitwin.cli.args import UsageError, floor_size, int_in_range, output_file, positive_float
 from omnitwin.io.atomic import write_json_atomic
 from omnitwin.model.floor import Floor
+from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.load import load_scenario
 
 # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
 _lane_count = int_in_range("--packages", 1, 16)
 _members_arg = int_in_range("--members", 1, 1024)
+MAX_SHORT_S = 600.0
 
 
 def add_bench_parser(sub) -> None:
@@ -29,7 +30,7 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--members", type=_members_arg, default=64, help="ideal batch size (default 64)")
     p.add_argument("--short", type=positive_float("--short"), default=3.0, help="simulated seconds of the batch, concurrency and scaling rows")
     p.add_argument("--scaling", action="store_true", help="also the twin's cost against packages (1..24) and floor area")
-    p.add_argument("--json", help="write the figures to this file")
+    p.add_argument("--json", type=output_file("--json"), help="write the figures to this file")
     p.set_defaults(func=cmd_bench)
 
 
@@ -41,8 +42,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
     if args.duration is not None:
         scenario = scenario.with_overrides(duration_s=args.duration)
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    check_run_size(scenario)
+    check_engine_limits(scenario, "mujoco")
+    if args.short > MAX_SHORT_S:
+        raise UsageError(f"--short must be <= {MAX_SHORT_S:g} s, got {args.short:g}")
     report = bench(
         scenario, record=not args.no_record, layout=args.layout, levers=args.levers, members=args.members, short_s=args.short, with_scaling=args.scaling
     )

@@ -5,13 +5,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from omnitwin.cli.args import UsageError, floor_size, positive_int
+from omnitwin.cli.args import UsageError, floor_size, int_in_range
 from omnitwin.engines.mujoco import build, parts
-from omnitwin.engines.mujoco.cache import mjb_bytes
+from omnitwin.engines.mujoco.cache import mjb_bytes, model_bodies
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PARAMETER_SETS
+from omnitwin.scenario.limits import MUJOCO_MAX_BODIES
+
+MAX_SLOTS = 10_000  # far above any model under MUJOCO_MAX_BODIES: the body count is the real cap
 
 
 def add_build_model_parser(sub) -> None:
@@ -19,7 +22,7 @@ def add_build_model_parser(sub) -> None:
     p.add_argument("--floor", type=floor_size, required=True, metavar="WxH", help="floor size in metres, e.g. 2x1.5")
     p.add_argument("--params", choices=sorted(PARAMETER_SETS), default="physical", help="parameter set (default: physical)")
     p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable module slots (window)")
-    p.add_argument("--slots", type=positive_int("--slots"), help="window layout: number of module slots (default 1)")
+    p.add_argument("--slots", type=int_in_range("--slots", 1, MAX_SLOTS), help="window layout: number of module slots (default 1)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
     p.set_defaults(func=cmd_build_model)
 
@@ -35,6 +38,10 @@ def cmd_build_model(args: argparse.Namespace) -> int:
         raise UsageError(f"--floor {args.floor[0]:g}x{args.floor[1]:g} holds no module")
     params = PARAMETER_SETS[args.params]
     n_slots = (args.slots or 1) if args.layout == "window" else None
+    bodies = model_bodies(floor, params, 0, n_slots)
+    if bodies > MUJOCO_MAX_BODIES:
+        flag = "--slots" if n_slots is not None else "--floor"
+        raise UsageError(f"{flag}: the model would have {bodies:,} bodies; at most {MUJOCO_MAX_BODIES:,}")
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} exists and is not a directory")
     assets = parts.mesh_assets(params)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import stat
 import sys
 import time
 from pathlib import Path
@@ -19,7 +20,7 @@ from omnitwin.analysis.check import (
     strip_expect_blocks,
     table_members,
 )
-from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int, positive_int
+from omnitwin.cli.args import EXIT_FAILED, MAX_MEMBER_INDEX, MAX_MEMBERS, UsageError, ensemble_size, int_in_range, worker_count
 from omnitwin.cli.run import add_controller_flag
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
 from omnitwin.io.paths import output_path
@@ -89,7 +90,7 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     if args.append and expectation_table(scenario, args.engine, pset) is not None:
         raise UsageError(f"{args.scenario}: expect.{args.engine} for the {pset} set exists already; use --replace to regenerate")
     if args.members_from:
-        members = json.loads(Path(args.members_from).read_text())["members"]
+        members = read_members(Path(args.members_from))
     else:
         tasks = [MemberTask(scenario, args.engine, pset, k) for k in range(args.first_member, args.first_member + n_fit)]
         members = run_members(tasks, workers=args.workers, done=_progress(args.quiet))
@@ -110,6 +111,36 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     return 0
 
 
+_first_member = int_in_range("--first-member", 0, MAX_MEMBER_INDEX)
+MAX_MEMBERS_FILE_BYTES = 256 * 2**20
+
+
+def read_members(path: Path) -> list[dict]:
+    """--members-from: the members (one metrics table each) of a file suggest-expect wrote; UsageError
+    (one line, exit 2) for a file that is not a regular file, too large, not JSON or not that shape."""
+
+    def fail(reason: str) -> UsageError:
+        return UsageError(f"--members-from {path}: {reason}")
+
+    try:
+        st = path.stat()
+        if not stat.S_ISREG(st.st_mode):
+            raise fail("not a regular file")
+        if st.st_size > MAX_MEMBERS_FILE_BYTES:
+            raise fail(f"larger than {MAX_MEMBERS_FILE_BYTES // 2**20} MB")
+        data = json.loads(path.read_bytes())
+    except OSError as exc:
+        raise fail(f"cannot be read ({exc.strerror or exc})") from None
+    except (ValueError, RecursionError) as exc:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        raise fail(f"not JSON ({type(exc).__name__})") from None
+    found = data.get("members") if isinstance(data, dict) else None
+    if not isinstance(found, list) or not found or not all(isinstance(m, dict) for m in found):
+        raise fail('expected {"members": [ {metrics}, ... ]} as suggest-expect writes it')
+    if len(found) > MAX_MEMBERS:
+        raise fail(f"{len(found)} members; at most {MAX_MEMBERS}")
+    return found
+
+
 def add_check_parsers(sub) -> None:
     check = sub.add_parser("check", help="run ensembles of every scenario and hold their statistics to the [expect] bounds")
     check.add_argument("scenarios", nargs="*", help="scenario files (default: every file under ./scenarios)")
@@ -117,9 +148,9 @@ def add_check_parsers(sub) -> None:
     check.add_argument("--engine", choices=(*ENGINES, "all"), default="all")
     check.add_argument("--out", default="runs")
     check.add_argument("--params", choices=tuple(PARAMETER_SETS), help="only this parameter set's expectations")
-    check.add_argument("--members", type=positive_int("--members"), help="ensemble size (default: the size each table's bounds are computed for)")
-    check.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
-    check.add_argument("--workers", type=positive_int("--workers"), default=1, help="processes running members (default 1)")
+    check.add_argument("--members", type=ensemble_size("--members"), help="ensemble size (default: the size each table's bounds are computed for)")
+    check.add_argument("--first-member", type=_first_member, default=0)
+    check.add_argument("--workers", type=worker_count("--workers"), default=1, help="processes running members (default 1)")
     check.add_argument("--quiet", action="store_true", help="no per-member progress lines")
     add_controller_flag(check)
     check.set_defaults(func=cmd_check)
@@ -127,10 +158,10 @@ def add_check_parsers(sub) -> None:
     suggest.add_argument("scenario")
     suggest.add_argument("--engine", choices=ENGINES, default="ideal")
     suggest.add_argument("--params", choices=tuple(PARAMETER_SETS))
-    suggest.add_argument("--members", type=positive_int("--members"), help=f"fitted ensemble size (default {FIT_MEMBERS})")
-    suggest.add_argument("--first-member", type=non_negative_int("--first-member"), default=0)
-    suggest.add_argument("--ci-members", type=positive_int("--ci-members"), help=f"ensemble size the bounds are for (default {CI_MEMBERS})")
-    suggest.add_argument("--workers", type=positive_int("--workers"), default=1)
+    suggest.add_argument("--members", type=ensemble_size("--members"), help=f"fitted ensemble size (default {FIT_MEMBERS})")
+    suggest.add_argument("--first-member", type=_first_member, default=0)
+    suggest.add_argument("--ci-members", type=ensemble_size("--ci-members"), help=f"ensemble size the bounds are for (default {CI_MEMBERS})")
+    suggest.add_argument("--workers", type=worker_count("--workers"), default=1)
     suggest.add_argument("--out", default="runs/ensembles", help="where the fitted members' metrics are written")
     suggest.add_argument("--members-from", help="fit on the members of this file (written by an earlier suggest-expect) instead of running")
     suggest.add_argument("--quiet", action="store_true")

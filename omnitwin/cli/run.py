@@ -7,7 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, non_negative_int, positive_float, seed
+from omnitwin.cli.args import EXIT_FAILED, EXIT_INTERRUPTED, UsageError, member_index, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir, write_json_atomic
@@ -106,7 +106,7 @@ def add_run_parser(sub) -> None:
     run.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
     run.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set instead of the scenario's own")
     add_controller_flag(run)
-    run.add_argument("--member", type=non_negative_int("--member"), default=0, help="ensemble member: 0 the file as written, k > 0 perturbed (members.py)")
+    run.add_argument("--member", type=member_index, default=0, help="ensemble member: 0 the file as written, k > 0 perturbed (members.py)")
     run.set_defaults(func=cmd_run)
 
 

@@ -16,7 +16,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from omnitwin.analysis.sweep import SweepProgress, run_sweep
 from omnitwin.analysis.sweep_file import check_runs, load_sweep
-from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int
+from omnitwin.cli.args import EXIT_FAILED, MAX_WORKERS, UsageError, int_in_range
 from omnitwin.cli.run import add_controller_flag
 from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir
@@ -100,7 +100,7 @@ def add_sweep_parser(sub) -> None:
     p = sub.add_parser("sweep", help="run a sweep file's runs on Ray (local or a cluster); results.parquet and summary.md")
     p.add_argument("file", help="sweep file (TOML, see sweeps/)")
     p.add_argument("--out", required=True, help="output folder: results.parquet, summary.md, plots/, parts/")
-    p.add_argument("--workers", type=non_negative_int("--workers"), help="runs at once (default: the CPU count; with --address: the cluster's)")
+    p.add_argument("--workers", type=int_in_range("--workers", 0, MAX_WORKERS), help="runs at once (default: the CPU count; with --address: the cluster's)")
     p.add_argument("--address", help="join a running Ray cluster: auto or HOST:PORT (default: start a local Ray)")
     p.add_argument("--resume", action="store_true", help="go on in an --out folder that holds rows: skip the runs already written")
     p.add_argument("--record", action="store_true", help="write a Rerun recording of every run (DIR/recordings/)")

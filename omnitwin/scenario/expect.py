@@ -64,6 +64,7 @@ PACKAGE_STATISTICS = (
 )
 DELIVERY_TOLERANCE_M = 0.1
 MEMBERS_KEY = "members"  # the ensemble size the table's bounds are computed for
+MAX_MEMBERS = 10_000  # the largest ensemble of any command (check, suggest-expect, [expect] members)
 
 # fail(key, reason) -> the error to raise (it names the file)
 Fail = Callable[[str, str], ScenarioError]
@@ -102,8 +103,8 @@ def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], pre
                     raise fail(f"{prefix}.params.{pset}", "expected a table of bounds")
                 _validate_expect_table(fail, ptable, package_names, f"{prefix}.params.{pset}", allow_params=False)
         elif key == MEMBERS_KEY:
-            if isinstance(bound, bool) or not isinstance(bound, int) or bound < 1:
-                raise fail(f"{prefix}.{key}", f"expected the ensemble size, an integer >= 1, got {bound!r}")
+            if isinstance(bound, bool) or not isinstance(bound, int) or not 1 <= bound <= MAX_MEMBERS:
+                raise fail(f"{prefix}.{key}", f"expected the ensemble size, an integer between 1 and {MAX_MEMBERS}, got {bound!r}")
         elif key == "packages":
             if not isinstance(bound, dict):
                 raise fail(f"{prefix}.packages", "expected a table of package names")

@@ -322,6 +322,8 @@ def _feed(table: dict, floor: Floor, n_packages: int, fail: Fail) -> FeedSpec:
     size = values.get("size_m")
     if size is not None and size[1] > size[0]:
         raise fail("feed.size_m", f"expected positive length >= width, got {list(size)}")
+    if size is not None and size[0] > max(floor.width_m, floor.height_m):
+        raise fail("feed.size_m", f"box {size[0]:g} m long is larger than the floor")
     lanes = tuple(_lane(lane, i, floor, fail) for i, lane in enumerate(raw_lanes))
     return FeedSpec(lanes=lanes, **values)
 

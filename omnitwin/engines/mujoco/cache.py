@@ -135,14 +135,19 @@ def read_cache_entry(path: Path, key: str) -> bytes:
     return payload
 
 
+def model_bodies(floor: Floor, params: ConveyorParams, n_boxes: int, n_slots: int | None) -> int:
+    """Bodies of the compiled model of the full floor (n_slots None) or of a window of n_slots slots."""
+    units = floor.n_modules if n_slots is None else n_slots
+    return build.n_bodies(units, params, n_boxes) + (0 if n_slots is None else n_slots)  # a window adds a base per slot
+
+
 def check_model(
     model: mujoco.MjModel, floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody], obstacles: Sequence[BoxBody], n_slots: int | None
 ) -> None:
     """ValueError unless model has the bodies and actuators of this floor (or window) and every
     package and obstacle body, by name, with its size [m] and mass [kg]."""
     units = floor.n_modules if n_slots is None else n_slots
-    boxes = [*packages, *obstacles]
-    bodies = build.n_bodies(units, params, len(boxes)) + (0 if n_slots is None else n_slots)  # a window adds a base per slot
+    bodies = model_bodies(floor, params, len(packages) + len(obstacles), n_slots)
     if model.nbody != bodies or model.nu != WHEELS_PER_MODULE * units:
         raise ValueError(f"{model.nbody} bodies and {model.nu} actuators; this floor needs {bodies} and {WHEELS_PER_MODULE * units}")
     for box, body_name in [(b, names.package_body_name(b.name)) for b in packages] + [(b, names.obstacle_body_name(b.name)) for b in obstacles]:
