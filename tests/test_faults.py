@@ -11,6 +11,7 @@ import errno
 import glob
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -18,6 +19,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -556,3 +558,68 @@ def test_a_twin_model_too_large_to_build_is_refused_before_the_build(tmp_path, c
     path = tmp_path / "big.toml"
     path.write_text(to_toml({"name": "big", "duration_s": 0.01, "floor": {"width_m": floor, "height_m": floor}, "packages": packages}))
     _sweep_fails(capsys, ["run", str(path), "--engine", "mujoco", "--out", str(tmp_path / "o"), "--no-record"], "packages: the twin's model would have")
+
+
+# --- rows 1, 2 and 11: signals in phases that do not poll (subprocesses) ---------------------------
+def _handles_sigterm(pid: int) -> bool:
+    """The process has installed a SIGTERM handler (its imports are done; Linux /proc)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    caught = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigCgt:")), 16)
+    return bool(caught & (1 << (signal.SIGTERM - 1)))
+
+
+def _stop_after(argv: list[str], tmp_path: Path, settle_s: float, sig: int = signal.SIGTERM) -> tuple[int, str, float]:
+    """Start the CLI, wait until it handles SIGTERM and then settle_s more, signal it; returns
+    (exit code, stderr, seconds from the signal to the exit)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMNITWIN_CACHE_DIR": str(tmp_path / "cache")}
+    proc = subprocess.Popen([sys.executable, "-m", "omnitwin", *argv], cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not _handles_sigterm(proc.pid):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.05)
+    time.sleep(settle_s)
+    assert proc.poll() is None, proc.communicate()
+    sent = time.monotonic()
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    return proc.returncode, err, time.monotonic() - sent
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["sigterm", "sigint"])
+def test_a_signal_during_the_model_build_stops_it(tmp_path, sig):
+    """Row 2: the build of a large model ignored SIGTERM for 15 s and more. The 10 x 10 m floor in
+    full layout takes minutes to build; the command must stop within seconds (a loaded machine is
+    allowed a few; 2 s were measured on a shared 2-core machine at load 17)."""
+    code, err, took = _stop_after(["build-model", "--floor", "10x10", "--out", "m"], tmp_path, 3.0, sig)
+    assert code == 130 and err == "omnitwin: interrupted\n", err
+    assert took < 10.0, took
+    assert not (tmp_path / "m").exists() or not [p for p in (tmp_path / "m").rglob("*") if p.is_file()]
+
+
+def test_sigterm_to_a_sweep_exits_130_with_one_line_and_keeps_its_rows(tmp_path):
+    """Row 11: exit 134 and a 7-line Ray crash dump before."""
+    sweep = _sweep_file(tmp_path, "seeds = { first = 0, count = 200 }\n")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "omnitwin", "sweep", str(sweep), "--out", "o", "--workers", "1"],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 240
+    while not list((tmp_path / "o" / "parts").glob("*.parquet")):  # Ray is up and rows are being saved
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.2)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    took = time.monotonic() - sent
+    assert proc.returncode == 130 and err == "omnitwin: interrupted\n", err
+    saved = {p.stem for p in (tmp_path / "o" / "parts").glob("*.parquet")}
+    assert saved and set(pq.read_table(tmp_path / "o" / "results.parquet").column("run_id").to_pylist()) == saved
+    assert took < 30.0, took  # Ray's shutdown: 5-7 s measured on the shared machine

@@ -20,6 +20,7 @@ from omnitwin.cli.build_model import add_build_model_parser
 from omnitwin.cli.check import add_check_parsers
 from omnitwin.cli.compare import add_compare_parser
 from omnitwin.cli.run import add_run_parser
+from omnitwin.cli.signals import StopOnSignal
 from omnitwin.cli.sweep import add_sweep_parser
 from omnitwin.cli.validate import add_validate_parser
 from omnitwin.io.atomic import WriteError
@@ -56,7 +57,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     debug = bool(getattr(args, "debug", False))
     try:
-        return args.func(args)
+        with StopOnSignal():  # SIGTERM as Ctrl-C in every command; run and compare poll their own
+            return args.func(args)
     except KeyboardInterrupt:
         print("omnitwin: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -18,7 +18,6 @@ from omnitwin.analysis.sweep import SweepProgress, run_sweep
 from omnitwin.analysis.sweep_file import check_runs, load_sweep
 from omnitwin.cli.args import EXIT_FAILED, MAX_WORKERS, UsageError, int_in_range
 from omnitwin.cli.run import add_controller_flag
-from omnitwin.cli.signals import StopOnSignal
 from omnitwin.io.atomic import ensure_writable_dir
 from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
 
@@ -84,7 +83,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise UsageError("--workers 0 (the cluster's CPU count) needs --address")
     out_dir = ensure_writable_dir(args.out)
     progress, bar = _bar()
-    with StopOnSignal(), bar:  # a signal is KeyboardInterrupt at once: the rows saved are kept (run_sweep)
+    with bar:  # a signal is KeyboardInterrupt at once (cli/main.py): the rows saved are kept (run_sweep)
         report = run_sweep(sweep, out_dir, workers, args.address, args.resume, args.record, progress=progress)
     print(
         f"{report.total} runs ({report.skipped} done before, {report.ran} run now in {report.wall_time_s:.1f} s, {report.failed} failed); "
