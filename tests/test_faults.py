@@ -14,6 +14,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -602,7 +603,10 @@ def test_a_signal_during_the_model_build_stops_it(tmp_path, sig):
 def test_sigterm_to_a_sweep_exits_130_with_one_line_and_keeps_its_rows(tmp_path):
     """Row 11: exit 134 and a 7-line Ray crash dump before."""
     sweep = _sweep_file(tmp_path, "seeds = { first = 0, count = 200 }\n")
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    (tmp_path / "home").mkdir()
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "HOME": str(tmp_path / "home")}
+    env = {k: v for k, v in env.items() if not k.startswith("RAY_AUTH")}
+    env["TMPDIR"] = temp = tempfile.mkdtemp(prefix="ot")  # short: Ray's socket paths stay < 108 bytes
     proc = subprocess.Popen(
         [sys.executable, "-m", "omnitwin", "sweep", str(sweep), "--out", "o", "--workers", "1"],
         cwd=tmp_path,
@@ -623,3 +627,8 @@ def test_sigterm_to_a_sweep_exits_130_with_one_line_and_keeps_its_rows(tmp_path)
     saved = {p.stem for p in (tmp_path / "o" / "parts").glob("*.parquet")}
     assert saved and set(pq.read_table(tmp_path / "o" / "results.parquet").column("run_id").to_pylist()) == saved
     assert took < 30.0, took  # Ray's shutdown: 5-7 s measured on the shared machine
+    assert not (tmp_path / "home" / ".ray").exists()  # row 20: no token under the home folder
+    try:
+        assert not list(Path(temp).iterdir())  # Ray's session folder was removed
+    finally:
+        shutil.rmtree(temp, ignore_errors=True)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import signal
+import threading
 import time
 
 POLL_WINDOW_S = 0.5
@@ -46,7 +47,8 @@ class StopOnSignal:
             if now - self._last_poll > POLL_WINDOW_S:  # nobody polls: this phase stops here
                 raise KeyboardInterrupt
 
-        self._old = {sig: signal.signal(sig, handler) for sig in (signal.SIGTERM, signal.SIGINT)}
+        main = threading.current_thread() is threading.main_thread()  # only the main thread may set handlers
+        self._old = {sig: signal.signal(sig, handler) for sig in (signal.SIGTERM, signal.SIGINT)} if main else {}
         return self
 
     def __exit__(self, *exc) -> None:
