@@ -21,9 +21,10 @@ from omnitwin.analysis.sweep_summary import quantile_ci, wilson
 from omnitwin.cli.main import main
 from omnitwin.scenario.limits import run_log_bytes
 from omnitwin.scenario.load import ScenarioError, load_scenario
+from omnitwin.scenario.overrides import load_with_overrides
 from omnitwin.sim.batch import BATCH_LOG_BUDGET_BYTES
-from omnitwin.sim.executor import RunSpec, execute_spec, load_with_overrides
-from omnitwin.sim.spec_batch import SpecBatch, plan_spec_batches, run_specs_batched
+from omnitwin.sim.executor import RunSpec, execute_spec
+from omnitwin.sim.many import SpecBatch, plan_spec_batches, run_many
 
 from .conftest import ROOT
 
@@ -157,6 +158,20 @@ def test_failing_runs_become_failed_rows_after_one_retry(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("backend", ["process", "ray"])
+def test_a_run_that_kills_its_worker_gets_one_retry_on_every_backend(backend, tmp_path, monkeypatch):
+    """A dead worker breaks a ProcessPoolExecutor for every run in it: only the killer may fail."""
+    monkeypatch.setenv(FAIL_MARKER, str(tmp_path / "flaky-marker"))
+    specs = [RunSpec(str(NOISE), "ideal", seed=k, overrides={"duration_s": 0.5}) for k in range(6)]
+    outcomes = {o.spec.seed: o for o in run_many(specs, backend, workers=2, batch=False, task=flaky_task)}
+    assert outcomes[2].status == "failed" and outcomes[2].attempts == 2  # killed its worker twice
+    assert outcomes[1].status == "failed" and outcomes[1].attempts == 2 and outcomes[1].error == "RuntimeError: boom"
+    assert outcomes[3].status == "ok" and outcomes[3].attempts == 2
+    for k in (0, 4, 5):  # beside the killer, or after it: they finish, with no attempt spent
+        assert outcomes[k].status == "ok" and outcomes[k].attempts == 1
+
+
+@pytest.mark.slow
 def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
     text = HEADER + 'seeds = [0, 1, 2]\nmembers = 2\nduration_s = 1.0\n[sweep.vary]\n"sensing.noise_std_m" = [0.0, 0.1]\n"packages.0.mass_kg" = [2.0, 5.0]\n'
     sweep = load_sweep(_write(tmp_path, text))
@@ -172,7 +187,7 @@ def test_batched_sweep_rows_equal_runs_made_one_at_a_time(tmp_path):
 
 
 def test_a_spec_batch_steps_its_runs_together_and_each_gets_its_own_row(monkeypatch):
-    import omnitwin.sim.spec_batch as spec_batch  # noqa: PLC0415  (to count the batch's calls)
+    import omnitwin.sim.many as spec_batch  # noqa: PLC0415  (to count the batch's calls)
 
     calls = []
     real = spec_batch.run_batch
@@ -193,7 +208,7 @@ def test_a_spec_batch_steps_its_runs_together_and_each_gets_its_own_row(monkeypa
 def test_sweep_plan_keeps_pose_runs_alone_and_batches_within_the_log_budget():
     specs = [RunSpec(str(NOISE), "ideal", seed=k) for k in range(40)] + [RunSpec(str(NOISE), "ideal", overrides={"controller": "pose"})]
     units = plan_spec_batches(specs, workers=2)
-    assert [len(u.specs) if isinstance(u, SpecBatch) else 1 for u in units] == [16, 16, 8, 1]  # the pose run alone
+    assert [len(u.specs) if isinstance(u, SpecBatch) else 1 for u in units] == [20, 20, 1]  # ceil(40 / 2) each (<= MAX_BATCH_RUNS); the pose run alone
     hour = [RunSpec(str(NOISE), "ideal", seed=k, overrides={"duration_s": 36_000.0}) for k in range(16)]
     per_run = run_log_bytes(load_scenario(NOISE).with_overrides(duration_s=36_000.0))  # 3.6e6 steps x 2 packages
     sizes = [len(u.specs) for u in plan_spec_batches(hour, workers=1)]
@@ -205,7 +220,7 @@ def test_reliability_cases_batched_equal_each_run_alone():
     two = str(ROOT / "scenarios" / "paper" / "two_packages.toml")
     cases = [dead_wheel_case(1), latency_case(0.04), dropout_case(0.1), {}]
     specs = [RunSpec(two, "ideal", "physical", overrides={**c, "duration_s": 2.0}) for c in cases]
-    batched = run_specs_batched(specs, workers=1)
+    batched = run_many(specs, "ray", workers=1)
     timing = ("wall_time_s", "real_time_factor")
     assert [o.spec for o in batched] == specs
     for spec, outcome in zip(specs, batched, strict=True):

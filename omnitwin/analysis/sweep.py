@@ -24,8 +24,8 @@ from omnitwin.io.lock import folder_lock
 from omnitwin.io.paths import output_path
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.scenario.load import Scenario
-from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec, run_specs
-from omnitwin.sim.spec_batch import run_specs_batched
+from omnitwin.sim.executor import RunOutcome, RunSpec, Task, execute_spec
+from omnitwin.sim.many import run_many
 
 RECORD_HZ = 50.0
 PROVENANCE = "sweep.toml"  # a copy of the sweep file this folder ran
@@ -121,13 +121,11 @@ def _run_sweep(
         progress.update(outcome)
 
     start = time.perf_counter()
+    batch = batch and task is None  # a task of the caller's own runs every spec (tests: one that kills its worker)
+    if task is None:
+        task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
     try:
-        if task is None and batch and not record:
-            run_specs_batched(todo, workers, address, on_result=on_result)
-        else:
-            if task is None:
-                task = functools.partial(execute_spec, recorders=functools.partial(rerun_recorders, str(out_dir))) if record else execute_spec
-            run_specs(todo, workers, address, task=task, on_result=on_result)
+        run_many(todo, "ray", workers, address, on_result=on_result, batch=batch, task=task)
     except KeyboardInterrupt:  # stopped: results.parquet holds the rows saved so far (--resume goes on)
         journal.compact([s.run_id for s in specs])
         raise

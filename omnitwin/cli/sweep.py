@@ -17,9 +17,10 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from omnitwin.analysis.sweep import SweepProgress, run_sweep
 from omnitwin.analysis.sweep_file import check_runs, load_sweep
 from omnitwin.cli.args import EXIT_FAILED, MAX_WORKERS, UsageError, int_in_range
-from omnitwin.cli.run import add_controller_flag
+from omnitwin.cli.run import add_controller_flag, checked_controller
 from omnitwin.io.atomic import ensure_writable_dir
-from omnitwin.sim.executor import CONTROLLER_KEY, RunOutcome
+from omnitwin.scenario.overrides import CONTROLLER_KEY
+from omnitwin.sim.executor import RunOutcome
 
 _ADDRESS_RE = re.compile(r"auto|[A-Za-z0-9_.-]+:\d{1,5}|ray://[A-Za-z0-9_.-]+:\d{1,5}")
 CONNECT_TIMEOUT_S = 10.0  # per address tried; Ray itself would retry for minutes
@@ -69,7 +70,7 @@ def _bar() -> tuple[SweepProgress, Progress]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     sweep = load_sweep(args.file)  # bad input fails before anything is created
-    if args.controller is not None:
+    if checked_controller(args.controller) is not None:
         if CONTROLLER_KEY in sweep.vary:
             raise UsageError(f'--controller and sweep.vary."{CONTROLLER_KEY}" in {args.file}: give the controller once')
         sweep = replace(sweep, vary={CONTROLLER_KEY: (args.controller,), **sweep.vary})
