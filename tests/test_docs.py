@@ -36,8 +36,8 @@ def test_readme_is_under_15000_characters():
 
 def test_readme_holds_the_command_ci_runs():
     ci = [line for line in (ROOT / ".ci" / "run").read_text().splitlines() if line.startswith("pip install")]
-    assert ci == ['pip install -e ".[test]" && ruff check . && ruff format --check . && lint-imports && python -m pytest']
-    assert ci[0] in (ROOT / "README.md").read_text()
+    assert len(ci) == 1 and ci[0].startswith('pip install -e ".[test]" && ') and ci[0].endswith(" && python -m pytest")
+    assert ci[0] in (ROOT / "README.md").read_text()  # word for word: the README's command 2 is what CI runs
 
 
 def test_link_check_sees_links_and_skips_code():

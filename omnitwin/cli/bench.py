@@ -9,14 +9,16 @@ from pathlib import Path
 
 from omnitwin.analysis.bench import DEFAULT_SCENARIO, bench, format_report, lane_packages_scenario
 from omnitwin.analysis.bench_twin import SideRun
-from omnitwin.cli.args import UsageError, floor_size, int_in_range, positive_float
+from omnitwin.cli.args import UsageError, floor_size, int_in_range, output_file, positive_float
 from omnitwin.io.atomic import write_json_atomic
 from omnitwin.model.floor import Floor
+from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.load import load_scenario
 
 # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
 _lane_count = int_in_range("--packages", 1, 16)
 _members_arg = int_in_range("--members", 1, 1024)
+MAX_SHORT_S = 600.0
 
 
 def add_bench_parser(sub) -> None:
@@ -40,15 +42,13 @@ def add_bench_parser(sub) -> None:
         metavar="LABEL=PYTHON[:TREE]",
         help="also run the scenario file with this interpreter (e.g. another MuJoCo version) and code tree, beside this one; repeatable",
     )
-    p.add_argument("--json", help="write the figures to this file")
+    p.add_argument("--json", type=output_file("--json"), help="write the figures to this file")
     p.set_defaults(func=cmd_bench)
 
 
 def cmd_bench_envs(args: argparse.Namespace) -> int:
     from omnitwin.envs.bench import bench_envs, format_rows  # noqa: PLC0415  (gymnasium: the optional [envs] extra)
 
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     report = bench_envs(args.env_steps)
     print(format_rows(report))
     if args.json:
@@ -79,9 +79,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
         scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
     if args.duration is not None:
         scenario = scenario.with_overrides(duration_s=args.duration)
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     side = [_side_run(text) for text in args.side_by_side]
+    check_run_size(scenario)
+    check_engine_limits(scenario, "mujoco")
+    if args.short > MAX_SHORT_S:
+        raise UsageError(f"--short must be <= {MAX_SHORT_S:g} s, got {args.short:g}")
     report = bench(
         scenario,
         record=not args.no_record,
