@@ -225,6 +225,18 @@ def test_a_forged_header_still_meets_the_floor_check(tmp_path, monkeypatch, caps
     assert "bodies" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("n_slots", [None, 9])
+def test_a_fresh_model_passes_its_own_check_in_both_layouts(tmp_path, monkeypatch, capsys, n_slots):
+    """The counts check_model expects are those the builder makes: the full floor and a window of
+    wheel slots (a miscount would refuse every cached model and rebuild it on every run)."""
+    monkeypatch.setenv("OMNITWIN_CACHE_DIR", str(tmp_path / "cache"))
+    first = cache.compile_cached(Floor(*SMALL_FLOOR), PHYSICAL, [CACHE_BOX], [], n_slots=n_slots)
+    again = cache.compile_cached(Floor(*SMALL_FLOOR), PHYSICAL, [CACHE_BOX], [], n_slots=n_slots)
+    assert capsys.readouterr().err == ""  # the second came from the cache, quietly
+    assert cache.mjb_bytes(first) == cache.mjb_bytes(again)
+    assert again.nbody == cache.model_bodies(Floor(*SMALL_FLOOR), PHYSICAL, 1, n_slots) and again.nu == cache.model_motors(Floor(*SMALL_FLOOR), n_slots)
+
+
 def test_check_model_names_the_missing_box():
     model = _cached()
     with pytest.raises(ValueError, match="no body 'package_P2'"):

@@ -137,9 +137,16 @@ def read_cache_entry(path: Path, key: str) -> bytes:
 
 
 def model_bodies(floor: Floor, params: ConveyorParams, n_boxes: int, n_slots: int | None) -> int:
-    """Bodies of the compiled model of the full floor (n_slots None) or of a window of n_slots slots."""
-    units = floor.n_modules if n_slots is None else n_slots
-    return build.n_bodies(units, params, n_boxes) + (0 if n_slots is None else n_slots)  # a window adds a base per slot
+    """Bodies of the compiled model of the full floor (n_slots None) or of a window of n_slots wheel
+    slots (each one hub and its rollers, as build.build_window_spec makes it)."""
+    if n_slots is None:
+        return build.n_bodies(floor.n_modules, params, n_boxes)
+    return 1 + n_boxes + n_slots * (1 + 2 * params.wheel.roller_count)
+
+
+def model_motors(floor: Floor, n_slots: int | None) -> int:
+    """Motors of the compiled model: every wheel of the floor, or one per wheel slot."""
+    return WHEELS_PER_MODULE * floor.n_modules if n_slots is None else n_slots
 
 
 def check_model(
@@ -147,10 +154,9 @@ def check_model(
 ) -> None:
     """ValueError unless model has the bodies and actuators of this floor (or window) and every
     package and obstacle body, by name, with its size [m] and mass [kg]."""
-    units = floor.n_modules if n_slots is None else n_slots
-    bodies = model_bodies(floor, params, len(packages) + len(obstacles), n_slots)
-    if model.nbody != bodies or model.nu != WHEELS_PER_MODULE * units:
-        raise ValueError(f"{model.nbody} bodies and {model.nu} actuators; this floor needs {bodies} and {WHEELS_PER_MODULE * units}")
+    bodies, motors = model_bodies(floor, params, len(packages) + len(obstacles), n_slots), model_motors(floor, n_slots)
+    if model.nbody != bodies or model.nu != motors:
+        raise ValueError(f"{model.nbody} bodies and {model.nu} actuators; this floor needs {bodies} and {motors}")
     for box, body_name in [(b, names.package_body_name(b.name)) for b in packages] + [(b, names.obstacle_body_name(b.name)) for b in obstacles]:
         body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body_name)
         if body_id < 0:
