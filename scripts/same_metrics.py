@@ -30,7 +30,7 @@ WALL_CLOCK_KEYS = {"wall_time_s", "real_time_factor"}
 
 def measure(engines: tuple[str, ...] = ("ideal", "mujoco")) -> dict:
     out = {}
-    for path in sorted((ROOT / "scenarios" / "paper").glob("*.toml")):
+    for path in sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.toml") if not p.name.endswith(".expect.toml")):
         scenario = load_scenario(path)
         for engine in engines:
             metrics = run_scenario(scenario, engine).metrics

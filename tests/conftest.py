@@ -4,8 +4,10 @@ from pathlib import Path
 
 import pytest
 
+from omnitwin.scenario.sidecar import scenario_files
+
 ROOT = Path(__file__).resolve().parents[1]
-PAPER_SCENARIOS = sorted((ROOT / "scenarios" / "paper").glob("*.toml"))
+PAPER_SCENARIOS = scenario_files(ROOT / "scenarios" / "paper", recursive=False)
 
 
 @pytest.fixture(autouse=True)

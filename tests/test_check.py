@@ -10,13 +10,14 @@ import pytest
 from omnitwin.analysis.check import evaluate, expectation_table, parameter_sets_expected, table_members
 from omnitwin.cli.main import main
 from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.sidecar import scenario_files
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
 
 # every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
 # and extra/ (the pose controller's scenarios, no [expect]: scripts/pose_eval.py, tests/test_pose_controller.py)
-CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name not in ("soak", "extra"))
+CHECKED = [p for p in scenario_files(ROOT / "scenarios") if p.parent.name not in ("soak", "extra")]
 # the fast lane: the single-package paper cases (each member a fraction of a second)
 FAST = {"fstc_case1", "fstc_case2", "pid_case1", "pid_case2"}
 IDEAL_CASES = [pytest.param(p, id=p.stem, marks=() if p.stem in FAST else pytest.mark.slow) for p in CHECKED]

@@ -10,16 +10,21 @@ import pytest
 
 from omnitwin.analysis.bounds import (
     ALPHA,
+    df_risk_above,
+    estimable,
     order_rank,
     order_statistic_max,
     order_statistic_min,
     percentile,
+    rate_detected_above,
+    rate_detected_below,
     rate_max_bound,
     rate_min_bound,
-    suggest_block,
+    shift_detected_above,
     wilson,
 )
 from omnitwin.analysis.check import evaluate_ensemble, strip_expect_blocks
+from omnitwin.analysis.expect_block import suggest_block
 from omnitwin.cli.main import main
 from omnitwin.scenario.expect import validate_expect
 from omnitwin.scenario.load import load_scenario
@@ -127,11 +132,58 @@ def test_order_statistic_bounds_are_beyond_the_fitted_spread_and_shrink_with_fit
     x8, x32 = list(rng.normal(1.0, 0.1, 8)), list(rng.normal(1.0, 0.1, 32))
     for x in (x8, x32):
         assert order_statistic_max(x, 4, 4) > max(x) and order_statistic_min(x, 1, 4) < min(x)
+        assert order_statistic_max(x, 3, 4) >= max(x)  # the median of 4: no fit of m <= 100 resolves it below the fitted maximum
     assert order_statistic_max(x8, 4, 4) - 1.0 > order_statistic_max(x32, 4, 4) - 1.0  # a smaller fit, a wider sd limit
     assert order_statistic_max([0.5] * 32, 4, 4) == 0.5  # no spread: the slack is the margin
     assert order_statistic_max([1.0] * 30 + [math.inf] * 2, 4, 4) is None  # p90 of 4 would be +inf too often
     assert order_statistic_max([1.0] * 31 + [math.inf], 1, 4) == 1.0  # the minimum of 4 is +inf with p = (1/32)^4 < ALPHA
     assert (1 / 32) ** 4 < ALPHA
+
+
+def test_distribution_free_risk_is_the_exact_exchangeable_probability():
+    # P(the median-bounding 3rd of 4 new members exceeds the maximum of 32): both of the two largest of 36 are new
+    assert df_risk_above(32, 32, 4, 3) == pytest.approx((4 / 36) * (3 / 35))
+    # checked by simulation on a distribution far from normal (exponential)
+    rng = np.random.default_rng(1)
+    fit, new = rng.exponential(size=(20000, 16)), rng.exponential(size=(20000, 4))
+    k = 14
+    y = np.sort(fit, axis=1)[:, k - 1]
+    frequency = np.mean(np.sort(new, axis=1)[:, 2] > y)
+    assert frequency == pytest.approx(df_risk_above(k, 16, 4, 3), abs=0.01)
+    # with m > 100 fitted members the median of 4 is bounded inside the fitted range
+    assert order_statistic_max(list(rng.normal(size=200)), 3, 4) < 4.0
+
+
+def test_only_statistics_the_ensemble_can_estimate_are_bounded():
+    assert estimable(4) == ("median",) and estimable(9) == ("median",) and estimable(10) == ("median", "p90")
+    s = load_scenario(TWO)
+    members = [
+        {"member": k, "collisions": 0, "min_clearance_m": 0.2 + 0.001 * k, "diverged": False, "warnings": 0,
+         "packages": [{"name": p.body.name, "rms_error_m": 0.1, "convergence_time_s": 9.0 + 0.01 * k,
+                       "rms_error_after_settle_m": 0.1, "final_path_error_m": 0.02} for p in s.packages]}
+        for k in range(32)
+    ]  # fmt: skip
+    small = tomllib.loads(suggest_block(s, "ideal", "paper", members, 4, "test"))["expect"]["ideal"]
+    assert not any("p90" in key or key.endswith("_min_m") for key in small["packages"]["P1"]) and "min_clearance_min_m" not in small
+    assert "convergence_time_median_s" in small["packages"]["P1"] and small["members"] == 4
+    large = tomllib.loads(suggest_block(s, "ideal", "paper", members, 12, "test"))["expect"]["ideal"]
+    assert "convergence_time_p90_s" in large["packages"]["P1"] and "min_clearance_min_m" in large
+
+
+def test_power_is_the_shift_detected_with_probability_one_minus_alpha():
+    # a rate bound { min = 0.25 } over 4 members fails for sure only once almost no member delivers
+    p = rate_detected_below(0.25, 4)
+    assert (1 - p) ** 4 == pytest.approx(1 - ALPHA, rel=1e-6)
+    q = rate_detected_above(0.0, 4)
+    assert 1 - (1 - q) ** 4 == pytest.approx(1 - ALPHA, rel=1e-6)
+    # a median bound: shifting every member by the power puts the median of 4 over the bound at least 999 times in 1000
+    rng = np.random.default_rng(2)
+    fit = rng.normal(1.0, 0.1, 32)
+    bound = order_statistic_max(list(fit), 3, 4)
+    shift = shift_detected_above(list(fit), bound, 4)
+    trials = np.median(rng.normal(1.0, 0.1, (20000, 4)), axis=1) + shift
+    assert np.mean(trials > bound) >= 1 - 2 * ALPHA
+    assert np.mean(trials - 0.5 * shift > bound) < 0.999  # and half the shift is not enough
 
 
 def test_strip_expect_blocks_keeps_everything_else():
@@ -151,7 +203,7 @@ def test_strip_expect_blocks_keeps_everything_else():
 
 
 # --- bounds are not fitted to their own members ---------------------------------------------------
-FIT_M, N_CI = 8, 4  # small, so that it runs in CI; the generated files fit 32 (ideal) and 8 (twin) members
+FIT_M, N_CI = 8, 4  # small, so that it runs in CI; the generated files fit >= 32 members
 
 
 @pytest.fixture(scope="module")
@@ -167,7 +219,7 @@ def fitted():
 
 def _holds_on(scenario, members):
     rows = evaluate_ensemble(scenario, "ideal", members, "paper")
-    assert len(rows) >= 15
+    assert len(rows) >= 9  # run rates, clearance, and per package the medians (8 fitted members bound no delivery rate for 4)
     return [f"{r.metric}: {r.measured} outside {r.bound}" for r in rows if not r.passed]
 
 

@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 
 from omnitwin.cli.main import main
+from omnitwin.scenario.expect import cannot_fail, vacuous_bounds
 from omnitwin.scenario.load import ScenarioError, load_scenario
+from omnitwin.scenario.sidecar import scenario_files, sidecar_path
 
 from .conftest import PAPER_SCENARIOS, ROOT
 
@@ -57,8 +59,8 @@ BAD_CASES = {
     "duplicate_name": (_replace('name = "P2"', 'name = "P1"'), "packages[1].name", "duplicate"),
     "no_packages": ("duration_s = 5.0\n", "packages", "at least one"),
     "expect_unknown_engine": (BASE + "\n[expect.gazebo]\ncollisions = { max = 0 }\n", "expect.gazebo", "unknown engine"),
-    "expect_unknown_metric": (BASE.replace("[expect.ideal]\n", "[expect.ideal]\ncolisions = { max = 0 }\n"), "expect.ideal.colisions", "unknown run metric"),
-    "expect_bad_bound": (BASE.replace("[expect.ideal]\n", "[expect.ideal]\nreal_time_factor = 0\n"), "expect.ideal.real_time_factor", "expected a bound"),
+    "expect_unknown_metric": (BASE + "\n[expect.ideal]\ncolisions = { max = 0 }\n", "expect.ideal.colisions", "unknown run metric"),
+    "expect_bad_bound": (BASE + "\n[expect.ideal]\nreal_time_factor = 0\n", "expect.ideal.real_time_factor", "expected a bound"),
     "expect_unknown_package": (BASE + "\n[expect.ideal.packages.P9]\nrms_error_m = { max = 1 }\n", "expect.ideal.packages.P9", "no such package"),
     "fstc_unknown_gain": (BASE + "\n[fstc]\ngain_a = 3.0\n", "fstc.gain_a", "valid keys"),
     "bad_toml": ("duration_s = = 3\n", "(file)", "not valid TOML"),
@@ -172,3 +174,67 @@ def test_loader_is_a_schema_not_a_long_function():
         for node in ast.walk(tree):
             if isinstance(node, ast.FunctionDef):
                 assert node.end_lineno - node.lineno < 80, f"{module}.{node.name}"
+
+
+# --- the sidecar of generated bounds, and no bound that cannot fail -------------------------------
+ALL_SCENARIOS = scenario_files(ROOT / "scenarios")
+
+
+@pytest.mark.parametrize("path", ALL_SCENARIOS, ids=lambda p: p.stem)
+def test_no_bound_of_any_scenario_can_be_met_by_every_outcome(path):
+    expect = load_scenario(path).expect
+    for side in (path, sidecar_path(path)):  # read raw too: the loader's own check is not what is tested here
+        if side.exists():
+            assert vacuous_bounds(tomllib.loads(side.read_text()).get("expect", {})) == [], side
+    assert vacuous_bounds(expect) == []
+    if path.parent.name not in ("soak", "extra"):  # every checked scenario has its generated bounds beside it
+        assert sidecar_path(path).exists() and "[expect" not in path.read_text()
+
+
+@pytest.mark.parametrize(
+    ("metric", "bound", "vacuous"),
+    [
+        ("delivery_rate", {"min": 0}, True),
+        ("collision_rate", {"max": 1}, True),
+        ("collision_rate", {"min": 0, "max": 1.0}, True),
+        ("min_clearance_median_m", {"min": 0}, True),
+        ("min_clearance_median_m", {"min": -0.1}, True),
+        ("wheel_agreement_median", {"min": 0.0}, True),
+        ("delivery_rate", {"min": 0.25}, False),
+        ("collision_rate", {"max": 0}, False),
+        ("min_clearance_median_m", {"min": 0.001}, False),
+        ("convergence_time_median_s", {"max": 30.0}, False),  # a member that never converges is +inf
+        ("yaw_drift_rad", {"min": -1.0}, False),  # signed
+    ],
+)
+def test_cannot_fail_knows_each_metrics_range(metric, bound, vacuous):
+    assert (cannot_fail(metric, bound) is not None) == vacuous
+
+
+def test_the_loader_rejects_a_bound_that_cannot_fail(tmp_path):
+    p = _write(tmp_path, BASE + "\n[expect.ideal]\nmembers = 4\n\n[expect.ideal.packages.P1]\ndelivery_rate = { min = 0 }\n")
+    with pytest.raises(ScenarioError, match=r"expect\.ideal\.packages\.P1\.delivery_rate: this bound cannot fail"):
+        load_scenario(p)
+
+
+def test_the_sidecar_is_merged_and_names_itself_in_errors(tmp_path):
+    scenario = _write(tmp_path, BASE + "\n[expect.ideal]\ncollisions = { max = 0 }\n", "s.toml")
+    side = tmp_path / "s.expect.toml"
+    side.write_text(
+        "[expect.ideal]\nmembers = 4\ncollision_rate = { max = 0 }\n\n[expect.mujoco.params.physical.packages.P1]\ndelivery_rate = { min = 0.25 }\n"
+    )
+    s = load_scenario(scenario)
+    assert s.expect["ideal"] == {"collisions": {"max": 0}, "members": 4, "collision_rate": {"max": 0}}
+    assert s.expect["mujoco"]["params"]["physical"]["packages"]["P1"] == {"delivery_rate": {"min": 0.25}}
+    for text, key, reason in (
+        ("[expect.ideal]\ncollisions = { max = 1 }\n", "expect.ideal.collisions", "also set in the scenario file"),
+        ("name = 'x'\n", "name", "holds only"),
+        ("[expect.ideal.packages.P9]\nrms_error_m = { max = 1 }\n", "expect.ideal.packages.P9", "no such package"),
+        ("[expect.ideal\n", "(file)", "not valid TOML"),
+    ):
+        side.write_text(text)
+        with pytest.raises(ScenarioError) as info:
+            load_scenario(scenario)
+        assert str(side) in str(info.value) and key in str(info.value) and reason in str(info.value)
+    with pytest.raises(ScenarioError, match="a sidecar of bounds, not a scenario"):
+        load_scenario(side)

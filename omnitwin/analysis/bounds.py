@@ -8,27 +8,36 @@ the time budget). A bound on one run's value plus a margin is an expectation abo
 members (omnitwin/scenario/members.py: starts moved within +-2 mm and +-1 degree, own noise
 streams) sample that spread on purpose, and the bounds hold statistics over them.
 
-The bound rule (stated once here, repeated in the generated file comments). Fitted: m members
-(>= 32 on the ideal engine, >= 8 on the twin). Checked: an ensemble of n members (the table's
-``members = n``, CI_MEMBERS by default). ALPHA = 1e-3 is the probability, per statistic, that a
+The bound rule (stated once here, summarised in each generated block). Fitted: m members (>= 32
+on both engines; FIT_MEMBERS). Checked: an ensemble of n members (the table's ``members = n``,
+CI_MEMBERS by default: 4 on both engines). ALPHA = 1e-3 is the probability, per statistic, that a
 healthy build's n-member ensemble falls outside its bound.
 
-* Rates (collision rate, delivery rate): the fitted rate k/m gets its Wilson 95 % interval
-  [p_lo, p_hi]; the bound is the binomial ALPHA-quantile of the rate of n members at that end
-  (delivery: the largest j/n with P(X >= j | n, p_lo) >= 1 - ALPHA; collisions: the smallest j/n
-  with P(X <= j | n, p_hi) >= 1 - ALPHA).
-* Median, p90 (and the minimum) over n members are order statistics: the bound is that order
-  statistic's (1 - ALPHA)-quantile at n (ALPHA-quantile for lower bounds: clearance), under the
-  fitted members' distribution, taking the more lenient of (a) their empirical distribution and
-  (b) a normal with their mean and their standard deviation raised to its 95 % upper confidence
-  limit (chi-square, m - 1 degrees of freedom; the fitted ensemble's own sampling error), plus an
-  absolute slack: SLACK_S for times, SLACK_M for errors, CLEARANCE_SLACK_M for clearance. Of a
-  p90 or median that interpolates between two order statistics, the outer one is bounded.
-* A member that never converges counts as +inf. If the fitted members make the checked
-  statistic +inf with probability > ALPHA (point estimate of the fraction that never converge),
-  the statistic carries no bound (the file says so); otherwise the bound is computed on the
-  members that converge. An outcome never seen among m fitted members cannot be resolved below
-  about 1/m: the rates' intervals carry that uncertainty, the percentiles do not.
+* Only statistics that n members can estimate are bounded: rates and medians; a p90 (and the
+  clearance minimum) only when n >= P90_MIN_MEMBERS (10). A p90 of 4 members is their maximum.
+* Rates (collision, divergence, delivery): the fitted rate k/m gets its Wilson 95 % interval
+  [p_lo, p_hi]; the bound is the binomial ALPHA-quantile of the rate of n members at that end.
+* The median of n (and a p90 or minimum) is an order statistic: rank r of n, the outer one where
+  it interpolates (the median of 4 is bounded through its 3rd member from below, or its 2nd for a
+  lower bound). Its bound is the more lenient of
+  (a) distribution-free: the smallest fitted order statistic Y(k) of m with
+      P(X(r:n) > Y(k:m)) <= ALPHA; for exchangeable members that probability is exact for any
+      continuous distribution (the number of the n new members below Y(k:m) is
+      beta-binomial(n, k, m + 1 - k)), and so it carries the fitted ensemble's own sampling error.
+      When no k <= m reaches ALPHA (the median of 4 needs m > 100), Y(m), the fitted maximum;
+  (b) a normal with the fitted mean and the standard deviation at its 95 % upper confidence limit
+      (chi-square, m - 1 degrees of freedom): the ALPHA-quantile of its rank-r order statistic;
+  plus an absolute slack: SLACK_S for times, SLACK_M for errors, CLEARANCE_SLACK_M for clearance.
+  Each generated line states the distribution-free false-alarm probability of its bound
+  ("df-risk"): what remains if the normal model is wrong.
+* A member that never converges counts as +inf. If the fitted members make the checked statistic
+  +inf with probability > ALPHA (binomial, point estimate of the fraction that never converge),
+  the statistic carries no bound (the file says so).
+* No bound that cannot fail: a rate bound that every outcome meets (min 0, max 1), or a clearance
+  bound <= 0, is left out and the file says why (omnitwin/scenario/expect.py: cannot_fail).
+* Power: each line states the smallest shift of the statistic (every member's value moved by the
+  same amount; for a rate, the member probability moved) that n members detect with probability
+  >= 1 - ALPHA, under the same models.
 * Claims of the paper stay claims: collision rate max 0 where the fitted members never collide
   (paper scenarios: "paper: no collision"), FSTC converges within 1 s (fstc_case*) where the
   fitted statistic meets it. Where the fitted statistic misses a claim, the bound is the rule's
@@ -44,15 +53,15 @@ import numpy as np
 from scipy import stats
 
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
-from omnitwin.scenario.schema import Scenario
 
 ALPHA = 1e-3
 CONFIDENCE = 0.95  # of the fitted ensemble's rate intervals and standard deviations
 SLACK_S = 0.05
 SLACK_M = 0.01
 CLEARANCE_SLACK_M = 0.005
-FIT_MEMBERS = {"ideal": 32, "mujoco": 8}  # minimum sizes of fitted ensembles
-CI_MEMBERS = {"ideal": 4, "mujoco": 2}  # default sizes of the checked ensembles (tests, CI)
+FIT_MEMBERS = {"ideal": 32, "mujoco": 32}  # minimum sizes of fitted ensembles (suggest-expect's default)
+CI_MEMBERS = {"ideal": 4, "mujoco": 4}  # default sizes of the checked ensembles (tests, CI)
+P90_MIN_MEMBERS = 10  # a p90 (and the clearance minimum) is bounded only over at least this many members
 FSTC_CLAIM_S = 1.0
 
 _QUANTILE = {"median": 0.5, "p90": 0.9, "min": 0.0}
@@ -81,12 +90,14 @@ def _or_inf(v: float | None) -> float:
 def run_statistics(members: Sequence[dict]) -> dict[str, float | None]:
     n = len(members)
     clear = [m["min_clearance_m"] for m in members if m.get("min_clearance_m") is not None]
+    contested = [m["contested_wheel_agreement"] for m in members if m.get("contested_wheel_agreement") is not None]
     return {
         "collision_rate": sum(1 for m in members if m["collisions"] >= 1) / n,
         "min_clearance_median_m": percentile(clear, 50) if clear else None,
         "min_clearance_min_m": min(clear) if clear else None,
         "diverged_rate": sum(1 for m in members if m.get("diverged")) / n,
         "warnings_max": float(max(m.get("warnings", 0) for m in members)),
+        "contested_wheel_agreement_median": percentile(contested, 50) if contested else None,
     }
 
 
@@ -100,6 +111,13 @@ def package_values(members: Sequence[dict], name: str) -> dict[str, list[float]]
     }
 
 
+def package_agreement(members: Sequence[dict], name: str) -> list[float] | None:
+    """Per member (in order): the package's wheel_agreement; None when a member lacks it."""
+    rows = [next(p for p in m["packages"] if p["name"] == name) for m in members]
+    values = [p.get("wheel_agreement") for p in rows]
+    return None if any(v is None for v in values) else [float(v) for v in values]
+
+
 def package_statistics(members: Sequence[dict], name: str) -> dict[str, float]:
     v = package_values(members, name)
     out = {"delivery_rate": sum(1 for e in v["final_path_error_m"] if e <= DELIVERY_TOLERANCE_M) / len(members)}
@@ -107,10 +125,17 @@ def package_statistics(members: Sequence[dict], name: str) -> dict[str, float]:
         stem, unit = metric.rsplit("_", 1)
         out[f"{stem}_median_{unit}"] = percentile(values, 50)
         out[f"{stem}_p90_{unit}"] = percentile(values, 90)
+    agreement = package_agreement(members, name)
+    out["wheel_agreement_median"] = percentile(agreement, 50) if agreement is not None else math.nan
     return out
 
 
 # --- bounds ---------------------------------------------------------------------------------------
+def estimable(n: int) -> tuple[str, ...]:
+    """The order statistics an n-member ensemble can estimate (and so may be bounded)."""
+    return ("median", "p90") if n >= P90_MIN_MEMBERS else ("median",)
+
+
 def order_rank(statistic: str, n: int, upper: bool) -> int:
     """1-based rank of the order statistic that bounds `statistic` over n members (the outer one)."""
     h = _QUANTILE[statistic] * (n - 1)
@@ -152,9 +177,22 @@ def _sd_upper(x: np.ndarray) -> float:
     return float(np.std(x, ddof=1)) * math.sqrt(dof / stats.chi2.ppf(1 - CONFIDENCE, dof))
 
 
+def df_risk_above(k: int, m: int, n: int, rank: int) -> float:
+    """P(the rank-th smallest of n new members exceeds the k-th smallest of m fitted ones), for
+    exchangeable members of any continuous distribution (fewer than `rank` new members lie below
+    Y(k:m); that count is beta-binomial(n, k, m + 1 - k)). k = 0: 1."""
+    return 1.0 if k <= 0 else float(stats.betabinom.cdf(rank - 1, n, k, m + 1 - k))
+
+
+def df_risk_below(k: int, m: int, n: int, rank: int) -> float:
+    """P(the rank-th smallest of n new members lies below the k-th largest of m fitted ones)."""
+    return 1.0 if k <= 0 else df_risk_above(k, m, n, n + 1 - rank)
+
+
 def order_statistic_max(values: Sequence[float], rank: int, n: int) -> float | None:
-    """(1 - ALPHA)-quantile of the rank-th order statistic of n members drawn like `values`
-    (the more lenient of the empirical and the normal model), before slack; None: +inf too likely."""
+    """Upper bound (before slack) of the rank-th order statistic of n members drawn like `values`:
+    the more lenient of the distribution-free order statistic and the normal model (module
+    docstring); None: +inf too likely."""
     m = len(values)
     finite = np.sort(np.array([v for v in values if math.isfinite(v)]))
     k_inf = m - len(finite)
@@ -162,117 +200,66 @@ def order_statistic_max(values: Sequence[float], rank: int, n: int) -> float | N
         return None
     if not len(finite):
         return None
-    empirical = float(finite[-1])
-    for x in np.unique(finite):
-        if stats.binom.sf(rank - 1, n, np.count_nonzero(finite <= x) / m) >= 1 - ALPHA:
-            empirical = float(x)
-            break
+    k = next((k for k in range(1, len(finite) + 1) if df_risk_above(k, m, n, rank) <= ALPHA), len(finite))
+    empirical = float(finite[k - 1])
     normal = float(np.mean(finite)) + _sd_upper(finite) * stats.norm.ppf(stats.beta.ppf(1 - ALPHA, rank, n - rank + 1))
     return max(empirical, normal)
 
 
 def order_statistic_min(values: Sequence[float], rank: int, n: int) -> float:
-    """ALPHA-quantile of the rank-th order statistic of n members drawn like `values` (finite), before slack."""
+    """Lower bound (before slack) of the rank-th order statistic of n members drawn like `values`
+    (finite): the more lenient of the distribution-free order statistic and the normal model."""
     x = np.sort(np.asarray(values, dtype=float))
     m = len(x)
-    empirical = float(x[0])
-    for v in np.unique(x)[::-1]:
-        if stats.binom.cdf(rank - 1, n, np.count_nonzero(x < v) / m) >= 1 - ALPHA:
-            empirical = float(v)
-            break
+    k = next((k for k in range(1, m + 1) if df_risk_below(k, m, n, rank) <= ALPHA), m)
+    empirical = float(x[m - k])
     normal = float(np.mean(x)) + _sd_upper(x) * stats.norm.ppf(stats.beta.ppf(ALPHA, rank, n - rank + 1))
     return min(empirical, normal)
 
 
-def _ceil3(x: float) -> float:
-    return math.ceil(round(x * 1000, 6)) / 1000
+def df_risk_of_max_bound(values: Sequence[float], bound: float, rank: int, n: int) -> float:
+    """The distribution-free false-alarm probability of an upper bound on the rank-th of n."""
+    return df_risk_above(sum(1 for v in values if v <= bound), len(values), n, rank)
 
 
-def _floor3(x: float) -> float:
-    return max(0.0, math.floor(round(x * 1000, 6)) / 1000)
+def df_risk_of_min_bound(values: Sequence[float], bound: float, rank: int, n: int) -> float:
+    """The distribution-free false-alarm probability of a lower bound on the rank-th of n."""
+    return df_risk_below(sum(1 for v in values if v >= bound), len(values), n, rank)
 
 
-def _g(x: float) -> str:
-    return "inf" if math.isinf(x) else f"{x:.3f}"
-
-
-def _summary(values: Sequence[float]) -> str:
+# --- power ----------------------------------------------------------------------------------------
+def shift_detected_above(values: Sequence[float], bound: float, n: int) -> float:
+    """Smallest shift d such that n members, each value moved up by d, put their median above an
+    upper `bound` with probability >= 1 - ALPHA (the median of n exceeds the bound when its lower
+    middle member does; the same models as the bound, at the other end)."""
     finite = [v for v in values if math.isfinite(v)]
-    never = len(values) - len(finite)
-    text = f"median {_g(percentile(values, 50))}, p90 {_g(percentile(values, 90))}"
-    if finite:
-        text += f", range {min(finite):.3f}-{max(finite):.3f}"
-    if never:
-        text += f", {never} of {len(values)} +inf"
-    return text
+    return max(0.0, bound - order_statistic_min(finite, order_rank("median", n, upper=False), n)) if finite else 0.0
 
 
-def suggest_block(scenario: Scenario, engine: str, parameter_set: str, members: Sequence[dict], n_ci: int, date: str) -> str:
-    """A TOML block of bounds for an n_ci-member ensemble, fitted on `members` (metrics dicts)."""
-    m = len(members)
-    first, last = members[0].get("member", 0), members[-1].get("member", m - 1)
-    own = parameter_set == scenario.parameter_set
-    head = f"expect.{engine}" if own else f"expect.{engine}.params.{parameter_set}"
-    lines = [
-        f"# {engine} engine, {parameter_set} parameters: fitted on {m} members ({first}..{last}), {date}; bounds for an ensemble of",
-        f"# `members` members. Rule (omnitwin/analysis/bounds.py): rates: Wilson 95 % interval, then the binomial {ALPHA:g}",
-        f"# quantile at `members`; median/p90/min: that order statistic's {ALPHA:g} quantile at `members` (empirical or normal",
-        f"# with the 95 % upper sd, the more lenient) + {SLACK_S:g} s / {SLACK_M:g} m / clearance {CLEARANCE_SLACK_M:g} m. Claims stay claims.",
-        f"[{head}]",
-        f"members = {n_ci}",
-    ]
-    several_bodies = len(scenario.packages) + len(scenario.obstacles) > 1
-    k_coll = sum(1 for x in members if x["collisions"] >= 1)
-    claim = "paper: no collision" if scenario.path.parent.name == "paper" else "required: FSTC + FICA deliver without collision"
-    if not several_bodies or k_coll == 0:
-        lines.append("collision_rate = { max = 0 }" + (f"  # {claim}; {k_coll} of {m} members collide" if several_bodies else ""))
-    else:
-        who = claim.split(":")[0]
-        lines.append(f"collision_rate = {{ max = {rate_max_bound(k_coll, m, n_ci):g} }}  # FINDING: {who} says none; {k_coll} of {m} members collide")
-    clear = [x["min_clearance_m"] for x in members if x.get("min_clearance_m") is not None]
-    if clear:
-        med = _floor3(order_statistic_min(clear, order_rank("median", n_ci, upper=False), n_ci) - CLEARANCE_SLACK_M)
-        low = _floor3(order_statistic_min(clear, 1, n_ci) - CLEARANCE_SLACK_M)
-        lines.append(f"min_clearance_median_m = {{ min = {med:g} }}  # fitted {_summary(clear)}")
-        lines.append(f"min_clearance_min_m = {{ min = {low:g} }}")
-    k_div = sum(1 for x in members if x.get("diverged"))
-    lines.append(
-        "diverged_rate = { max = 0 }" if not k_div else f"diverged_rate = {{ max = {rate_max_bound(k_div, m, n_ci):g} }}  # FINDING: {k_div} of {m} diverge"
-    )
-    worst_warnings = max(x.get("warnings", 0) for x in members)
-    lines.append("warnings_max = { max = 0 }" if not worst_warnings else f"warnings_max = {{ max = {worst_warnings} }}  # FINDING: fitted maximum")
-    fstc_paper_case = scenario.name.startswith("fstc_case")
-    for spec in scenario.packages:
-        name = spec.body.name
-        if any(p.get("rms_error_m") is None for x in members for p in x["packages"] if p["name"] == name):
-            continue  # a parked feed slot: nothing to bound
-        values = package_values(members, name)
-        lines += ["", f"[{head}.packages.{name}]"]
-        delivered = sum(1 for e in values["final_path_error_m"] if e <= DELIVERY_TOLERANCE_M)
-        lines.append(
-            f"delivery_rate = {{ min = {rate_min_bound(delivered, m, n_ci):g} }}"
-            f"  # {delivered} of {m} members deliver (final path error <= {DELIVERY_TOLERANCE_M:g} m)"
-        )
-        for metric, slack in (("convergence_time_s", SLACK_S), ("rms_error_after_settle_m", SLACK_M), ("final_path_error_m", SLACK_M)):
-            stem, unit = metric.rsplit("_", 1)
-            v = values[metric]
-            for stat in ("median", "p90"):
-                key = f"{stem}_{stat}_{unit}"
-                fitted = f"fitted {_summary(v)}" if stat == "median" else ""
-                raw = order_statistic_max(v, order_rank(stat, n_ci, upper=True), n_ci)
-                claim_here = fstc_paper_case and metric == "convergence_time_s"
-                if raw is None:
-                    never = sum(1 for x in v if math.isinf(x))
-                    note = f"# {key}: not bounded, {never} of {m} members never converge" + (" (FINDING: the paper claims within 1 s)" if claim_here else "")
-                    lines.append(note + (f"; {fitted}" if fitted and never < m else ""))
-                    continue
-                bound = _ceil3(raw + slack)
-                fitted_stat = percentile(v, 50 if stat == "median" else 90)
-                if claim_here and fitted_stat <= FSTC_CLAIM_S:
-                    rule = "" if bound <= FSTC_CLAIM_S else f" (the rule alone would give {bound:g})"
-                    lines.append(f"{key} = {{ max = {FSTC_CLAIM_S:g} }}  # paper: FSTC converges within 1 s{rule}" + (f"; {fitted}" if fitted else ""))
-                elif claim_here:
-                    lines.append(f"{key} = {{ max = {bound:g} }}  # FINDING: the paper claims 1 s" + (f"; {fitted}" if fitted else ""))
-                else:
-                    lines.append(f"{key} = {{ max = {bound:g} }}" + (f"  # {fitted}" if fitted else ""))
-    return "\n".join(lines) + "\n"
+def shift_detected_below(values: Sequence[float], bound: float, n: int) -> float:
+    """Smallest shift d such that n members, each value moved down by d, put their median below a
+    lower `bound` with probability >= 1 - ALPHA."""
+    top = order_statistic_max(values, order_rank("median", n, upper=True), n)
+    return math.inf if top is None else max(0.0, top - bound)
+
+
+def _solve_rate(f, lo: float, hi: float) -> float:
+    """The p in [lo, hi] where the increasing function f crosses 0 (bisection)."""
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+    return (lo + hi) / 2
+
+
+def rate_detected_below(bound: float, n: int) -> float:
+    """The largest member probability at which n members fall below a rate's lower bound with
+    probability >= 1 - ALPHA."""
+    j = round(bound * n)  # failing: fewer than j of n
+    return _solve_rate(lambda p: (1 - ALPHA) - stats.binom.cdf(j - 1, n, p), 0.0, 1.0)
+
+
+def rate_detected_above(bound: float, n: int) -> float:
+    """The smallest member probability at which n members exceed a rate's upper bound with
+    probability >= 1 - ALPHA."""
+    j = round(bound * n)  # failing: more than j of n
+    return _solve_rate(lambda p: stats.binom.sf(j, n, p) - (1 - ALPHA), 0.0, 1.0)

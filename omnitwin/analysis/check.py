@@ -14,6 +14,7 @@ from pathlib import Path
 from omnitwin.analysis.bounds import package_statistics, run_statistics
 from omnitwin.scenario.expect import MEMBERS_KEY, PACKAGE_STATISTICS, RUN_STATISTICS
 from omnitwin.scenario.schema import Scenario
+from omnitwin.scenario.sidecar import scenario_files
 
 
 @dataclass(frozen=True)
@@ -135,7 +136,7 @@ def format_table(rows: list[CheckRow]) -> str:
 
 
 def default_scenarios(root: Path) -> list[Path]:
-    return sorted(p for p in (root / "scenarios").rglob("*.toml"))
+    return scenario_files(root / "scenarios")
 
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")

@@ -36,6 +36,7 @@ from omnitwin.io.atomic import write_atomic, write_json_atomic
 from omnitwin.io.recording import RerunRecorder, RrdFile, default_blueprint, recording_id
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import Scenario
+from omnitwin.scenario.sidecar import scenario_files
 from omnitwin.sim.runner import run_scenario
 
 __all__ = [
@@ -149,4 +150,4 @@ def compare_scenario(
 
 def paper_scenarios(root: Path) -> list[Path]:
     """The scenario files of ``--all``: root/scenarios/paper/*.toml, sorted."""
-    return sorted((root / "scenarios" / "paper").glob("*.toml"))
+    return scenario_files(root / "scenarios" / "paper", recursive=False)

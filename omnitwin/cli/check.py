@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from omnitwin.analysis.bounds import CI_MEMBERS, FIT_MEMBERS, suggest_block
+from omnitwin.analysis.bounds import CI_MEMBERS, FIT_MEMBERS
 from omnitwin.analysis.check import (
     default_scenarios,
     evaluate_ensemble,
@@ -19,12 +19,14 @@ from omnitwin.analysis.check import (
     strip_expect_blocks,
     table_members,
 )
+from omnitwin.analysis.expect_block import suggest_block
 from omnitwin.cli.args import EXIT_FAILED, UsageError, non_negative_int, positive_int
 from omnitwin.cli.run import add_controller_flag
 from omnitwin.io.atomic import ensure_writable_dir, write_atomic, write_json_atomic
 from omnitwin.io.paths import output_path
 from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.load import ENGINES, load_scenario, with_controller
+from omnitwin.scenario.sidecar import sidecar_path
 from omnitwin.sim.ensemble import MemberTask, run_members
 
 
@@ -99,13 +101,13 @@ def cmd_suggest(args: argparse.Namespace) -> int:
             {"scenario": scenario.name, "engine": args.engine, "parameter_set": pset, "members": members},
         )
     block = suggest_block(scenario, args.engine, pset, members, n_ci, datetime.date.today().isoformat())
-    if args.append or args.replace or args.clear:
-        text = Path(args.scenario).read_text()
-        if args.clear:
-            text = strip_expect_blocks(text)
-        elif args.replace:
-            text = strip_expect_blocks(text, args.engine, pset, scenario.parameter_set)
-        write_atomic(args.scenario, (text.rstrip("\n") + "\n\n" + block).encode())
+    if args.append or args.replace or args.clear:  # the generated bounds go to the sidecar
+        side = sidecar_path(Path(args.scenario))
+        text = side.read_text() if side.exists() and not args.clear else ""
+        if args.replace:
+            text = strip_expect_blocks(text, args.engine, pset, scenario.parameter_set) if text else ""
+        head = "" if text.strip() else f"# Generated bounds of {Path(args.scenario).name} (omnitwin suggest-expect; scripts/regenerate_expectations.sh).\n"
+        write_atomic(side, (head + text.rstrip("\n") + ("\n\n" if text.strip() else "") + block).encode())
     print(block, end="")
     return 0
 
@@ -135,7 +137,7 @@ def add_check_parsers(sub) -> None:
     suggest.add_argument("--members-from", help="fit on the members of this file (written by an earlier suggest-expect) instead of running")
     suggest.add_argument("--quiet", action="store_true")
     mode = suggest.add_mutually_exclusive_group()
-    mode.add_argument("--append", action="store_true", help="append the block to the scenario file")
-    mode.add_argument("--replace", action="store_true", help="replace this engine and set's block in the scenario file")
-    mode.add_argument("--clear", action="store_true", help="remove every [expect] block of the file, then append this one")
+    mode.add_argument("--append", action="store_true", help="append the block to the scenario's sidecar (NAME.expect.toml)")
+    mode.add_argument("--replace", action="store_true", help="replace this engine and set's block in the sidecar")
+    mode.add_argument("--clear", action="store_true", help="start the sidecar afresh with this block")
     suggest.set_defaults(func=cmd_suggest)

@@ -23,6 +23,7 @@ RUN_METRICS = (
     "collisions",
     "warnings",
     "diverged",
+    "contested_wheel_agreement",  # ownership of wheels under two measured footprints (omnitwin/sim/metrics.py)
 )
 PACKAGE_METRICS = (
     "convergence_time_s",
@@ -43,6 +44,8 @@ PACKAGE_METRICS = (
     "delivered",
     "path_length_ratio",
     "contact_loss_fraction",
+    # allocation: driven wheels against the wheels under the true footprint (omnitwin/sim/metrics.py: wheel_agreement)
+    "wheel_agreement",
 )
 
 # statistics over an ensemble's members (omnitwin/analysis/bounds.py)
@@ -52,6 +55,7 @@ RUN_STATISTICS = (
     "min_clearance_min_m",
     "diverged_rate",
     "warnings_max",
+    "contested_wheel_agreement_median",  # a lower bound; over the members that had a contested wheel
 )
 PACKAGE_STATISTICS = (
     "delivery_rate",  # fraction of members with final_path_error_m <= DELIVERY_TOLERANCE_M
@@ -61,9 +65,45 @@ PACKAGE_STATISTICS = (
     "rms_error_after_settle_p90_m",
     "final_path_error_median_m",
     "final_path_error_p90_m",
+    "wheel_agreement_median",  # a lower bound: the median over members of each run's wheel_agreement
 )
 DELIVERY_TOLERANCE_M = 0.1
 MEMBERS_KEY = "members"  # the ensemble size the table's bounds are computed for
+
+# the range every possible outcome of a metric lies in: a bound that contains it cannot fail
+FRACTIONS = frozenset(
+    {"collision_rate", "diverged_rate", "delivery_rate", "delivered", "diverged", "contact_loss_fraction"}
+    | {k for k in RUN_STATISTICS + PACKAGE_STATISTICS + PACKAGE_METRICS if "wheel_agreement" in k}
+)
+SIGNED = frozenset({"yaw_drift_rad"})  # every other metric is >= 0 (times, distances, counts, ratios)
+
+
+def cannot_fail(metric: str, bound: dict) -> str | None:
+    """Why `bound` is met by every possible outcome of `metric` (None: it can fail)."""
+    lo, hi = bound.get("min"), bound.get("max")
+    if metric in SIGNED:
+        return None
+    if metric in FRACTIONS and (lo is None or lo <= 0) and (hi is None or hi >= 1):
+        return "a fraction is always within [0, 1]"
+    if hi is None and (lo is None or lo <= 0):
+        return "the metric is never negative"
+    return None
+
+
+def vacuous_bounds(expect: dict) -> list[tuple[str, str]]:
+    """(key, reason) of every bound in an [expect] table (all engines and sets) that cannot fail."""
+    out = []
+
+    def walk(table: dict, prefix: str) -> None:
+        for key, value in table.items():
+            if key in ("params", "packages") or (isinstance(value, dict) and not set(value) <= {"min", "max"}):
+                walk(value, f"{prefix}.{key}")
+            elif isinstance(value, dict) and (reason := cannot_fail(key, value)):
+                out.append((f"{prefix}.{key}", reason))
+
+    walk(expect, "expect")
+    return out
+
 
 # fail(key, reason) -> the error to raise (it names the file)
 Fail = Callable[[str, str], ScenarioError]
@@ -88,6 +128,8 @@ def validate_expect(expect: dict, package_names: set[str], fail: Fail) -> None:
         if not isinstance(table, dict):
             raise fail(f"expect.{engine}", "expected a table")
         _validate_expect_table(fail, table, package_names, f"expect.{engine}", allow_params=True)
+    for key, reason in vacuous_bounds(expect):
+        raise fail(key, f"this bound cannot fail: {reason}; remove it or bound what the metric can miss")
 
 
 def _validate_expect_table(fail: Fail, table: dict, package_names: set[str], prefix: str, allow_params: bool) -> None:

@@ -14,7 +14,7 @@ print one line and exit 2.
 from __future__ import annotations
 
 import stat
-import tomllib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +58,7 @@ from omnitwin.scenario.schema import (  # noqa: F401  (re-exported: the loader's
     SensingSpec,
     with_controller,
 )
+from omnitwin.scenario.sidecar import SUFFIX, merge_expect, parse_toml, read_sidecar, sidecar_path
 
 MAX_FILE_BYTES = 16 * 2**20
 
@@ -94,17 +95,22 @@ def _read_text(path: Path) -> str:
 def load_scenario(path: str | Path, engine: str | None = None) -> Scenario:
     """Load and validate a scenario file; with engine, also that engine's own limits."""
     path = Path(path)
-    text = _read_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(path, "(file)", f"not valid TOML: {exc}") from None
-    except RecursionError:
-        raise ScenarioError(path, "(file)", "nested too deeply") from None
-    scenario = parse_scenario(data, path)
+    if path.name.endswith(SUFFIX):
+        raise ScenarioError(path, "(file)", f"a sidecar of bounds, not a scenario: load {path.name.removesuffix(SUFFIX)}.toml")
+    scenario = parse_scenario(parse_toml(path, _read_text(path)), path)
+    if (side := sidecar_path(path)).exists():
+        scenario = _with_sidecar(scenario, side)
     if engine is not None:
         check_engine_limits(scenario, engine)
     return scenario
+
+
+def _with_sidecar(scenario: Scenario, side: Path) -> Scenario:
+    """The scenario with the sidecar's bounds merged in (validated on their own, so that an error
+    names the sidecar)."""
+    expect = read_sidecar(side, _read_text(side))
+    validate_expect(expect, {p.body.name for p in scenario.packages}, lambda key, reason: ScenarioError(side, key, reason))
+    return replace(scenario, expect=merge_expect(scenario.expect, expect, side))
 
 
 def parse_scenario(data: dict, path: Path) -> Scenario:

@@ -146,3 +146,70 @@ def yaw_and_delivery_metrics(
         late = t_s >= t_s[0] + CONTACT_GRACE_S
         out["contact_loss_fraction"] = float(np.mean(contact_count[late] == 0)) if np.any(late) else 0.0
     return out
+
+
+def wheel_agreement(floor, true_xyyaw: np.ndarray, size_xy: np.ndarray, wheel_ids: np.ndarray) -> list[float | None]:
+    """Per package: do the wheels the controller drives for it match the wheels actually under it?
+
+    true_xyyaw (T, n, 3) true poses; size_xy (n, 2) footprints; wheel_ids (T, n, slots) the wheels
+    the controller drove for each package at each control step (-1: unused slot). The wheels under
+    a package are those whose contact point lies in its true footprint (Floor.wheels_under on the
+    true pose, on both engines). The agreement is pooled over the run: sum over steps of
+    |driven & under| / sum of |driven | under| (1: every driven wheel is under the package and every
+    wheel under it is driven). None for a package with neither in the whole run (a parked slot).
+    Allocation errors lower it: a wheel under two measured footprints handed to the wrong package,
+    a footprint measured late (latency) or offset (noise), ownership computed from stale poses.
+    """
+    steps, n = true_xyyaw.shape[:2]
+    if steps == 0 or n == 0:
+        return [None] * n
+    n_wheels = int(floor.n_wheels)
+    under = floor.wheels_under(true_xyyaw.reshape(-1, 3), np.tile(np.asarray(size_xy, dtype=float).reshape(n, 2), (steps, 1)))
+    rows_under = np.repeat(np.arange(steps * n), [len(u) for u in under])
+    keys_under = rows_under * n_wheels + (np.concatenate(under) if under else np.empty(0, dtype=np.int64))
+    ids = wheel_ids.reshape(steps * n, -1).astype(np.int64)
+    rows_driven, slot = np.nonzero(ids >= 0)
+    keys_driven = rows_driven * n_wheels + ids[rows_driven, slot]
+    common = np.isin(keys_driven, keys_under)
+    package = np.arange(steps * n) % n
+    inter = np.bincount(package[rows_driven[common]], minlength=n)
+    driven = np.bincount(package[rows_driven], minlength=n)
+    total_under = np.bincount(package[rows_under], minlength=n)
+    union = driven + total_under - inter
+    return [float(inter[i] / union[i]) if union[i] > 0 else None for i in range(n)]
+
+
+def contested_wheel_agreement(floor, true_xyyaw: np.ndarray, measured_xyyaw: np.ndarray, size_xy: np.ndarray, wheel_ids: np.ndarray) -> float | None:
+    """Of the wheel-steps where a wheel lay under two or more *measured* footprints (the ownership
+    rule decided who drives it) and under exactly one *true* footprint, the fraction driven for that
+    package. None when the run has no such wheel-step. The allocation's ownership rule in one
+    number: wheel_agreement pools it with every uncontested wheel, where it cannot matter."""
+    steps, n = true_xyyaw.shape[:2]
+    if steps == 0 or n < 2:
+        return None
+    size = np.tile(np.asarray(size_xy, dtype=float).reshape(n, 2), (steps, 1))
+    n_wheels = int(floor.n_wheels)
+
+    def membership(poses: np.ndarray) -> np.ndarray:
+        """(steps * n_wheels,) bit mask of the packages over each (step, wheel); packages < 63."""
+        sets = floor.wheels_under(poses.reshape(-1, 3), size)
+        rows = np.repeat(np.arange(steps * n), [len(s) for s in sets])
+        keys = (rows // n) * n_wheels + (np.concatenate(sets) if sets else np.empty(0, dtype=np.int64))
+        mask = np.zeros(steps * n_wheels, dtype=np.int64)
+        np.bitwise_or.at(mask, keys, np.left_shift(1, rows % n))
+        return mask
+
+    measured, true = membership(measured_xyyaw), membership(true_xyyaw)
+    popcount = np.vectorize(lambda v: bin(int(v)).count("1"))
+    contested = np.flatnonzero(measured & (measured - 1))  # two or more bits
+    if contested.size == 0:
+        return None
+    contested = contested[popcount(true[contested]) == 1] if contested.size else contested
+    if contested.size == 0:
+        return None
+    ids = wheel_ids.reshape(steps, n, -1).astype(np.int64)
+    step, package, slot = np.nonzero(ids >= 0)
+    driver = np.full(steps * n_wheels, -1, dtype=np.int64)
+    driver[step * n_wheels + ids[step, package, slot]] = package
+    right = np.left_shift(1, np.maximum(driver[contested], 0)) == true[contested]
+    return float(np.mean(right & (driver[contested] >= 0)))

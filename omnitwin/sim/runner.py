@@ -30,7 +30,14 @@ from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
-from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics, yaw_and_delivery_metrics
+from omnitwin.sim.metrics import (
+    clearance_series,
+    contested_wheel_agreement,
+    count_intervals,
+    package_metrics,
+    wheel_agreement,
+    yaw_and_delivery_metrics,
+)
 from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.sensing import Camera
 
@@ -399,6 +406,8 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     s = result.context.scenario
     sim_time = float(result.t_s[-1]) if len(result.t_s) else 0.0
     packages = []
+    sizes = np.array([[p.body.length_m, p.body.width_m] for p in s.packages]).reshape(-1, 2)
+    agreement = wheel_agreement(s.floor, result.true_xyyaw, sizes, result.wheel_ids)
     for i, spec in enumerate(s.packages):
         polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
         m = {"name": spec.body.name, "controller": spec.controller}
@@ -418,6 +427,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         m.update(
             yaw_and_delivery_metrics(result.t_s, result.true_xyyaw[:, i], result.reference_xy[:, i], yaw_target, polyline, m["final_path_error_m"], contact_i)
         )
+        m["wheel_agreement"] = agreement[i]
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {
@@ -434,5 +444,6 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         "warnings": plant_warnings,
         "diverged": result.aborted is not None and result.aborted.startswith("diverged"),
         "aborted": result.aborted,
+        "contested_wheel_agreement": contested_wheel_agreement(s.floor, result.true_xyyaw, result.measured_xyyaw, sizes, result.wheel_ids),
         "packages": packages,
     }

@@ -1,0 +1,218 @@
+"""Mutation testing of the CI gate: does `omnitwin check` catch realistic regressions?
+
+    python scripts/mutants.py [--engine ideal|mujoco] [--json FILE] [--workers N] [--only ID,ID]
+
+Each mutant is one small edit of the source, the kind of regression a change could bring in:
+controller gains and filters, the FICA sets, allocation and wheel ownership, sensing latency, the
+plant's constants, drive limits. Each is applied to a temporary copy of the package, and the copy
+runs the same check CI runs (tests/test_check.py): every checked scenario (scenarios/ except soak/
+and extra/) on the ideal engine with both parameter sets, or the paper and fault scenarios on the
+twin with the physical set, each at the ensemble size its bounds are for. A mutant is detected when
+the check fails (exit 1: rows outside their bounds) or cannot run (any other exit; CI fails too,
+reported as "crashed"). First the unmutated copy runs the same check: it must pass, or the
+detections mean nothing and the script stops (exit 1).
+
+The JSON holds every mutant's result, its failing rows, and `detection_rate` (detected / mutants).
+The mutants here are what the gate was designed against; a gate tuned to them proves little, so
+judge it also on edits that are not in this list.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("omnitwin", "controllers")
+
+
+@dataclass(frozen=True)
+class Mutant:
+    id: str
+    what: str
+    file: str
+    old: str
+    new: str
+
+
+MUTANTS = (
+    Mutant(
+        "fstc_gain_a_half",
+        "FSTC surface gain a 3.0 -> 1.5 /s",
+        "controllers/fstc.py",
+        "surface_gain_a_per_s0: float = 3.0",
+        "surface_gain_a_per_s0: float = 1.5",
+    ),
+    Mutant("fstc_gain_b_double", "FSTC surface gain b 0.2 -> 0.4 s", "controllers/fstc.py", "surface_gain_b_s: float = 0.2", "surface_gain_b_s: float = 0.4"),
+    Mutant(
+        "fstc_filter_100ms",
+        "FSTC derivative low-pass 50 -> 100 ms",
+        "controllers/fstc.py",
+        "derivative_filter_s: float = 0.05",
+        "derivative_filter_s: float = 0.1",
+    ),
+    Mutant(
+        "fstc_singleton_ps",
+        "FSTC output singletons PS/NS 3 -> 2 V",
+        "controllers/fstc.py",
+        "(-10.0, -8.0, -3.0, 0.0, 3.0, 8.0, 10.0)",
+        "(-10.0, -8.0, -2.0, 0.0, 2.0, 8.0, 10.0)",
+    ),
+    Mutant(
+        "fica_near_0p2", "FICA Near set 0.3 -> 0.2 m", "controllers/fica.py", "(0.3, 0.3, 0.7),  # N (left shoulder)", "(0.2, 0.2, 0.7),  # N (left shoulder)"
+    ),
+    Mutant(
+        "fica_far_1p0",
+        "FICA Far set starts at 1.3 -> 1.0 m",
+        "controllers/fica.py",
+        "(0.7, 1.3, 1.3),  # F (right shoulder)",
+        "(0.7, 1.0, 1.0),  # F (right shoulder)",
+    ),
+    Mutant(
+        "owner_farther",
+        "a wheel under two footprints goes to the farther package",
+        "omnitwin/model/geometry.py",
+        "order = np.lexsort((package, dist, wheels))",
+        "order = np.lexsort((package, -dist, wheels))",
+    ),
+    Mutant(
+        "allocation_half_wheels",
+        "allocation drives only the wheels of even index under a package",
+        "controllers/allocation.py",
+        "    active = owner >= 0\n",
+        "    active = (owner >= 0) & (np.arange(len(owner)) % 2 == 0)\n",
+    ),
+    Mutant(
+        "sensing_one_frame_late",
+        "the camera delivers frames one control period older than its latency",
+        "omnitwin/sim/sensing.py",
+        "cutoff = t_s - self.spec.latency_s + self._eps",
+        "cutoff = t_s - self.spec.latency_s - 0.01 + self._eps",
+    ),
+    Mutant(
+        "plant_viscous_plus20",
+        "package viscous friction mu 98 -> 118 N s/m",
+        "omnitwin/model/params.py",
+        "package_viscous_n_s_per_m: float = 98.0",
+        "package_viscous_n_s_per_m: float = 118.0",
+    ),
+    Mutant(
+        "plant_back_emf_plus10",
+        "motor back-EMF constant 0.045 -> 0.0495 V s/rad",
+        "omnitwin/model/params.py",
+        "back_emf_v_s_per_rad: float = 0.045",
+        "back_emf_v_s_per_rad: float = 0.0495",
+    ),
+    Mutant(
+        "drive_cap_80",
+        "the drive caps every wheel at 80 % of its voltage limit",
+        "omnitwin/sim/drive.py",
+        "self.cap_v = min(caps) if caps else np.inf",
+        "self.cap_v = 0.8 * min(caps) if caps else np.inf",
+    ),
+    Mutant(
+        "drive_slew_half",
+        "the drive's rim acceleration limit halved",
+        "omnitwin/sim/drive.py",
+        "self.max_step_v = limits.max_rim_accel_m_per_s2 / k_v * control_period_s",
+        "self.max_step_v = 0.5 * limits.max_rim_accel_m_per_s2 / k_v * control_period_s",
+    ),
+    Mutant(
+        "pid_integral_double",
+        "PID integral time Ti halved (Ki doubled)",
+        "controllers/pid.py",
+        "return cls(kp_v_per_m=kp, ki_v_per_m_s=kp / ti, kd_v_s_per_m=kp * lag_s)",
+        "return cls(kp_v_per_m=kp, ki_v_per_m_s=2 * kp / ti, kd_v_s_per_m=kp * lag_s)",
+    ),
+)
+
+
+def checked_scenarios(engine: str) -> tuple[list[Path], list[str]]:
+    """The scenario files and extra flags of CI's check on this engine (tests/test_check.py)."""
+    files = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if not p.name.endswith(".expect.toml") and p.parent.name not in ("soak", "extra"))
+    if engine == "mujoco":
+        return [p for p in files if p.parent.name in ("paper", "faults")], ["--params", "physical"]
+    return files, []
+
+
+def apply(copy: Path, mutant: Mutant | None) -> None:
+    for name in PACKAGES:
+        shutil.rmtree(copy / name, ignore_errors=True)
+        shutil.copytree(ROOT / name, copy / name, ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("models",):  # data the package finds beside itself (the MJCF assets)
+        if (ROOT / name).exists() and not (copy / name).exists():
+            (copy / name).symlink_to(ROOT / name)
+    if mutant is None:
+        return
+    path = copy / mutant.file
+    text = path.read_text()
+    if text.count(mutant.old) != 1:
+        raise SystemExit(f"mutants.py: error: {mutant.id}: {mutant.file} holds {text.count(mutant.old)} copies of the text to replace (expected 1)")
+    path.write_text(text.replace(mutant.old, mutant.new))
+
+
+def run_check(copy: Path, engine: str, workers: int, out: Path) -> dict:
+    files, extra = checked_scenarios(engine)
+    shutil.rmtree(out, ignore_errors=True)
+    env = {**os.environ, "PYTHONPATH": str(copy)}
+    cmd = [sys.executable, "-m", "omnitwin", "check", *map(str, files), "--engine", engine, "--out", str(out), "--workers", str(workers), "--quiet", *extra]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True)
+    report = json.loads((out / "check.json").read_text()) if (out / "check.json").exists() else {}
+    failed = [f"{r['scenario']}/{r['parameter_set']}: {r['metric']} = {r['measured']} outside {r['bound']}" for r in report.get("rows", []) if not r["passed"]]
+    status = {0: "missed", 1: "detected"}.get(proc.returncode, "crashed")
+    tail = (proc.stderr.strip().splitlines() or [""])[-1]
+    return {
+        "status": status,
+        "exit": proc.returncode,
+        "failed_rows": failed,
+        "rows": len(report.get("rows", [])),
+        "seconds": round(time.perf_counter() - t0, 1),
+        "stderr": tail,
+    }
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--engine", choices=("ideal", "mujoco"), default="ideal")
+    parser.add_argument("--json", help="write the results here")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--only", help="comma-separated mutant ids (default: all)")
+    args = parser.parse_args()
+    chosen = [m for m in MUTANTS if not args.only or m.id in args.only.split(",")]
+    results = []
+    with tempfile.TemporaryDirectory(prefix="omnitwin-mutants-") as tmp:
+        copy, out = Path(tmp) / "src", Path(tmp) / "out"
+        copy.mkdir()
+        apply(copy, None)
+        baseline = run_check(copy, args.engine, args.workers, out)
+        print(f"baseline: {baseline['status']} ({baseline['rows']} rows, {baseline['seconds']} s)", flush=True)
+        if baseline["status"] != "missed":
+            print("mutants.py: the unmutated copy fails the check:", *baseline["failed_rows"][:10], baseline["stderr"], sep="\n  ", file=sys.stderr)
+            return 1
+        for mutant in chosen:
+            apply(copy, mutant)
+            r = {"id": mutant.id, "what": mutant.what, "file": mutant.file, **run_check(copy, args.engine, args.workers, out)}
+            results.append(r)
+            rows = "; ".join(r["failed_rows"][:3]) + (f" (+{len(r['failed_rows']) - 3} more)" if len(r["failed_rows"]) > 3 else "")
+            print(f"{mutant.id:24s} {r['status']:8s} {r['seconds']:7.1f} s  {rows or r['stderr']}", flush=True)
+    detected = sum(1 for r in results if r["status"] != "missed")
+    rate = detected / len(results) if results else 0.0
+    print(f"detected {detected} of {len(results)} ({100 * rate:.0f} %) on the {args.engine} engine")
+    if args.json:
+        Path(args.json).write_text(
+            json.dumps({"engine": args.engine, "baseline": baseline, "mutants": results, "detected": detected, "detection_rate": rate}, indent=1) + "\n"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
