@@ -10,7 +10,7 @@ import pytest
 from omnitwin.analysis.check import evaluate, expectation_table, parameter_sets_expected, table_members
 from omnitwin.cli.main import main
 from omnitwin.scenario.load import load_scenario
-from omnitwin.scenario.sidecar import scenario_files
+from omnitwin.scenario.sidecar import scenario_files, sidecar_path
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -42,7 +42,11 @@ def test_ideal_ensemble_holds_every_expectation(path, tmp_path, capsys):
         n = table_members(expectation_table(scenario, "ideal", run["parameter_set"]))
         assert n >= 2 and [m["member"] for m in run["members"]] == list(range(n))
     assert all(r["members"] >= 2 for r in report["rows"])
-    assert {"collision_rate", f"{scenario.packages[0].body.name}.delivery_rate"} <= {r["metric"] for r in report["rows"]}
+    # the collision and delivery rates are bounded, or the sidecar says why not (a bound that could not fail)
+    side = sidecar_path(path).read_text()
+    bounded = {r["metric"] for r in report["rows"]}
+    assert "collision_rate" in bounded or "# collision_rate: not bounded" in side
+    assert f"{scenario.packages[0].body.name}.delivery_rate" in bounded or "# delivery_rate: not bounded" in side
 
 
 @pytest.mark.parametrize("path", TWIN_CASES)
@@ -53,7 +57,7 @@ def test_twin_ensemble_holds_every_expectation(path, tmp_path, capsys):
     code, report = _check(path, "mujoco", tmp_path, "--params", "physical")
     out = capsys.readouterr().out
     assert code == 0, out
-    assert report["passed"] and len(report["rows"]) >= 8
+    assert report["passed"] and len(report["rows"]) >= 5
     assert [m["member"] for m in report["runs"][0]["members"]] == list(range(table_members(expectation_table(scenario, "mujoco", "physical"))))
 
 

@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+import controllers.conveyor as conveyor
 from omnitwin.analysis.bounds import (
     ALPHA,
     df_risk_above,
@@ -23,7 +24,7 @@ from omnitwin.analysis.bounds import (
     shift_detected_above,
     wilson,
 )
-from omnitwin.analysis.check import evaluate_ensemble, strip_expect_blocks
+from omnitwin.analysis.check import evaluate_ensemble, expectation_table, strip_expect_blocks, table_members
 from omnitwin.analysis.expect_block import suggest_block
 from omnitwin.cli.main import main
 from omnitwin.scenario.expect import validate_expect
@@ -243,3 +244,42 @@ def test_a_rounding_level_change_still_passes(fitted):
     runs = run_members([MemberTask(nudged, "ideal", "paper", k) for k in range(N_CI)], workers=2)
     assert [_strip(m) for m in runs] != [_strip(m) for m in fit[:N_CI]]  # the change is seen ...
     assert _holds_on(scenario, runs) == []  # ... and the check still passes
+
+
+# --- the twin: bounds fitted on members 0-31 hold on 100-103 and under rounding-level changes ----
+TWIN_PORTABLE = ROOT / "scenarios/paper/fstc_case2.toml"  # the cheapest twin scenario (seconds per member)
+
+
+def _reversed_sum_allocation(command_xy, owner, wheel_drive_xy):
+    """allocate_wheel_voltages with the two products of each row summed in the other order."""
+    voltages = np.zeros(len(wheel_drive_xy))
+    active = owner >= 0
+    u = command_xy[owner[active]]
+    voltages[active] = wheel_drive_xy[active, 1] * u[:, 1] + wheel_drive_xy[active, 0] * u[:, 0]
+    return voltages
+
+
+@pytest.mark.slow
+def test_twin_bounds_fitted_on_0_31_hold_on_100_103_and_under_rounding_changes(monkeypatch):
+    scenario = load_scenario(TWIN_PORTABLE)
+    side = (ROOT / "scenarios/paper/fstc_case2.expect.toml").read_text()
+    assert "# mujoco engine, paper parameters: fitted on 32 members (0..31)" in side
+    n = table_members(expectation_table(scenario, "mujoco", "paper"))
+    assert n >= 4
+    fresh = [run_member(MemberTask(scenario, "mujoco", "paper", k)) for k in range(100, 100 + n)]
+    rows = evaluate_ensemble(scenario, "mujoco", fresh, "paper")
+    assert len(rows) >= 4 and [f"{r.metric}: {r.measured} outside {r.bound}" for r in rows if not r.passed] == []
+    # every start moved by 1e-12 m, and the allocation's sums in the other order: what another CPU does
+    plain = run_member(MemberTask(scenario, "mujoco", "paper", 0))
+    monkeypatch.setattr(conveyor, "allocate_wheel_voltages", _reversed_sum_allocation)
+    nudged = replace(
+        scenario,
+        packages=tuple(
+            replace(p, body=replace(p.body, start_xyyaw=(p.body.start_xyyaw[0] + 1e-12, p.body.start_xyyaw[1] + 1e-12, p.body.start_xyyaw[2])))
+            for p in scenario.packages
+        ),
+    )
+    runs = [run_member(MemberTask(nudged, "mujoco", "paper", k)) for k in range(n)]
+    assert _strip(runs[0]) != _strip(plain)  # the change is seen ...
+    rows = evaluate_ensemble(scenario, "mujoco", runs, "paper")
+    assert [f"{r.metric}: {r.measured} outside {r.bound}" for r in rows if not r.passed] == []  # ... and the check still passes
