@@ -9,8 +9,9 @@ runs the same check CI runs (tests/test_check.py): every checked scenario (scena
 and extra/) on the ideal engine with both parameter sets, or the paper and fault scenarios on the
 twin with the physical set, each at the ensemble size its bounds are for. A mutant is detected when
 the check fails (exit 1: rows outside their bounds) or cannot run (any other exit; CI fails too,
-reported as "crashed"). First the unmutated copy runs the same check: it must pass, or the
-detections mean nothing and the script stops (exit 1).
+reported as "crashed"). The scenario files run one at a time, cheapest first, and a mutant stops at
+the first file that fails (CI would be red); a missed mutant runs them all. First the unmutated
+copy runs the same check: it must pass, or the detections mean nothing and the script stops.
 
 The JSON holds every mutant's result, its failing rows, and `detection_rate` (detected / mutants).
 The mutants here are what the gate was designed against; a gate tuned to them proves little, so
@@ -135,21 +136,30 @@ MUTANTS = (
 )
 
 
-def checked_scenarios(engine: str) -> tuple[list[Path], list[str]]:
-    """The scenario files and extra flags of CI's check on this engine (tests/test_check.py)."""
-    files = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if not p.name.endswith(".expect.toml") and p.parent.name not in ("soak", "extra"))
+def checked_scenarios(root: Path, engine: str, subset: str = "ci") -> tuple[list[Path], list[str]]:
+    """The scenario files and extra flags of CI's check on this engine (tests/test_check.py);
+    subset "paper": only scenarios/paper/ (a subset of CI's rows: what it detects, CI detects)."""
+    files = sorted(p for p in (root / "scenarios").rglob("*.toml") if not p.name.endswith(".expect.toml") and p.parent.name not in ("soak", "extra"))
+    if subset == "paper":
+        files = [p for p in files if p.parent.name == "paper"]
     if engine == "mujoco":
         return [p for p in files if p.parent.name in ("paper", "faults")], ["--params", "physical"]
     return files, []
 
 
-def apply(copy: Path, mutant: Mutant | None) -> None:
-    for name in PACKAGES:
+def snapshot(pristine: Path) -> None:
+    """The tree as it is now (packages and scenarios with their sidecars): edits made while the
+    mutants run do not leak into them."""
+    for name in (*PACKAGES, "scenarios"):
+        shutil.copytree(ROOT / name, pristine / name, ignore=shutil.ignore_patterns("__pycache__"))
+
+
+def apply(pristine: Path, copy: Path, mutant: Mutant | None) -> None:
+    for name in (*PACKAGES, "scenarios"):
         shutil.rmtree(copy / name, ignore_errors=True)
-        shutil.copytree(ROOT / name, copy / name, ignore=shutil.ignore_patterns("__pycache__"))
-    for name in ("models",):  # data the package finds beside itself (the MJCF assets)
-        if (ROOT / name).exists() and not (copy / name).exists():
-            (copy / name).symlink_to(ROOT / name)
+        shutil.copytree(pristine / name, copy / name)
+    if not (copy / "models").exists():  # data the package finds beside itself (the MJCF assets)
+        (copy / "models").symlink_to(ROOT / "models")
     if mutant is None:
         return
     path = copy / mutant.file
@@ -159,24 +169,46 @@ def apply(copy: Path, mutant: Mutant | None) -> None:
     path.write_text(text.replace(mutant.old, mutant.new))
 
 
-def run_check(copy: Path, engine: str, workers: int, out: Path) -> dict:
-    files, extra = checked_scenarios(engine)
+# cheapest first: a mutant is detected as soon as one file fails, as CI fails on its first red row
+COST_ORDER = ("fstc_case1", "fstc_case2", "pid_case1", "pid_case2", "two_packages", "two_packages_noise", "shared_wheels", "static_obstacle")
+
+
+def _order(files: list[Path]) -> list[Path]:
+    rank = {name: i for i, name in enumerate(COST_ORDER)}
+    return sorted(files, key=lambda p: (rank.get(p.stem, len(rank)), p.name))
+
+
+def _check_files(copy: Path, files: list[Path], engine: str, workers: int, out: Path, extra: list[str]) -> tuple[int, dict, str]:
     shutil.rmtree(out, ignore_errors=True)
     env = {**os.environ, "PYTHONPATH": str(copy)}
     cmd = [sys.executable, "-m", "omnitwin", "check", *map(str, files), "--engine", engine, "--out", str(out), "--workers", str(workers), "--quiet", *extra]
-    t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True)
     report = json.loads((out / "check.json").read_text()) if (out / "check.json").exists() else {}
-    failed = [f"{r['scenario']}/{r['parameter_set']}: {r['metric']} = {r['measured']} outside {r['bound']}" for r in report.get("rows", []) if not r["passed"]]
-    status = {0: "missed", 1: "detected"}.get(proc.returncode, "crashed")
-    tail = (proc.stderr.strip().splitlines() or [""])[-1]
+    return proc.returncode, report, (proc.stderr.strip().splitlines() or [""])[-1]
+
+
+def run_check(copy: Path, engine: str, workers: int, out: Path, subset: str, stop_early: bool = True) -> dict:
+    """CI's check on the copy, one scenario file at a time (cheapest first); with stop_early, up to
+    the first file that fails (CI fails then too)."""
+    files, extra = checked_scenarios(copy, engine, subset)
+    t0 = time.perf_counter()
+    failed, rows, code, tail = [], 0, 0, ""
+    for path in _order(files):
+        code, report, tail = _check_files(copy, [path], engine, workers, out, extra)
+        rows += len(report.get("rows", []))
+        failed += [
+            f"{r['scenario']}/{r['parameter_set']}: {r['metric']} = {r['measured']} outside {r['bound']}" for r in report.get("rows", []) if not r["passed"]
+        ]
+        if code != 0 and stop_early:
+            break
+    status = {0: "missed", 1: "detected"}.get(code, "crashed")
     return {
         "status": status,
-        "exit": proc.returncode,
+        "exit": code,
         "failed_rows": failed,
-        "rows": len(report.get("rows", [])),
+        "rows": rows,
         "seconds": round(time.perf_counter() - t0, 1),
-        "stderr": tail,
+        "stderr": tail if code not in (0, 1) else "",
     }
 
 
@@ -186,30 +218,41 @@ def main() -> int:
     parser.add_argument("--json", help="write the results here")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--only", help="comma-separated mutant ids (default: all)")
+    parser.add_argument("--no-baseline", action="store_true", help="skip the unmutated run (only when it was just shown to pass: say so)")
+    parser.add_argument(
+        "--subset",
+        choices=("ci", "paper"),
+        default="ci",
+        help="ci: every scenario CI checks (default); paper: scenarios/paper only (cheaper; a lower bound on CI's detections)",
+    )
     args = parser.parse_args()
     chosen = [m for m in MUTANTS if not args.only or m.id in args.only.split(",")]
     results = []
     with tempfile.TemporaryDirectory(prefix="omnitwin-mutants-") as tmp:
-        copy, out = Path(tmp) / "src", Path(tmp) / "out"
+        pristine, copy, out = Path(tmp) / "pristine", Path(tmp) / "src", Path(tmp) / "out"
+        snapshot(pristine)
         copy.mkdir()
-        apply(copy, None)
-        baseline = run_check(copy, args.engine, args.workers, out)
-        print(f"baseline: {baseline['status']} ({baseline['rows']} rows, {baseline['seconds']} s)", flush=True)
-        if baseline["status"] != "missed":
+        apply(pristine, copy, None)
+        baseline = {"status": "skipped"} if args.no_baseline else run_check(copy, args.engine, args.workers, out, args.subset)
+        print(f"baseline: {baseline['status']} ({baseline.get('rows')} rows, {baseline.get('seconds')} s)", flush=True)
+        if baseline["status"] not in ("missed", "skipped"):
             print("mutants.py: the unmutated copy fails the check:", *baseline["failed_rows"][:10], baseline["stderr"], sep="\n  ", file=sys.stderr)
             return 1
         for mutant in chosen:
-            apply(copy, mutant)
-            r = {"id": mutant.id, "what": mutant.what, "file": mutant.file, **run_check(copy, args.engine, args.workers, out)}
+            apply(pristine, copy, mutant)
+            r = {"id": mutant.id, "what": mutant.what, "file": mutant.file, **run_check(copy, args.engine, args.workers, out, args.subset)}
             results.append(r)
             rows = "; ".join(r["failed_rows"][:3]) + (f" (+{len(r['failed_rows']) - 3} more)" if len(r["failed_rows"]) > 3 else "")
             print(f"{mutant.id:24s} {r['status']:8s} {r['seconds']:7.1f} s  {rows or r['stderr']}", flush=True)
     detected = sum(1 for r in results if r["status"] != "missed")
     rate = detected / len(results) if results else 0.0
-    print(f"detected {detected} of {len(results)} ({100 * rate:.0f} %) on the {args.engine} engine")
+    print(f"detected {detected} of {len(results)} ({100 * rate:.0f} %) on the {args.engine} engine, {args.subset} scenarios")
     if args.json:
         Path(args.json).write_text(
-            json.dumps({"engine": args.engine, "baseline": baseline, "mutants": results, "detected": detected, "detection_rate": rate}, indent=1) + "\n"
+            json.dumps(
+                {"engine": args.engine, "subset": args.subset, "baseline": baseline, "mutants": results, "detected": detected, "detection_rate": rate}, indent=1
+            )
+            + "\n"
         )
     return 0
 
