@@ -61,10 +61,16 @@ def test_twin_ensemble_holds_every_expectation(path, tmp_path, capsys):
     assert [m["member"] for m in report["runs"][0]["members"]] == list(range(table_members(expectation_table(scenario, "mujoco", "physical"))))
 
 
+def _with_bounds_of(path, paper_name):
+    """The generated bounds of a paper scenario, beside a modified copy of it."""
+    sidecar_path(path).write_text(sidecar_path(ROOT / "scenarios" / "paper" / f"{paper_name}.toml").read_text())
+
+
 def test_detuned_fstc_fails_check(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case1.toml").read_text()
     bad = tmp_path / "fstc_detuned.toml"
     bad.write_text(text + "\n[fstc]\nsurface_gain_a_per_s0 = 0.3  # 10x below Table 2\n")
+    _with_bounds_of(bad, "fstc_case1")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "P1." in out
@@ -74,6 +80,7 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
     bad = tmp_path / "two_packages_no_fica.toml"
     bad.write_text(text.replace("fica = true", "fica = false"))
+    _with_bounds_of(bad, "two_packages")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     rows = json.loads((tmp_path / "check.json").read_text())["rows"]
     failed = {r["metric"] for r in rows if not r["passed"]}
@@ -83,7 +90,8 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
 def test_tightened_bound_fails_with_the_metric_named(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case2.toml").read_text()
     bad = tmp_path / "tight.toml"
-    bad.write_text(text.replace("[expect.ideal.packages.P1]\n", "[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n"))
+    bad.write_text(text + "\n[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n")  # hand-written, beside the sidecar's
+    _with_bounds_of(bad, "fstc_case2")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     line = next(line for line in out.splitlines() if "P1.final_error_m" in line)
