@@ -5,9 +5,10 @@ from pathlib import Path
 import pytest
 
 import omnitwin  # noqa: F401  (first: it picks MuJoCo's headless EGL backend before any test imports mujoco)
+from omnitwin.scenario.sidecar import scenario_files
 
 ROOT = Path(__file__).resolve().parents[1]
-PAPER_SCENARIOS = sorted((ROOT / "scenarios" / "paper").glob("*.toml"))
+PAPER_SCENARIOS = scenario_files(ROOT / "scenarios" / "paper", recursive=False)
 
 
 @pytest.fixture(autouse=True)

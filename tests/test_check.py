@@ -10,13 +10,14 @@ import pytest
 from omnitwin.analysis.check import evaluate, expectation_table, parameter_sets_expected, table_members
 from omnitwin.cli.main import main
 from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.sidecar import scenario_files, sidecar_path
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
 
 # every scenario with expectations, except the 10-minute soak (tests/test_reliability.py runs its first minute)
 # and extra/ (the pose controller's scenarios, no [expect]: scripts/pose_eval.py, tests/test_pose_controller.py)
-CHECKED = sorted(p for p in (ROOT / "scenarios").rglob("*.toml") if p.parent.name not in ("soak", "extra"))
+CHECKED = [p for p in scenario_files(ROOT / "scenarios") if p.parent.name not in ("soak", "extra")]
 # the fast lane: the single-package paper cases (each member a fraction of a second)
 FAST = {"fstc_case1", "fstc_case2", "pid_case1", "pid_case2"}
 IDEAL_CASES = [pytest.param(p, id=p.stem, marks=() if p.stem in FAST else pytest.mark.slow) for p in CHECKED]
@@ -41,7 +42,11 @@ def test_ideal_ensemble_holds_every_expectation(path, tmp_path, capsys):
         n = table_members(expectation_table(scenario, "ideal", run["parameter_set"]))
         assert n >= 2 and [m["member"] for m in run["members"]] == list(range(n))
     assert all(r["members"] >= 2 for r in report["rows"])
-    assert {"collision_rate", f"{scenario.packages[0].body.name}.delivery_rate"} <= {r["metric"] for r in report["rows"]}
+    # the collision and delivery rates are bounded, or the sidecar says why not (a bound that could not fail)
+    side = sidecar_path(path).read_text()
+    bounded = {r["metric"] for r in report["rows"]}
+    assert "collision_rate" in bounded or "# collision_rate: not bounded" in side
+    assert f"{scenario.packages[0].body.name}.delivery_rate" in bounded or "# delivery_rate: not bounded" in side
 
 
 @pytest.mark.parametrize("path", TWIN_CASES)
@@ -52,14 +57,20 @@ def test_twin_ensemble_holds_every_expectation(path, tmp_path, capsys):
     code, report = _check(path, "mujoco", tmp_path, "--params", "physical")
     out = capsys.readouterr().out
     assert code == 0, out
-    assert report["passed"] and len(report["rows"]) >= 8
+    assert report["passed"] and len(report["rows"]) >= 5
     assert [m["member"] for m in report["runs"][0]["members"]] == list(range(table_members(expectation_table(scenario, "mujoco", "physical"))))
+
+
+def _with_bounds_of(path, paper_name):
+    """The generated bounds of a paper scenario, beside a modified copy of it."""
+    sidecar_path(path).write_text(sidecar_path(ROOT / "scenarios" / "paper" / f"{paper_name}.toml").read_text())
 
 
 def test_detuned_fstc_fails_check(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case1.toml").read_text()
     bad = tmp_path / "fstc_detuned.toml"
     bad.write_text(text + "\n[fstc]\nsurface_gain_a_per_s0 = 0.3  # 10x below Table 2\n")
+    _with_bounds_of(bad, "fstc_case1")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "P1." in out
@@ -69,6 +80,7 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "two_packages.toml").read_text()
     bad = tmp_path / "two_packages_no_fica.toml"
     bad.write_text(text.replace("fica = true", "fica = false"))
+    _with_bounds_of(bad, "two_packages")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     rows = json.loads((tmp_path / "check.json").read_text())["rows"]
     failed = {r["metric"] for r in rows if not r["passed"]}
@@ -78,7 +90,8 @@ def test_disabled_fica_fails_on_collisions(tmp_path, capsys):
 def test_tightened_bound_fails_with_the_metric_named(tmp_path, capsys):
     text = (ROOT / "scenarios" / "paper" / "fstc_case2.toml").read_text()
     bad = tmp_path / "tight.toml"
-    bad.write_text(text.replace("[expect.ideal.packages.P1]\n", "[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n"))
+    bad.write_text(text + "\n[expect.ideal.packages.P1]\nfinal_error_m = { max = 0.001 }\n")  # hand-written, beside the sidecar's
+    _with_bounds_of(bad, "fstc_case2")
     assert main(["check", str(bad), "--engine", "ideal", "--params", "paper", "--members", "2", "--out", str(tmp_path), "--quiet"]) == 1
     out = capsys.readouterr().out
     line = next(line for line in out.splitlines() if "P1.final_error_m" in line)

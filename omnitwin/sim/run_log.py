@@ -20,7 +20,7 @@ from omnitwin.model.geometry import PARK_ORIGIN_XY, PARK_SPACING_M
 from omnitwin.model.params import ConveyorParams
 from omnitwin.model.trajectory import METRIC_POINTS
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.metrics import clearance_series, count_intervals, package_metrics, yaw_and_delivery_metrics
+from omnitwin.sim.metrics import clearance_series, contested_wheel_agreement, count_intervals, package_metrics, wheel_agreement, yaw_and_delivery_metrics
 
 if TYPE_CHECKING:
     from omnitwin.sim.vision.pipeline import Frame
@@ -265,6 +265,8 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
     s = result.context.scenario
     sim_time = float(result.t_s[-1]) if len(result.t_s) else 0.0
     packages = []
+    sizes = np.array([[p.body.length_m, p.body.width_m] for p in s.packages]).reshape(-1, 2)
+    agreement = wheel_agreement(s.floor, result.true_xyyaw, sizes, result.wheel_ids)
     for i, spec in enumerate(s.packages):
         polyline = spec.trajectory.polyline(METRIC_POINTS) if spec.trajectory is not None else None
         m: dict[str, Any] = {"name": spec.body.name, "controller": s.controller_ref or spec.controller}
@@ -284,6 +286,7 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         m.update(
             yaw_and_delivery_metrics(result.t_s, result.true_xyyaw[:, i], result.reference_xy[:, i], yaw_target, polyline, m["final_path_error_m"], contact_i)
         )
+        m["wheel_agreement"] = agreement[i]
         packages.append(m)
     finite_clear = result.clearance_m[np.isfinite(result.clearance_m)]
     return {
@@ -300,5 +303,6 @@ def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int)
         "warnings": plant_warnings,
         "diverged": result.aborted is not None and result.aborted.startswith("diverged"),
         "aborted": result.aborted,
+        "contested_wheel_agreement": contested_wheel_agreement(s.floor, result.true_xyyaw, result.measured_xyyaw, sizes, result.wheel_ids),
         "packages": packages,
     }
