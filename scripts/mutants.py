@@ -95,8 +95,8 @@ MUTANTS = (
         "sensing_one_frame_late",
         "the camera delivers frames one control period older than its latency",
         "omnitwin/sim/sensing.py",
-        "cutoff = t_s - self.spec.latency_s + self._eps",
-        "cutoff = t_s - self.spec.latency_s - 0.01 + self._eps",
+        "cutoff = t_s - self.latency_s + self._eps",
+        "cutoff = t_s - self.latency_s - 0.01 + self._eps",
     ),
     Mutant(
         "plant_viscous_plus20",

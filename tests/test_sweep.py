@@ -56,7 +56,7 @@ def _write(tmp_path: Path, text: str) -> Path:
         ("seeds = { first = 0 }\n", "sweep.seeds.count", "required key is missing"),
         ("members = 0\n", "sweep.members", ">= 1"),
         ("duration_s = -1.0\n", "sweep.duration_s", "must be > 0"),
-        ('[sweep.vary]\n"sensing.noise_sd_m" = [0.1]\n', 'sweep.vary."sensing.noise_sd_m"', "unknown key; valid keys: dropout_policy"),
+        ('[sweep.vary]\n"sensing.noise_sd_m" = [0.1]\n', 'sweep.vary."sensing.noise_sd_m"', "sensing.noise_sd_m: unknown key; valid keys: "),
         ('[sweep.vary]\n"packages.*.mass_kg" = [2.0, -5.0]\n', 'sweep.vary."packages.*.mass_kg"', "-5.0 in"),
         ('[sweep.vary]\n"packages.7.mass_kg" = [2.0]\n', 'sweep.vary."packages.7.mass_kg"', "a list of 2"),
         ('[sweep.vary]\n"seed" = [1, 2]\n', 'sweep.vary."seed"', "use sweep.seeds"),

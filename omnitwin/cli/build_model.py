@@ -50,16 +50,17 @@ def cmd_build_model(args: argparse.Namespace) -> int:
     # every path checked (no symlink out of --out) before anything is built or written
     scene, mjb = output_path(args.out, "scene.xml"), output_path(args.out, "scene.mjb")
     asset_paths = {name: output_path(args.out, "assets", name) for name in assets}
+    out = ensure_writable_dir(args.out)  # before the build: a folder that cannot be written fails at once
     started = time.perf_counter()
 
-    def say(what: str) -> None:  # progress of a long build, on stderr
-        print(f"build-model: {what} ({time.perf_counter() - started:.0f} s)", file=sys.stderr, flush=True)
+    def say(what: str) -> None:  # progress of a long build, on stderr when someone watches (a terminal)
+        if sys.stderr.isatty():
+            print(f"build-model: {what} ({time.perf_counter() - started:.0f} s)", file=sys.stderr, flush=True)
 
     xml = scene_files.scene_xml(floor, params, (), (), n_slots, progress=lambda done, total: say(f"scene.xml: {done}/{total} modules"))
     spec = build.build_spec(floor, params, n_slots=n_slots, progress=lambda done, total: say(f"scene.mjb: {done}/{total} modules added"))
     say("compiling")
     model = spec.compile()
-    out = ensure_writable_dir(args.out)
     ensure_writable_dir(output_path(out, "assets"))
     for name, data in assets.items():
         write_atomic(asset_paths[name], data)

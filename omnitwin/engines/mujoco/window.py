@@ -59,10 +59,20 @@ def contact_reach_m(params: ConveyorParams) -> float:
     return math.hypot(w.radius_m, 0.25 * w.width_m + w.roller_radius_m)
 
 
+# Above this many wheels under one footprint no window fits the twin's body cap (17 bodies a slot,
+# scenario/limits.py: MUJOCO_MAX_BODIES), so the pool is not sampled: the mean count, a lower bound
+# on the most, already refuses the model, and sampling a 100 m box would take gigabytes.
+SAMPLED_MAX_WHEELS = 3_000
+
+
 @functools.cache
 def _most_wheels_in(module: ModuleGeometry, length_m: float, width_m: float) -> int:
     """Most wheel centres inside a length x width rectangle over sampled poses (POSE_SAMPLES,
-    YAW_SAMPLES) in the module lattice, away from a floor's edges."""
+    YAW_SAMPLES) in the module lattice, away from a floor's edges; for a rectangle whose mean count
+    (3 wheels per module area) exceeds SAMPLED_MAX_WHEELS, that mean."""
+    mean = 3.0 * length_m * width_m / (math.sqrt(3.0) / 2.0 * module.width_m**2)
+    if mean > SAMPLED_MAX_WHEELS:
+        return math.ceil(mean)
     side = math.hypot(length_m, width_m) + 4 * module.width_m
     patch = Floor(side, side, module=module)
     pitch_x, pitch_y = module.width_m, module.width_m * math.sqrt(3.0)
@@ -185,7 +195,11 @@ class SlotPool:
     def step_reach_m(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> np.ndarray:
         """(n,) how far beyond its footprint each package can touch a wheel centre during the next
         duration_s [s]: contact reach + motion (speed + spin x half-diagonal) + safety, rounded up."""
-        motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
+        with np.errstate(invalid="ignore"):
+            motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
+        # a non-finite velocity is a broken state that MuJoCo's own step reports (mjWARN_BADQVEL,
+        # which stops the run with its time and cause); the window keeps its finite footprints meanwhile
+        motion = np.where(np.isfinite(motion), motion, 0.0)
         if len(motion) and np.max(motion) > WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M:
             raise RuntimeError(f"a package moves {np.max(motion):.3f} m in one step: more than the window margin allows")
         reach = self._reach_m + motion + WINDOW_SAFETY_M
