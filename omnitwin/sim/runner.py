@@ -282,6 +282,7 @@ class Simulation:
         self.stop_requested: Callable[[], bool] | None = None
         self.feed_controllers: Sequence | None = None  # the scenario's own controllers, which a feed assigns packages to
         self.outputs: Sequence[ControlOutput | None] | None = None  # their outputs, logged instead of an allocation's
+        self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
         self.info = ControllerInfo(
@@ -314,6 +315,8 @@ class Simulation:
         self.runs = [MemberRun(s, self.engine, p, self._recorders(b), clock, self.plant_options) for b, (s, p) in enumerate(pairs)]
         self.results = [None] * self.members
         self.k = 0
+        if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
+            self._pool = ThreadPoolExecutor(max_workers=self.threads)
         for b, run in enumerate(self.runs):
             run.begin()
             run.sense(0, self._feed_controller(b))
@@ -358,9 +361,8 @@ class Simulation:
                 out = control_output(allocations[b], run.reference(t)[0], run.measured)
             run.act(self.k, out, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
-        if self.threads > 1 and len(advancing) > 1:
-            with ThreadPoolExecutor(max_workers=self.threads) as pool:
-                list(pool.map(lambda run: run.advance(self.k), advancing))
+        if self._pool is not None and len(advancing) > 1:
+            list(self._pool.map(lambda run: run.advance(self.k), advancing))
         else:
             for run in advancing:
                 run.advance(self.k)
@@ -404,6 +406,9 @@ class Simulation:
                 self.inspect_plant(run.plant)
             run.close()
         self.runs = []
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
 
     def run(self, controller: Controller, progress: Callable[[float, float], None] | None = None) -> list[RunResult]:
         """Reset, drive every member with controller to its end, and return the RunResults."""
