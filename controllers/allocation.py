@@ -12,12 +12,13 @@ import numpy as np
 
 
 def allocate_wheel_voltages(command_xy: np.ndarray, owner: np.ndarray, wheel_drive_xy: np.ndarray) -> np.ndarray:
-    """(n_wheels,) commanded voltages [V]: row j of D times the owner's u_c, 0 V for unowned wheels.
+    """(B, n_wheels) commanded voltages [V] of B members: row j of D times the owner's u_c, 0 V for unowned wheels.
 
-    command_xy (n, 2) u_c per package [V]; owner (n_wheels,) package index or -1;
-    wheel_drive_xy (n_wheels, 2) rows of D.
+    command_xy (B, n, 2) u_c per package [V]; owner (B, n_wheels) package index (within its
+    member) or -1; wheel_drive_xy (n_wheels, 2) rows of D.
     """
-    voltages = np.zeros(len(wheel_drive_xy))
+    voltages = np.zeros(owner.shape)
     active = owner >= 0
-    voltages[active] = np.sum(wheel_drive_xy[active] * command_xy[owner[active]], axis=1)
+    member, wheel = np.nonzero(active)
+    voltages[active] = np.sum(wheel_drive_xy[wheel] * command_xy[member, owner[active]], axis=1)
     return voltages

@@ -104,18 +104,18 @@ def nearest_neighbour_inputs(
     others_width_m: np.ndarray,
     exclude_self: bool,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For each of n packages, (d_cc, theta_cc, index) against the nearest of m other bodies.
+    """For each of n packages of B members, (d_cc, theta_cc, index) against the nearest of m other bodies.
 
-    others_xy (m, 2) holds every body; with exclude_self the first n of them are the packages
-    themselves and a package never counts itself. Returns d_cc = +inf where there is no other body.
+    own_xy, reference_xy (B, n, 2); others_xy (B, m, 2) and others_width_m (B, m) hold every body of
+    the member; with exclude_self the first n of them are the packages themselves and a package
+    never counts itself. Returns (B, n) arrays; d_cc = +inf where there is no other body.
     """
-    n, m = len(own_xy), len(others_xy)
+    b, n, m = own_xy.shape[0], own_xy.shape[1], others_xy.shape[1]
     if m == 0 or (exclude_self and m <= 1 and n <= 1):
-        return np.full(n, np.inf), np.zeros(n), np.full(n, -1)
-    d_cc, theta_cc = collision_candidate(own_xy[:, None, :], reference_xy[:, None, :], others_xy[None], others_width_m[None])
+        return np.full((b, n), np.inf), np.zeros((b, n)), np.full((b, n), -1)
+    d_cc, theta_cc = collision_candidate(own_xy[:, :, None, :], reference_xy[:, :, None, :], others_xy[:, None], others_width_m[:, None])
     if exclude_self:
         d_cc = d_cc.copy()
-        d_cc[np.arange(n), np.arange(n)] = np.inf
-    nearest = np.argmin(d_cc, axis=1)
-    rows = np.arange(n)
-    return d_cc[rows, nearest], theta_cc[rows, nearest], nearest
+        d_cc[:, np.arange(n), np.arange(n)] = np.inf
+    nearest = np.argmin(d_cc, axis=2)[..., None]
+    return np.take_along_axis(d_cc, nearest, 2)[..., 0], np.take_along_axis(theta_cc, nearest, 2)[..., 0], nearest[..., 0]

@@ -89,7 +89,7 @@ MUTANTS = (
         "allocation drives only the wheels of even index under a package",
         "controllers/allocation.py",
         "    active = owner >= 0\n",
-        "    active = (owner >= 0) & (np.arange(len(owner)) % 2 == 0)\n",
+        "    active = (owner >= 0) & (np.arange(owner.shape[-1]) % 2 == 0)\n",
     ),
     Mutant(
         "sensing_one_frame_late",

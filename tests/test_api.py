@@ -15,8 +15,9 @@ from omnitwin.cli.main import main
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import with_controller
 from omnitwin.sim.api import ActionError
+from omnitwin.sim.laws import ScenarioControllers, build_controller
 from omnitwin.sim.plugins import make_controller
-from omnitwin.sim.runner import ScenarioControllers, build_controller, run_scenario
+from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
 
@@ -193,7 +194,7 @@ def test_pid_gains_are_each_packages_own():
     light, other = scenario.packages
     heavy = replace(scenario, packages=(light, replace(other, body=replace(other.body, mass_kg=10 * other.body.mass_kg))))
     paper = parameter_set("paper")
-    same, different = build_controller(scenario, paper), build_controller(heavy, paper)
+    same, different = build_controller([scenario], [paper]), build_controller([heavy], [paper])
     assert same.pid_per_package[0] == same.pid_per_package[1]  # equal masses, equal gains
     assert different.pid_per_package[0] == same.pid_per_package[0] and different.pid_per_package[1] != same.pid_per_package[1]
 

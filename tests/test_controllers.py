@@ -157,13 +157,13 @@ def test_allocation_eq16_and_nearest_owner_rule():
     sets = [np.array([0, 1, 2, 3]), np.array([3, 4])]
     centres = np.array([[1.0, 0.0], [4.0, 0.0]])
     owner = nearest_owner(sets, wheel_xy, centres, len(wheel_xy))
-    v = allocate_wheel_voltages(u, owner, wheel_drive)
+    v = allocate_wheel_voltages(u[None], owner[None], wheel_drive)[0]  # one member
     np.testing.assert_array_equal(owner, [0, 0, 0, 1, 1, -1])  # wheel 3 is nearer package 1's centre
     np.testing.assert_allclose(v[:3], d @ u[0])
     np.testing.assert_allclose(v[3:5], d[[0, 1]] @ u[1])
     assert v[5] == 0.0
     # allocation never limits: only the drive does (omnitwin/sim/drive.py)
-    v_big = allocate_wheel_voltages(u * 100, owner, wheel_drive)
+    v_big = allocate_wheel_voltages(u[None] * 100, owner[None], wheel_drive)[0]
     np.testing.assert_allclose(v_big, 100 * v)
     v_clip = Drive(DriveLimits(max_voltage_v=12.0), 0.609, 0.01, len(wheel_xy)).apply(v_big)
     assert np.max(np.abs(v_clip)) == pytest.approx(12.0)

@@ -255,10 +255,11 @@ TWIN_PORTABLE = ROOT / "scenarios/paper/fstc_case2.toml"  # the cheapest twin sc
 
 def _reversed_sum_allocation(command_xy, owner, wheel_drive_xy):
     """allocate_wheel_voltages with the two products of each row summed in the other order."""
-    voltages = np.zeros(len(wheel_drive_xy))
+    voltages = np.zeros(owner.shape)
     active = owner >= 0
-    u = command_xy[owner[active]]
-    voltages[active] = wheel_drive_xy[active, 1] * u[:, 1] + wheel_drive_xy[active, 0] * u[:, 0]
+    member, wheel = np.nonzero(active)
+    u = command_xy[member, owner[active]]
+    voltages[active] = wheel_drive_xy[wheel, 1] * u[:, 1] + wheel_drive_xy[wheel, 0] * u[:, 0]
     return voltages
 
 

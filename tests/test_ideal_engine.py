@@ -22,7 +22,7 @@ def _free_wheel_rhs(t, y, v):
 
 def test_free_wheel_step_matches_eq3_eq4():
     floor = Floor(1.0, 1.0)
-    plant = IdealPlant(floor, PAPER, [], step_s=0.001)
+    plant = IdealPlant(floor, [PAPER], [[]], step_s=0.001).member(0)
     ref = solve_ivp(_free_wheel_rhs, (0, 0.5), [0.0, 0.0], args=(1.0,), method="Radau", rtol=1e-10, atol=1e-12, dense_output=True)
     for t_end in (0.05, 0.2, 0.5):
         while plant.time_s < t_end - 1e-12:
@@ -64,7 +64,7 @@ def test_package_on_fixed_wheels_matches_per_wheel_ode(params):
     # a 2 x 2 m floor and a 0.8 x 0.4 package that stays on the same wheels for 0.1 s
     floor = Floor(2.0, 2.0)
     body = BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.05, 1.1, 0.1))  # no wheel within 5 mm of the footprint edge
-    plant = IdealPlant(floor, params, [body], step_s=0.001)
+    plant = IdealPlant(floor, [params], [[body]], step_s=0.001).member(0)
     under = floor.wheels_under(np.array([body.start_xyyaw]), body.size_xy[None])[0]
     counts = np.bincount(floor.wheel_type[under], minlength=3)
     u = np.array([0.05, 0.02])  # slow: 0.1 s moves the package ~3 mm, no wheel enters or leaves
@@ -97,7 +97,7 @@ def test_steady_no_slip_speed_on_fixed_wheels():
     # steady state of eq. 3-4 with no slip and only roller drag (physical set):
     # per wheel V = R i + Kb w, Kt i = zeta w + r_W F, sum_j d_j F_j = c_r sum a_j a_j^T v
     floor = Floor(2.0, 2.0)
-    plant = IdealPlant(floor, PHYSICAL, [BoxBody("P1", 40.0, 40.0, 0.2, 2.0, (1.0, 1.0, 0.0))], step_s=0.01)
+    plant = IdealPlant(floor, [PHYSICAL], [[BoxBody("P1", 40.0, 40.0, 0.2, 2.0, (1.0, 1.0, 0.0))]], step_s=0.01).member(0)
     u = np.array([0.5, -0.2])
     v = _drive(floor, plant, u, 1500, 0.01)  # 15 s = 15 electrical time constants
     m, w = PHYSICAL.motor, PHYSICAL.wheel
@@ -112,7 +112,7 @@ def test_wheel_hand_over_costs_a_few_percent_of_speed():
     # a moving package keeps capturing wheels whose current must build up through L = 1 mH:
     # with L / R = 1 s this costs a few percent of the steady speed (a property of eq. 4's constants).
     floor = Floor(10.0, 3.0)
-    plant = IdealPlant(floor, PHYSICAL, [BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.0, 1.5, 0.0))], step_s=0.01)
+    plant = IdealPlant(floor, [PHYSICAL], [[BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.0, 1.5, 0.0))]], step_s=0.01).member(0)
     v = _drive(floor, plant, np.array([0.5, 0.0]), 300, 0.01)
     no_slip = W.radius_m * PAPER.no_load_speed_rad_s_per_v() * 0.5
     assert 0.9 * no_slip < v[0] < no_slip
@@ -123,7 +123,7 @@ def test_ideal_engine_is_deterministic():
     floor = Floor(3.0, 3.0)
     runs = []
     for _ in range(2):
-        plant = IdealPlant(floor, PAPER, [BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.0, 1.0, 0.3))], step_s=0.01)
+        plant = IdealPlant(floor, [PAPER], [[BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.0, 1.0, 0.3))]], step_s=0.01).member(0)
         rng = np.random.default_rng(5)
         for _ in range(50):
             plant.step(rng.uniform(-1, 1, floor.n_wheels), 0.01)

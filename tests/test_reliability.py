@@ -12,7 +12,7 @@ import pytest
 
 from omnitwin.cli.main import main
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.engines.ideal import IdealPlant
+from omnitwin.engines.ideal import IdealMember, IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -75,7 +75,7 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
     volts[under] = floor.wheel_drive_xy[under] @ np.array([0.0, 0.3])
     speeds = []
     for faults in (WheelFaults.none(floor.n_wheels), WheelFaults(dead, np.zeros_like(dead))):
-        plant = IdealPlant(floor, PHYSICAL, [body], 0.01, faults=faults)
+        plant = IdealPlant(floor, [PHYSICAL], [[body]], 0.01, faults=[faults]).member(0)
         for _ in range(30):
             plant.step(volts, 0.01)
         speeds.append(plant.package_velocities()[0, 1])
@@ -87,20 +87,20 @@ def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
     # a dead free wheel spinning at 20 rad/s coasts down under zeta alone: exp(-zeta t / I_W)
     free_dead = np.zeros(floor.n_wheels, dtype=bool)
     free_dead[0] = True
-    plant = IdealPlant(floor, PHYSICAL, [], 0.001, faults=WheelFaults(free_dead, np.zeros_like(free_dead)))
-    plant.omega[0] = 20.0
+    plant = IdealPlant(floor, [PHYSICAL], [[]], 0.001, faults=[WheelFaults(free_dead, np.zeros_like(free_dead))]).member(0)
+    plant.plant.omega[0, 0] = 20.0  # member 0, wheel 0
     plant.step(np.full(floor.n_wheels, 1.0), 0.001)  # one 1 ms step: a 1 V command must not reach an open circuit
     w = PHYSICAL.wheel
     assert plant.wheel_speeds_rad_s()[0] == pytest.approx(20.0 * math.exp(-0.001 * w.axle_damping_nm_s_per_rad / w.inertia_kg_m2), rel=1e-12)
 
     s2 = load_scenario(ROOT / "scenarios/faults/seized_wheels.toml")
     seized = wheel_faults(s2).seized
-    p = IdealPlant(s2.floor, PAPER, [pk.body for pk in s2.packages], 0.01, faults=wheel_faults(s2))
+    p = IdealPlant(s2.floor, [PAPER], [[pk.body for pk in s2.packages]], 0.01, faults=[wheel_faults(s2)]).member(0)
     for _ in range(50):
         p.step(np.full(s2.floor.n_wheels, 2.0), 0.01)
     assert np.all(p.wheel_speeds_rad_s()[seized] == 0.0)
     free = ~seized
-    free[np.concatenate(p.wheels_under_package)] = False
+    free[np.concatenate(s2.floor.wheels_under(p.package_poses(), p.size_xy))] = False  # under the boxes now
     assert np.all(p.wheel_speeds_rad_s()[free] > 10.0)  # the others spin up towards 40.6 rad/s at 2 V
 
 
@@ -113,7 +113,7 @@ def test_a_seized_wheel_brakes_a_package_sliding_over_it():
     seized[under[floor.wheel_type[under] == 1]] = True  # the wheels driving along -y
     speeds = []
     for faults in (WheelFaults.none(floor.n_wheels), WheelFaults(np.zeros(floor.n_wheels, bool), seized)):
-        plant = IdealPlant(floor, PHYSICAL, [body], 0.01, faults=faults)
+        plant = IdealPlant(floor, [PHYSICAL], [[body]], 0.01, faults=[faults]).member(0)
         volts = np.zeros(floor.n_wheels)
         volts[under] = floor.wheel_drive_xy[under] @ np.array([0.0, 0.3])
         for _ in range(30):
@@ -144,7 +144,7 @@ def test_soak_first_minute_is_stable_and_delivers(engine):
 
 
 def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatch, capsys):
-    original = IdealPlant.package_poses
+    original = IdealMember.package_poses  # what the run loop reads of a member of the ideal engine
     original_step = IdealPlant.step
     steps = {"n": 0}
 
@@ -160,7 +160,7 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
 
     monkeypatch.setattr(IdealPlant, "step", counting_step)
 
-    monkeypatch.setattr(IdealPlant, "package_poses", poisoned)
+    monkeypatch.setattr(IdealMember, "package_poses", poisoned)
     code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--engine", "ideal", "--out", str(tmp_path), "--no-record"])
     assert code == 1
     metrics = json.loads((tmp_path / "fstc_case1.ideal.metrics.json").read_text())

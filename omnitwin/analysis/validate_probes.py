@@ -144,17 +144,17 @@ def _transient_one(params: ConveyorParams, step_s: float, deg: float) -> dict:
     unit = CLUSTER.wheel_drive_xy @ u
     target = min(TRANSIENT_SPEED_M_S, noslip_speed_cap(params))
     voltages = unit * (target / float(noslip_steady_state(params, CLUSTER, wheels, unit) @ u))
-    ideal = IdealPlant(CLUSTER, params, [dataclasses.replace(PACKAGE, start_xyyaw=tuple(plant.package_poses()[0]))], step_s=step_s)
+    ideal = IdealPlant(CLUSTER, [params], [[dataclasses.replace(PACKAGE, start_xyyaw=tuple(plant.package_poses()[0]))]], step_s=step_s)  # one member
     samples = {round(t / step_s): t for t in TRANSIENT_SAMPLES_S}
     out: dict = {"direction_deg": deg, "error_pct_at": {}, "friction_power_max_w": -math.inf, "steps_positive_power": 0}
     for k in range(1, max(samples) + 1):
         plant.step(voltages, step_s)
-        ideal.step(voltages, step_s)
+        ideal.step(voltages[None], step_s)
         power = plant.package_friction(0)["power_w"]
         out["friction_power_max_w"] = max(out["friction_power_max_w"], power)
         out["steps_positive_power"] += int(power > POSITIVE_POWER_W)
         if k in samples:
-            v_twin, v_ode = float(plant.package_velocities()[0] @ u), float(ideal.package_velocities()[0] @ u)
+            v_twin, v_ode = float(plant.package_velocities()[0] @ u), float(ideal.package_velocities()[0, 0] @ u)
             out["error_pct_at"][f"{round(1e3 * samples[k])}ms"] = 100 * (v_twin / v_ode - 1)
     out["warnings"] = plant.warning_count()
     return out

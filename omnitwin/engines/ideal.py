@@ -21,6 +21,22 @@ but its wheel still rolls with the package (inertia, zeta). A seized hub cannot 
 cannot hold there: the package slides over it and kinetic Coulomb friction mu_c N acts against the
 slip along d_j, with N = m g / (wheels under the package) and the sign smoothed over 1 cm/s.
 That force is evaluated at the start of each step and held (explicit), a documented approximation.
+
+Members: one :class:`IdealPlant` steps B runs of one floor together (a single run is B = 1), one
+vectorised call per stage. Member b evolves as it would alone, bit for bit: every operation is
+elementwise along the member axis, and the few reductions see each member's numbers in the same
+order whatever B is:
+
+* sums of currents and voltages per wheel type: one ``np.bincount`` over (package, type) keys,
+  each key's wheels in ascending order (bincount adds sequentially);
+* the 7-state ZOH update of every package: stacked ``matmul`` of its (7, 7) and (7, 5) matrices,
+  one gemv per package;
+* the rolling wheels' speeds ``D_rolling @ v``: gemv results depend on the row count, so packages
+  are grouped by their number of rolling wheels and each group is one stacked call of that size;
+* free wheels: one (2, 2) @ (2, F) gemm per parameter set, whose columns do not depend on F.
+
+tests/test_batch.py compares every logged array and the metrics of B members with == against the
+same members run one at a time.
 """
 
 from __future__ import annotations
@@ -33,47 +49,37 @@ from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.freewheel import free_wheel_system, zero_order_hold
 from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
+from omnitwin.model.footprints import FootprintIndex
 from omnitwin.model.params import ConveyorParams
 
+GRAVITY_M_S2 = 9.81
 
-class IdealPlant:
-    """Plant protocol implementation of the paper's ideal model (see module docstring)."""
 
-    def __init__(self, floor: Floor, params: ConveyorParams, packages: list[BoxBody], step_s: float, faults: WheelFaults | None = None) -> None:
-        self.floor = floor
-        self.params = params
-        self.step_s = step_s
-        self.time_s = 0.0
-        self.bodies = packages
-        n = len(packages)
-        self.mass_kg = np.array([p.mass_kg for p in packages], dtype=float)
-        self.size_xy = np.array([p.size_xy for p in packages], dtype=float).reshape(n, 2)
-        self.pose = np.array([p.start_xyyaw for p in packages], dtype=float).reshape(n, 3)
-        self.velocity = np.zeros((n, 2))
-        self.omega = np.zeros(floor.n_wheels)
-        self.current = np.zeros(floor.n_wheels)
-        self._package_cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+class IdealModel:
+    """One parameter set's discretised eq. 1-4 at step_s: the free wheels' 2 x 2 ZOH and, cached per
+    (rolling, live, mass), the ZOH of a package with the wheels rolling on it."""
+
+    def __init__(self, floor: Floor, params: ConveyorParams, step_s: float) -> None:
+        self.floor, self.params, self.step_s = floor, params, step_s
+        self.cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
         m = params.motor
-        self._free_phi, self._free_gamma = zero_order_hold(*free_wheel_system(params), step_s)
-        self._deviation_decay = math.exp(-step_s * m.resistance_ohm / m.inductance_h)
+        self.free_phi, self.free_gamma = zero_order_hold(*free_wheel_system(params), step_s)
+        self.deviation_decay = math.exp(-step_s * m.resistance_ohm / m.inductance_h)
+        self.coast_decay = math.exp(-step_s * params.wheel.axle_damping_nm_s_per_rad / params.wheel.inertia_kg_m2)
         drive = floor.module.drive_directions_xy
         axle = floor.module.axle_directions_xy
         self._dd = np.einsum("ji,jk->jik", drive, drive)  # (3, 2, 2) d_j d_j^T
         self._aa = np.einsum("ji,jk->jik", axle, axle)
-        self.wheels_under_package: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * n
-        self.faults = faults or WheelFaults.none(floor.n_wheels)
-        self._live = ~(self.faults.dead | self.faults.seized)
-        self._coast_decay = math.exp(-step_s * params.wheel.axle_damping_nm_s_per_rad / params.wheel.inertia_kg_m2)
 
     # -- the linear system of one package and the wheels rolling on it --------------------------
-    def _package_system(self, rolling: tuple[int, ...], live: tuple[int, ...], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
+    def package_system(self, rolling: tuple[int, ...], live: tuple[int, ...], mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
         """ZOH of one package with `rolling` wheels per type rolling on it, `live` of them driven.
 
         State: x, y, vx, vy, S_0, S_1, S_2 (sums of live currents); input: U_0..U_2 (sums of live
         voltages), Fx, Fy (external force, e.g. friction from a seized hub).
         """
         key = (rolling, live, mass_kg)
-        cached = self._package_cache.get(key)
+        cached = self.cache.get(key)
         if cached is not None:
             return cached
         m, w, f = self.params.motor, self.params.wheel, self.params.friction
@@ -95,76 +101,184 @@ class IdealPlant:
         b[4:7, 0:3] = np.eye(3) / m.inductance_h
         b[2:4, 3:5] = inv_mass
         result = zero_order_hold(a, b, self.step_s)
-        self._package_cache[key] = result
+        self.cache[key] = result
         return result
 
-    def _assign_wheels(self) -> list[np.ndarray]:
-        sets = self.floor.wheels_under(self.pose, self.size_xy)
-        # a wheel under two overlapping footprints rolls with the package whose centre is nearer
-        owner = self.floor.wheel_owners(sets, self.pose[:, :2])
-        return [idx[owner[idx] == p] for p, idx in enumerate(sets)]
 
+class IdealPlant:
+    """B members x n packages of the ideal model on one floor; arrays are (B, n, ...) or (B, n_wheels)."""
+
+    def __init__(
+        self,
+        floor: Floor,
+        params: list[ConveyorParams],
+        packages: list[list[BoxBody]],
+        step_s: float,
+        faults: list[WheelFaults] | None = None,
+    ) -> None:
+        b, n, w = len(packages), len(packages[0]) if packages else 0, floor.n_wheels
+        if b < 1 or any(len(p) != n for p in packages) or len(params) != b:
+            raise ValueError("every member needs the same number of packages and one parameter set")
+        self.floor, self.step_s, self.time_s = floor, step_s, 0.0
+        self.members, self.n = b, n
+        faults = faults or [WheelFaults.none(w)] * b
+        # one IdealModel per distinct parameter set: its ZOH matrices and caches, shared
+        self._models: list[IdealModel] = []
+        self.model_of = np.zeros(b, dtype=np.int64)
+        for i, p in enumerate(params):
+            found = next((k for k, m in enumerate(self._models) if m.params == p), None)
+            if found is None:
+                found = len(self._models)
+                self._models.append(IdealModel(floor, p, step_s))
+            self.model_of[i] = found
+        self.starts = [np.array([box.start_xyyaw for box in member], dtype=float).reshape(n, 3) for member in packages]
+        flat = [box for member in packages for box in member]
+        self.mass_kg = np.array([box.mass_kg for box in flat], dtype=float)
+        self.size_xy = np.array([box.size_xy for box in flat], dtype=float).reshape(b * n, 2)
+        self.pose = np.array([box.start_xyyaw for box in flat], dtype=float).reshape(b * n, 3)
+        self.velocity = np.zeros((b * n, 2))
+        self.omega = np.zeros((b, w))
+        self.current = np.zeros((b, w))
+        self.dead = np.stack([f.dead for f in faults])
+        self.seized = np.stack([f.seized for f in faults])
+        self.live = ~(self.dead | self.seized)
+        self.any_faults = any(f.any for f in faults)
+        half = max((0.5 * float(np.hypot(*box.size_xy)) for box in flat), default=0.5)
+        self.footprints = FootprintIndex(floor, half)
+        self.member_of = np.repeat(np.arange(b), n)
+        self.wheels_under_count = np.zeros((b, n), dtype=np.int64)
+        self._systems: dict[tuple, int] = {}
+        self._phi = np.zeros((0, 7, 7))
+        self._gamma = np.zeros((0, 7, 5))
+        r = [m.params.motor.resistance_ohm for m in self._models]
+        self._resistance = np.array(r)[self.model_of][self.member_of]
+        self._decay = np.array([m.deviation_decay for m in self._models])[self.model_of][self.member_of]
+        self._radius = np.array([m.params.wheel.radius_m for m in self._models])[self.model_of][self.member_of]
+
+    # -- helpers ------------------------------------------------------------------------------------
+    def _system_index(self, rolling: np.ndarray, live: np.ndarray) -> np.ndarray:
+        """Index into the stacked ZOH matrices of each package's (rolling, live, mass, params)."""
+        model = self.model_of[self.member_of]
+        keys = np.column_stack([rolling, live, self.mass_kg.view(np.int64), model])
+        unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+        index = np.empty(len(unique), dtype=np.int64)
+        for u, row in enumerate(unique):
+            key = tuple(int(v) for v in row)
+            found = self._systems.get(key)
+            if found is None:
+                p = int(np.flatnonzero(inverse.reshape(-1) == u)[0])
+                phi, gamma = self._models[key[7]].package_system(tuple(key[0:3]), tuple(key[3:6]), float(self.mass_kg[p]))
+                found = self._systems[key] = len(self._phi)
+                self._phi = np.concatenate([self._phi, phi[None]])
+                self._gamma = np.concatenate([self._gamma, gamma[None]])
+            index[u] = found
+        return index[inverse.reshape(-1)]
+
+    def _free_wheels(self, under: np.ndarray, voltages: np.ndarray) -> None:
+        """Every wheel through the free 2 x 2 ZOH (gemm columns do not depend on the others),
+        kept only where the wheel is free and driven."""
+        free = ~under & self.live
+        for k, model in enumerate(self._models):
+            rows = slice(None) if len(self._models) == 1 else self.model_of == k
+            state = np.stack([self.omega[rows].reshape(-1), self.current[rows].reshape(-1)])
+            new = model.free_phi @ state + model.free_gamma @ voltages[rows].reshape(1, -1)
+            shape = self.omega[rows].shape
+            self.omega[rows] = np.where(free[rows], new[0].reshape(shape), self.omega[rows])
+            self.current[rows] = np.where(free[rows], new[1].reshape(shape), self.current[rows])
+        if self.any_faults:
+            coast = np.array([m.coast_decay for m in self._models])[self.model_of]
+            dead_free = ~under & self.dead
+            self.omega[dead_free] *= np.broadcast_to(coast[:, None], dead_free.shape)[dead_free]
+            self.omega[self.seized] = 0.0
+
+    def _seized_force(self, owned: np.ndarray, sets: np.ndarray, seized: np.ndarray) -> np.ndarray:
+        force = np.zeros((len(sets), 2))
+        for p in np.flatnonzero(np.any(seized, axis=1)):
+            model = self._models[self.model_of[self.member_of[p]]]
+            wheels = sets[p][seized[p]]
+            normal = self.mass_kg[p] * GRAVITY_M_S2 / int(np.count_nonzero(owned[p]))
+            drive = self.floor.wheel_drive_xy[wheels]
+            slip = drive @ self.velocity[p]
+            force[p] = -model.params.friction.contact_friction * normal * (np.tanh(slip / 0.01) @ drive)
+        return force
+
+    def _rolling_speeds(self, sets: np.ndarray, rolling: np.ndarray) -> None:
+        """omega = D_rolling v / r_W, one stacked gemv per rolling-wheel count (see module doc)."""
+        w = self.floor.n_wheels
+        packed = np.sort(np.where(rolling, sets, w), axis=1)
+        counts = rolling.sum(axis=1)
+        drive = np.concatenate([self.floor.wheel_drive_xy, np.zeros((1, 2))])
+        for k in np.unique(counts):
+            if k == 0:
+                continue
+            rows = np.flatnonzero(counts == k)
+            wheels = packed[rows, :k]
+            speeds = np.matmul(drive[wheels], self.velocity[rows][:, :, None])[..., 0] / self._radius[rows][:, None]
+            self.omega[self.member_of[rows][:, None], wheels] = speeds
+
+    # -- one physics step -------------------------------------------------------------------------
     def _advance(self, voltages: np.ndarray) -> None:
-        m = self.params.motor
-        sets = self._assign_wheels()
-        under = np.zeros(self.floor.n_wheels, dtype=bool)
-        for idx in sets:
-            under[idx] = True
-        # free, driven wheels: exact 2x2 update of eq. 3-4, vectorised
-        free = ~under & self._live
-        state = np.stack([self.omega[free], self.current[free]])
-        new = self._free_phi @ state + self._free_gamma @ voltages[free][None]
-        self.omega[free], self.current[free] = new[0], new[1]
-        if self.faults.any:
-            # open circuit: a dead free wheel coasts under zeta alone (exact); a seized hub stands
-            dead_free = ~under & self.faults.dead
-            self.omega[dead_free] *= self._coast_decay
-            self.omega[self.faults.seized] = 0.0
-        types = self.floor.wheel_type
-        r_w = self.params.wheel.radius_m
-        gravity = 9.81
-        for p, idx in enumerate(sets):
-            seized = idx[self.faults.seized[idx]]
-            rolling = idx[~self.faults.seized[idx]]
-            live = idx[self._live[idx]]
-            t_live = types[live]
-            n_live = np.bincount(t_live, minlength=3)
-            counts_roll = tuple(int(c) for c in np.bincount(types[rolling], minlength=3))
-            phi, gamma = self._package_system(counts_roll, tuple(int(c) for c in n_live), float(self.mass_kg[p]))
-            n_j = np.maximum(n_live, 1)
-            s = np.bincount(t_live, weights=self.current[live], minlength=3)
-            u = np.bincount(t_live, weights=voltages[live], minlength=3)
-            deviation = self.current[live] - (s / n_j)[t_live]
-            force = np.zeros(2)
-            if len(seized):
-                normal = self.mass_kg[p] * gravity / len(idx)
-                drive = self.floor.wheel_drive_xy[seized]
-                slip = drive @ self.velocity[p]
-                force = -self.params.friction.contact_friction * normal * (np.tanh(slip / 0.01) @ drive)
-            x = np.concatenate([self.pose[p, :2], self.velocity[p], s])
-            x = phi @ x + gamma @ np.concatenate([u, force])
-            self.pose[p, :2], self.velocity[p] = x[0:2], x[2:4]
-            target = (voltages[live] - (u / n_j)[t_live]) / m.resistance_ohm
-            deviation = self._deviation_decay * deviation + (1.0 - self._deviation_decay) * target
-            self.current[live] = (x[4:7] / n_j)[t_live] + deviation
-            self.omega[rolling] = self.floor.wheel_drive_xy[rolling] @ self.velocity[p] / r_w
-        self.wheels_under_package = sets
+        b, n, w = self.members, self.n, self.floor.n_wheels
+        if n == 0:  # a floor without packages: every wheel is free
+            self._free_wheels(np.zeros((b, w), dtype=bool), voltages)
+            self.time_s += self.step_s
+            return
+        sets = self.footprints.wheels_under(self.pose, self.size_xy)
+        owner = self.footprints.owners(sets, self.pose[:, :2], n)
+        member = self.member_of[:, None]
+        safe = np.minimum(sets, w - 1)
+        owned = (sets < w) & (owner[member, safe] == (np.arange(b * n) % n)[:, None])
+        self.wheels_under_count = owned.sum(axis=1).reshape(b, n)
+        self._free_wheels(owner >= 0, voltages)
+        seized = owned & self.seized[member, safe]
+        rolling = owned & ~seized
+        live = owned & self.live[member, safe]
+        types = self.floor.wheel_type[safe]
+        key = np.arange(b * n)[:, None] * 3 + types
+        n_live = np.bincount(key[live], minlength=3 * b * n).reshape(-1, 3)
+        n_roll = np.bincount(key[rolling], minlength=3 * b * n).reshape(-1, 3)
+        system = self._system_index(n_roll, n_live)
+        n_j = np.maximum(n_live, 1)
+        wheel_member, wheel = np.broadcast_to(member, sets.shape)[live], sets[live]
+        current, volts = self.current[wheel_member, wheel], voltages[wheel_member, wheel]
+        s = np.bincount(key[live], weights=current, minlength=3 * b * n).reshape(-1, 3)
+        u = np.bincount(key[live], weights=volts, minlength=3 * b * n).reshape(-1, 3)
+        owner_of = np.broadcast_to(np.arange(b * n)[:, None], sets.shape)[live]
+        t_live = types[live]
+        deviation = current - (s / n_j)[owner_of, t_live]
+        force = self._seized_force(owned, sets, seized) if self.any_faults else np.zeros((b * n, 2))
+        x = np.concatenate([self.pose[:, :2], self.velocity, s], axis=1)
+        drive_in = np.concatenate([u, force], axis=1)
+        x = (np.matmul(self._phi[system], x[:, :, None]) + np.matmul(self._gamma[system], drive_in[:, :, None]))[..., 0]
+        self.pose[:, :2], self.velocity = x[:, 0:2], x[:, 2:4].copy()
+        target = (volts - (u / n_j)[owner_of, t_live]) / self._resistance[owner_of]
+        decay = self._decay[owner_of]
+        deviation = decay * deviation + (1.0 - decay) * target
+        self.current[wheel_member, wheel] = (x[:, 4:7] / n_j)[owner_of, t_live] + deviation
+        self._rolling_speeds(sets, rolling)
         self.time_s += self.step_s
 
-    # -- Plant protocol ---------------------------------------------------------------------------
+    # -- the plant, with a member axis --------------------------------------------------------------
     def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
+        """Hold (B, n_wheels) voltages [V] for duration_s [s]."""
         for _ in range(whole_steps(duration_s, self.step_s)):
             self._advance(wheel_voltages_v)
 
-    def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
-        self.pose[i] = xyyaw
-        self.velocity[i] = 0.0
+    def place_package(self, member: int, i: int, xyyaw: tuple[float, float, float]) -> None:
+        self.pose[member * self.n + i] = xyyaw
+        self.velocity[member * self.n + i] = 0.0
+
+    def reset_member(self, member: int, poses: np.ndarray) -> None:
+        """Park an aborted member out of harm's way: its numbers are no longer used."""
+        rows = slice(member * self.n, (member + 1) * self.n)
+        self.pose[rows], self.velocity[rows] = poses, 0.0
+        self.omega[member], self.current[member] = 0.0, 0.0
 
     def package_poses(self) -> np.ndarray:
-        return self.pose.copy()
+        return self.pose.reshape(self.members, self.n, 3).copy()
 
     def package_velocities(self) -> np.ndarray:
-        return self.velocity.copy()
+        return self.velocity.reshape(self.members, self.n, 2).copy()
 
     def wheel_speeds_rad_s(self) -> np.ndarray:
         return self.omega.copy()
@@ -173,7 +287,59 @@ class IdealPlant:
         return self.current.copy()
 
     def diagnostics(self) -> dict[str, np.ndarray]:
-        return {"wheels_under_count": np.array([len(s) for s in self.wheels_under_package])}
+        return {"wheels_under_count": self.wheels_under_count.copy()}
+
+    def warning_count(self) -> int:
+        return 0
+
+    def close(self) -> None:
+        for m in self._models:
+            m.cache.clear()
+
+    def member(self, b: int) -> IdealMember:
+        """Member b as a one-member :class:`omnitwin.engines.plant.Plant` (the run loop's view)."""
+        return IdealMember(self, b)
+
+
+class IdealMember:
+    """Member b of an :class:`IdealPlant` as a one-member Plant. A plant of B > 1 members steps
+    them all at once (``IdealPlant.step``, the run loop's call); the member of a one-member plant
+    steps it itself, so ``IdealPlant(floor, [params], [bodies], step_s).member(0)`` is a single run's plant."""
+
+    def __init__(self, plant: IdealPlant, b: int) -> None:
+        self.plant, self.b = plant, b
+        self._rows = slice(b * plant.n, (b + 1) * plant.n)
+
+    @property
+    def time_s(self) -> float:
+        return self.plant.time_s
+
+    def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
+        if self.plant.members != 1:
+            raise RuntimeError("a member of a plant of several is stepped with its whole IdealPlant (IdealPlant.step)")
+        self.plant.step(np.asarray(wheel_voltages_v, dtype=float)[None], duration_s)
+
+    @property
+    def size_xy(self) -> np.ndarray:
+        return self.plant.size_xy[self._rows]
+
+    def place_package(self, i: int, xyyaw: tuple[float, float, float]) -> None:
+        self.plant.place_package(self.b, i, xyyaw)
+
+    def package_poses(self) -> np.ndarray:
+        return self.plant.pose[self._rows].copy()
+
+    def package_velocities(self) -> np.ndarray:
+        return self.plant.velocity[self._rows].copy()
+
+    def wheel_speeds_rad_s(self) -> np.ndarray:
+        return self.plant.omega[self.b].copy()
+
+    def wheel_currents_a(self) -> np.ndarray:
+        return self.plant.current[self.b].copy()
+
+    def diagnostics(self) -> dict[str, np.ndarray]:
+        return {"wheels_under_count": self.plant.wheels_under_count[self.b].copy()}
 
     def warning_count(self) -> int:
         return 0  # exact discretisation: nothing to warn about
@@ -182,4 +348,4 @@ class IdealPlant:
         return None
 
     def close(self) -> None:
-        self._package_cache.clear()
+        pass  # the plant is closed once, by its owner

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from omnitwin.model.footprints import BatchFootprints
+from omnitwin.model.footprints import FootprintIndex
 from omnitwin.model.geometry import nearest_owner
 from omnitwin.model.params import ModuleGeometry
 
@@ -76,7 +76,7 @@ class Floor:
     _grid_shape: tuple = field(init=False, repr=False, compare=False)
     _grid_order: np.ndarray = field(init=False, repr=False, compare=False)
     _grid_starts: np.ndarray = field(init=False, repr=False, compare=False)
-    _footprint_index: dict = field(init=False, repr=False, compare=False)  # largest half-diagonal [m] -> BatchFootprints
+    _footprint_index: dict = field(init=False, repr=False, compare=False)  # largest half-diagonal [m] -> FootprintIndex
 
     @property
     def n_modules(self) -> int:
@@ -123,12 +123,18 @@ class Floor:
             raise ValueError(f"{len(pose_xyyaw)} poses and {len(size_xy)} sizes")
         if len(pose_xyyaw) == 0:
             return []
+        sets = self.footprint_index(size_xy).wheels_under(pose_xyyaw, size_xy)
+        return [row[row < self.n_wheels] for row in sets]
+
+    def footprint_index(self, size_xy: np.ndarray) -> FootprintIndex:
+        """The floor's footprint index for packages up to these (n, 2) sizes [m] (cached per reach):
+        padded wheel sets of many packages at once, and their owners (omnitwin/model/footprints.py)."""
+        size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))
         reach = float(np.max(np.hypot(0.5 * size_xy[:, 0], 0.5 * size_xy[:, 1])))
         index = self._footprint_index.get(reach)
         if index is None:
-            index = self._footprint_index[reach] = BatchFootprints(self, reach)
-        sets = index.wheels_under(pose_xyyaw, size_xy)
-        return [row[row < self.n_wheels] for row in sets]
+            index = self._footprint_index[reach] = FootprintIndex(self, reach)
+        return index
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)

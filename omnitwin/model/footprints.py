@@ -15,6 +15,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from omnitwin.model.geometry import nearest_owners
+
 if TYPE_CHECKING:  # Floor builds its own index: a runtime import would be a cycle
     from omnitwin.model.floor import Floor
 
@@ -24,7 +26,7 @@ _QUAD_DJ = np.array([0, 0, 1, 1], dtype=np.int64)
 MIN_CELL_M = 0.5  # tiny boxes must not make a grid of millions of cells (each holds a few modules then)
 
 
-class BatchFootprints:
+class FootprintIndex:
     """Padded wheel sets of P footprints on one floor (packages of at most ``max_half_diagonal_m``)."""
 
     def __init__(self, floor: Floor, max_half_diagonal_m: float) -> None:
@@ -73,25 +75,6 @@ class BatchFootprints:
         return sets[:, :width]
 
     def owners(self, sets: np.ndarray, centres_xy: np.ndarray, packages_per_member: int) -> np.ndarray:
-        """(B, n_wheels) index (within its member) of the package owning each wheel, -1: none.
-
-        The rule of ``omnitwin.model.geometry.nearest_owner``: the nearest centre wins, the
-        first package on a tie (its loop takes a wheel only at a strictly smaller distance)."""
-        n = packages_per_member
-        count, w = len(sets), self.n_wheels
-        members = count // n if n else 0
-        owner = np.full(members * w, -1, dtype=np.int64)
-        valid = sets < w
-        if not np.any(valid):
-            return owner.reshape(members, w)
-        xy = self.wheel_xy[sets]
-        dist = np.hypot(xy[..., 0] - centres_xy[:, None, 0], xy[..., 1] - centres_xy[:, None, 1])
-        valid &= dist < np.inf  # NaN and inf never own a wheel, as in nearest_owner
-        package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
-        key = (package // n) * w + sets[valid]
-        local = package % n
-        order = np.lexsort((local, dist[valid], key))
-        first = np.ones(len(order), dtype=bool)
-        first[1:] = key[order][1:] != key[order][:-1]
-        owner[key[order][first]] = local[order][first]
-        return owner.reshape(members, w)
+        """(B, n_wheels) index (within its member) of the package owning each wheel, -1: none
+        (:func:`omnitwin.model.geometry.nearest_owners`: the nearest centre wins, the first package on a tie)."""
+        return nearest_owners(sets, self.wheel_xy, centres_xy, packages_per_member, self.n_wheels)

@@ -68,22 +68,38 @@ def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.where(rectangles_overlap(a, b), 0.0, dist)
 
 
-def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
-    """(n_wheels,) index of the package each wheel belongs to (-1: none); a wheel in two sets
-    goes to the package whose centre is nearer, the first package on a tie (a NaN or infinite
-    distance never owns). One vectorised pass: the distances are the per-package ones, element for element."""
-    owner = np.full(n_wheels, -1, dtype=np.int64)
-    lengths = [len(idx) for idx in wheel_sets]
-    if not any(lengths):
-        return owner
-    wheels = np.concatenate(wheel_sets).astype(np.int64, copy=False)
-    package = np.repeat(np.arange(len(wheel_sets)), lengths)
-    d = wheel_xy[wheels] - np.asarray(centres_xy, dtype=float)[package]
-    dist = np.hypot(d[:, 0], d[:, 1])
-    keep = dist < np.inf  # NaN and inf never own a wheel (the loop's "nearer than the best so far")
-    wheels, package, dist = wheels[keep], package[keep], dist[keep]
+def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
+    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none).
+
+    sets (P, K): the wheels under each of P = B x n footprints, padded with n_wheels; centres_xy
+    (P, 2). A wheel in two sets of one member goes to the package whose centre is nearer, the first
+    package on a tie (a NaN or infinite distance never owns). The one owner rule of the project:
+    the floor's, the ideal engine's and the controllers' queries all come here."""
+    n, count = packages_per_member, len(sets)
+    members = count // n if n else 0
+    owner = np.full(members * n_wheels, -1, dtype=np.int64)
+    valid = sets < n_wheels
+    if not np.any(valid):
+        return owner.reshape(members, n_wheels)
+    xy = np.asarray(wheel_xy, dtype=float)[np.where(valid, sets, 0)]
+    centres = np.asarray(centres_xy, dtype=float)
+    dist = np.hypot(xy[..., 0] - centres[:, None, 0], xy[..., 1] - centres[:, None, 1])
+    valid &= dist < np.inf  # NaN and inf never own a wheel (the loop's "nearer than the best so far")
+    package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
+    wheels = (package // n) * n_wheels + sets[valid]  # one key per (member, wheel)
+    dist = dist[valid]
     order = np.lexsort((package, dist, wheels))  # by wheel, then nearest, then first package
     first = np.ones(len(order), dtype=bool)
     first[1:] = wheels[order][1:] != wheels[order][:-1]
-    owner[wheels[order][first]] = package[order][first]
-    return owner
+    owner[wheels[order][first]] = (package % n)[order][first]
+    return owner.reshape(members, n_wheels)
+
+
+def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:
+    """(n_wheels,) :func:`nearest_owners` of one member whose wheel sets come as n index arrays."""
+    if not any(len(idx) for idx in wheel_sets):
+        return np.full(n_wheels, -1, dtype=np.int64)
+    padded = np.full((len(wheel_sets), max(len(idx) for idx in wheel_sets)), n_wheels, dtype=np.int64)
+    for p, idx in enumerate(wheel_sets):
+        padded[p, : len(idx)] = idx
+    return nearest_owners(padded, wheel_xy, centres_xy, len(wheel_sets), n_wheels)[0]

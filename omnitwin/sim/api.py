@@ -125,30 +125,35 @@ class Allocation:
 
 
 def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray) -> list[Allocation]:
-    """Each member's :class:`Allocation` of an action; measured_xyyaw (B, n, 3)."""
+    """Each member's :class:`Allocation` of an action; measured_xyyaw (B, n, 3). One footprint
+    query and one owner pass for all B x n measured footprints."""
     n, w = measured_xyyaw.shape[1], floor.n_wheels
-    out = []
+    flat = np.asarray(measured_xyyaw, dtype=float).reshape(-1, 3)
+    if n:
+        sizes = np.tile(np.asarray(sizes_xy, dtype=float).reshape(n, 2), (members, 1))
+        index = floor.footprint_index(sizes)
+        sets = index.wheels_under(flat, sizes)
+        owner = index.owners(sets, flat[:, :2], n)
+    else:
+        sets, owner = np.zeros((0, 0), dtype=np.int64), np.full((members, w), -1, dtype=np.int64)
+    wheel_sets = [row[row < w] for row in sets]
     if isinstance(action, PackageCommands):
         u = np.asarray(action.u, dtype=float)
         cols = u.shape[-1] if u.ndim else 0
         if cols not in (2, 3):
             raise ActionError(f"PackageCommands.u has shape {u.shape}; its last axis must be 2 (u_c) or 3 (u_c and yaw)")
         u = member_rows(u, members, (n, cols), "PackageCommands.u")
-        for b in range(members):
-            sets = floor.wheels_under(measured_xyyaw[b], sizes_xy) if n else []
-            owner = floor.wheel_owners(sets, measured_xyyaw[b, :, :2])
-            volts = allocate_wheel_voltages(u[b, :, :2], owner, floor.wheel_drive_xy)
-            if cols == 3:
-                owned = owner >= 0
-                r = floor.wheel_xy[owned] - measured_xyyaw[b, owner[owned], :2]
-                d = floor.wheel_drive_xy[owned]
-                volts[owned] += u[b, owner[owned], 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
-            out.append(Allocation(volts, owner, sets, u[b, :, :2].copy()))
+        volts = allocate_wheel_voltages(u[..., :2], owner, floor.wheel_drive_xy)
+        if cols == 3:  # the yaw term: V_j += u_yaw (r_j x d_j), r_j from the owner's measured centre
+            member, wheel = np.nonzero(owner >= 0)
+            package = owner[member, wheel]
+            r = floor.wheel_xy[wheel] - measured_xyyaw[member, package, :2]
+            d = floor.wheel_drive_xy[wheel]
+            volts[member, wheel] += u[member, package, 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
+        commands = u[..., :2].copy()
     elif isinstance(action, WheelVoltages):
-        v = member_rows(action.v, members, (w,), "WheelVoltages.v")
-        for b in range(members):
-            sets = floor.wheels_under(measured_xyyaw[b], sizes_xy) if n else []
-            out.append(Allocation(v[b].copy(), floor.wheel_owners(sets, measured_xyyaw[b, :, :2]), sets, np.zeros((n, 2))))
+        volts = member_rows(action.v, members, (w,), "WheelVoltages.v").copy()
+        commands = np.zeros((members, n, 2))
     else:
         raise ActionError(f"a controller returned {type(action).__name__}; expected PackageCommands or WheelVoltages")
-    return out
+    return [Allocation(volts[b], owner[b], wheel_sets[b * n : (b + 1) * n], commands[b]) for b in range(members)]

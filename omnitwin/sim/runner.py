@@ -16,8 +16,7 @@ from typing import Self
 
 import numpy as np
 
-from controllers.conveyor import ControllerConfig, ControllerSettings, ControlOutput, ConveyorController, Obstacles
-from controllers.pid import PidParams
+from controllers.conveyor import ControlOutput
 from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
@@ -26,12 +25,12 @@ from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Observation, WheelVoltages, allocate
+from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Observation, allocate
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
+from omnitwin.sim.laws import ScenarioControllers
 from omnitwin.sim.plugins import make_controller
-from omnitwin.sim.pose import PoseController, build_pose_controller, uses_pose
 from omnitwin.sim.run_log import (  # noqa: F401  (re-exported: the run's types live in run_log)
     MAX_SPEED_M_S,
     MAX_VOLTAGE_V,
@@ -53,59 +52,18 @@ from omnitwin.sim.run_log import (  # noqa: F401  (re-exported: the run's types 
 from omnitwin.sim.sensing import make_camera
 
 
-def pid_params(scenario: Scenario, params: ConveyorParams, mass_kg: float) -> PidParams:
-    """SIMC PID gains for a package of mass_kg [kg]: its lag is m / mu (eq. 1), its own."""
-    mu = params.friction.package_viscous_n_s_per_m
-    lag_s = mass_kg / mu if mu > 0 else 0.0
-    return PidParams.simc(params.rim_speed_per_volt_m_per_s, lag_s, scenario.control_period_s, scenario.pid_closed_loop_time_constant_s)
-
-
-def build_controller(scenario: Scenario, params: ConveyorParams) -> ConveyorController | PoseController:
-    """The scenario's own control laws: one PoseController, or one ConveyorController (FSTC, PID)."""
-    if uses_pose(scenario):  # issue 17: one PoseController for the whole floor
-        return build_pose_controller(scenario, params)
-    configs = [ControllerConfig(p.controller, p.trajectory, (p.body.length_m, p.body.width_m), p.fica, p.feedforward) for p in scenario.packages]
-    pid = {i: pid_params(scenario, params, p.body.mass_kg) for i, p in enumerate(scenario.packages) if p.controller == "pid"}
-    default_pid = pid_params(scenario, params, scenario.packages[0].body.mass_kg) if scenario.packages else None
-    settings = ControllerSettings(scenario.control_period_s, params.rim_speed_per_volt_m_per_s, fstc=scenario.fstc, pid=default_pid, pid_overrides=pid)
-    obstacles = Obstacles(np.array([o.start_xyyaw[:2] for o in scenario.obstacles]).reshape(-1, 2), np.array([o.width_m for o in scenario.obstacles]))
-    controller = ConveyorController(configs, scenario.floor, settings, obstacles)
-    for i, p in enumerate(scenario.packages):
-        if p.fed:
-            controller.release(i)  # parked until the feed releases it
-    return controller
-
-
-def make_plant(scenario: Scenario, engine: str, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> Plant:
-    """The engine's plant. options go to the MuJoCo plant (layout, use_cache: benchmark levers)."""
-    bodies = [p.body for p in scenario.packages]
+def make_plant(scenario: Scenario, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> MujocoPlant:
+    """The twin's plant for one member. options: layout, use_cache (benchmark levers). The ideal
+    engine's members share one IdealPlant, which :class:`Simulation` builds."""
     faults = wheel_faults(scenario) if faults is None else faults
-    if engine == "ideal":
-        return IdealPlant(scenario.floor, params, bodies, scenario.ideal_step_s, faults=faults)
-    if engine == "mujoco":
-        return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
-    raise ValueError(f"unknown engine {engine!r}; valid: ideal, mujoco")
+    bodies = [p.body for p in scenario.packages]
+    return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
 
 
-class ScenarioControllers:
-    """The scenario's own control laws (FSTC with FICA, PID or pose), one per member, as a
-    :class:`Controller`: ``reset`` builds them afresh, a call steps every running member.
-    ``outputs[b]`` keeps member b's last ControlOutput (reference, FICA, sliding surface) for the log."""
-
-    def __init__(self, scenarios: Sequence[Scenario], params: Sequence[ConveyorParams]) -> None:
-        self.scenarios, self.params = list(scenarios), list(params)
-        self.members: list[ConveyorController | PoseController] = []
-        self.outputs: list[ControlOutput | None] = []
-
-    def reset(self, info: ControllerInfo) -> None:
-        self.members = [build_controller(s, p) for s, p in zip(self.scenarios, self.params, strict=True)]
-        self.outputs = [None] * len(self.members)
-
-    def __call__(self, obs: Observation) -> Action:
-        for b, c in enumerate(self.members):
-            if not obs.done[b]:
-                self.outputs[b] = c.update(obs.time_s, obs.poses[b])
-        return WheelVoltages(np.stack([np.zeros(obs.floor.n_wheels) if o is None else o.wheel_voltages_v for o in self.outputs]))
+def ideal_plant(scenarios: Sequence[Scenario], params: Sequence[ConveyorParams]) -> IdealPlant:
+    """One IdealPlant for B members of one floor and ideal step."""
+    bodies = [[p.body for p in s.packages] for s in scenarios]
+    return IdealPlant(scenarios[0].floor, list(params), bodies, scenarios[0].ideal_step_s, [wheel_faults(s) for s in scenarios])
 
 
 def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xyyaw: np.ndarray) -> ControlOutput:
@@ -129,13 +87,12 @@ def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xy
 class MemberRun:
     """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
 
-    def __init__(self, scenario: Scenario, engine: str, params: ConveyorParams, recorders: tuple[Recorder, ...], clock: StageClock, plant_options: dict | None):
-        check_run_size(scenario)  # before anything is opened: a --duration override may have grown it
+    def __init__(self, scenario: Scenario, engine: str, params: ConveyorParams, recorders: tuple[Recorder, ...], clock: StageClock, plant: Plant):
         self.scenario, self.clock, self.recorders = scenario, clock, recorders
         self.context = RunContext(scenario, engine, params, scenario.seed)
         self.wall_start = time.perf_counter()
         faults = wheel_faults(scenario)
-        self.plant = make_plant(scenario, engine, params, plant_options, faults)
+        self.plant = plant
         self.period = scenario.control_period_s
         self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member))
         self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
@@ -274,6 +231,8 @@ class Simulation:
         for s in self.scenarios[1:]:
             if (s.floor, s.control_period_s, len(s.packages)) != (first.floor, first.control_period_s, len(first.packages)):
                 raise ValueError(f"members must share the floor, control period and packages: {s.name} differs from {first.name}")
+            if engine == "ideal" and s.ideal_step_s != first.ideal_step_s:
+                raise ValueError(f"members on the ideal engine share one physics step: {s.name} has {s.ideal_step_s} s, {first.name} {first.ideal_step_s} s")
         self._recorders = recorders or (lambda b: ())
         self.threads, self.stage_times_s, self.plant_options = max(1, threads), stage_times_s, plant_options
         self.runs: list[MemberRun] = []
@@ -283,6 +242,7 @@ class Simulation:
         self.feed_controllers: Sequence | None = None  # the scenario's own controllers, which a feed assigns packages to
         self.outputs: Sequence[ControlOutput | None] | None = None  # their outputs, logged instead of an allocation's
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
+        self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
         self.info = ControllerInfo(
@@ -312,7 +272,17 @@ class Simulation:
         self.close()
         clock = StageClock(self.stage_times_s)
         pairs = zip(self.scenarios, self.params, strict=True)
-        self.runs = [MemberRun(s, self.engine, p, self._recorders(b), clock, self.plant_options) for b, (s, p) in enumerate(pairs)]
+        for s in self.scenarios:
+            check_run_size(s)  # before any engine is opened: a --duration override may have grown it
+        plants: list[Plant]
+        if self.engine == "ideal":  # one IdealPlant steps every member
+            self._shared = ideal_plant(self.scenarios, self.params)
+            plants = [self._shared.member(b) for b in range(self.members)]
+        elif self.engine == "mujoco":
+            plants = [make_plant(s, p, self.plant_options) for s, p in zip(self.scenarios, self.params, strict=True)]
+        else:
+            raise ValueError(f"unknown engine {self.engine!r}; valid: ideal, mujoco")
+        self.runs = [MemberRun(s, self.engine, p, self._recorders(b), clock, plants[b]) for b, (s, p) in enumerate(pairs)]
         self.results = [None] * self.members
         self.k = 0
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
@@ -361,7 +331,9 @@ class Simulation:
                 out = control_output(allocations[b], run.reference(t)[0], run.measured)
             run.act(self.k, out, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
-        if self._pool is not None and len(advancing) > 1:
+        if self._shared is not None:
+            self._advance_ideal(running)
+        elif self._pool is not None and len(advancing) > 1:
             list(self._pool.map(lambda run: run.advance(self.k), advancing))
         else:
             for run in advancing:
@@ -371,6 +343,21 @@ class Simulation:
             if not self.runs[b].done:
                 self.runs[b].sense(self.k, self._feed_controller(b))
         return self.observation()
+
+    def _advance_ideal(self, running: list[int]) -> None:
+        """One call steps every member of the shared IdealPlant; a member that stopped is parked at its start."""
+        plant = self._shared
+        assert plant is not None
+        volts = np.zeros((self.members, self.info.floor.n_wheels))
+        for b in running:
+            run = self.runs[b]
+            if run.done:
+                plant.reset_member(b, plant.starts[b])
+            else:
+                volts[b] = run.applied_v
+        if any(not self.runs[b].done for b in running):
+            plant.step(volts, self.info.control_period_s)
+        self.runs[running[0]].clock.lap("physics")
 
     def finished(self) -> bool:
         return bool(self.runs) and all(run.done for run in self.runs)
@@ -406,6 +393,9 @@ class Simulation:
                 self.inspect_plant(run.plant)
             run.close()
         self.runs = []
+        if self._shared is not None:
+            self._shared.close()
+            self._shared = None
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
