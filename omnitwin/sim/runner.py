@@ -84,6 +84,15 @@ def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xy
     )
 
 
+def trajectory_key(trajectory: object) -> object:
+    """A trajectory as a cache key: itself where it hashes (a frozen BezierTrajectory: equal curves, one key), else its identity."""
+    try:
+        hash(trajectory)
+    except TypeError:
+        return id(trajectory)
+    return trajectory
+
+
 class MemberRun:
     """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
 
@@ -131,12 +140,17 @@ class MemberRun:
         self.measured = self.camera.measure(t, self.true)
         self.clock.lap("sensing")
 
-    def reference(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """(n, 2) B(t) [m] and B'(t) [m/s]; a package without a trajectory: its measured position, 0."""
+    def reference(self, t_s: float, cache: dict[object, tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
+        """(n, 2) B(t) [m] and B'(t) [m/s]; a package without a trajectory: its measured position, 0.
+        cache: this step's values by trajectory, shared by the members (equal curves are evaluated once)."""
         xy, v = self.measured[:, :2].copy(), np.zeros((len(self.measured), 2))
         for i, tr in enumerate(self.trajectories):
             if tr is not None:
-                xy[i], v[i] = tr.position(t_s), tr.velocity(t_s)
+                key = trajectory_key(tr)
+                found = cache.get(key)
+                if found is None:
+                    found = cache[key] = (tr.position(t_s), tr.velocity(t_s))
+                xy[i], v[i] = found
         return xy, v
 
     def act(self, k: int, control: ControlOutput, stop_requested: bool) -> None:
@@ -243,6 +257,7 @@ class Simulation:
         self.outputs: Sequence[ControlOutput | None] | None = None  # their outputs, logged instead of an allocation's
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
+        self._references: tuple[int, list[tuple[np.ndarray, np.ndarray]]] = (-1, [])  # (step, each member's B(t), B'(t)) of the last observation
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
         self.info = ControllerInfo(
@@ -301,7 +316,9 @@ class Simulation:
 
     def observation(self) -> Observation:
         t = self.k * self.info.control_period_s
-        refs = [run.reference(t) for run in self.runs]
+        cache: dict[object, tuple[np.ndarray, np.ndarray]] = {}
+        refs = [run.reference(t, cache) for run in self.runs]
+        self._references = (self.k, refs)
         return Observation(
             t,
             np.stack([run.measured for run in self.runs]),
@@ -328,7 +345,7 @@ class Simulation:
             out = self.outputs[b] if self.outputs is not None else None
             if out is None:
                 assert allocations is not None
-                out = control_output(allocations[b], run.reference(t)[0], run.measured)
+                out = control_output(allocations[b], self._reference(b, t), run.measured)
             run.act(self.k, out, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
         if self._shared is not None:
@@ -343,6 +360,11 @@ class Simulation:
             if not self.runs[b].done:
                 self.runs[b].sense(self.k, self._feed_controller(b))
         return self.observation()
+
+    def _reference(self, b: int, t: float) -> np.ndarray:
+        """Member b's B(t) at this step: the last observation's, unless the run has moved on since."""
+        k, refs = self._references
+        return refs[b][0] if k == self.k else self.runs[b].reference(t, {})[0]
 
     def _advance_ideal(self, running: list[int]) -> None:
         """One call steps every member of the shared IdealPlant; a member that stopped is parked at its start."""
