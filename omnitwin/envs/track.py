@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -13,6 +14,8 @@ from omnitwin.envs.record import episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES
+from omnitwin.scenario.members import member_scenario
+from omnitwin.scenario.schema import Scenario
 
 __all__ = ["TrackEnv"]
 
@@ -68,7 +71,7 @@ class TrackEnv(gym.Env):
 
     ## Arguments
     ``gymnasium.make("omnitwin/Track-v0", engine="ideal", params=None, scenario=None,
-    split="train", scenario_keys=None, record=None, duration_s=None)``
+    split="train", scenario_keys=None, record=None, duration_s=None, start_offset_m=0.0)``
 
     | Parameter | Default | Description |
     |-----------|---------|-------------|
@@ -79,6 +82,7 @@ class TrackEnv(gym.Env):
     | scenario_keys | None | scenario tables merged over the task's: noise and latency (``sensing``), faults, drive ``limits`` |
     | record | None | a ``.rrd`` path: episode e is recorded as NAME.epE.rrd, with the actions and rewards as series |
     | duration_s | None | the episode's length [s] (truncation); default the task's; curves keep their durations |
+    | start_offset_m | 0.0 | each task's start moved by up to this distance [m] (Starting State) |
 
     ## Version History
     * v0: initial version (omnitwin 0.1.0, Gymnasium 1.4).
@@ -96,12 +100,15 @@ class TrackEnv(gym.Env):
         record: str | Path | None = None,
         duration_s: float | None = None,
         render_mode: str | None = None,
+        start_offset_m: float = 0.0,
     ) -> None:
         if engine not in ENGINES:
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
         if render_mode is not None:
             raise ValueError("Track-v0 does not render; record=PATH writes a Rerun recording")
-        self.engine = engine
+        if not start_offset_m >= 0:
+            raise ValueError(f"start_offset_m must be >= 0, got {start_offset_m!r}")
+        self.engine, self.start_offset_m = engine, float(start_offset_m)
         self.tasks = TaskSource(scenario, split, scenario_keys, params, duration_s)
         if self.tasks.fixed is not None:
             tracked = [p for p in self.tasks.fixed.packages if p.trajectory is not None]
@@ -118,11 +125,28 @@ class TrackEnv(gym.Env):
         super().reset(seed=seed)
         if self.tracker is not None:
             self.tracker.close()
-        task = self.tasks.task(self.np_random, options)
+        task = self._offset(self.tasks.task(self.np_random, options))
+        member = int((options or {}).get("member", 0))
+        if member < 0:
+            raise ValueError(f"member must be >= 0, got {member}")
+        task = member_scenario(task, member)
         self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
         self.episodes += 1
         obs = self.tracker.reset()
         return obs[0].astype(np.float32), {"task": task.name}
+
+    def _offset(self, task: Scenario) -> Scenario:
+        """The task with its start moved by start_offset_m's draw (Starting State); unchanged at 0."""
+        if self.start_offset_m == 0.0:
+            return task
+        distance = self.np_random.uniform(0.0, self.start_offset_m)
+        angle = self.np_random.uniform(-np.pi, np.pi)
+        spec = task.packages[0]
+        x, y, yaw = spec.body.start_xyyaw
+        x = float(np.clip(x + distance * np.cos(angle), 0.0, task.floor.width_m))
+        y = float(np.clip(y + distance * np.sin(angle), 0.0, task.floor.height_m))
+        body = replace(spec.body, start_xyyaw=(x, y, yaw))
+        return replace(task, packages=(replace(spec, body=body), *task.packages[1:]))
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         if self.tracker is None:

@@ -1,0 +1,91 @@
+"""A Track-v0 policy as numpy arrays (no torch): the observation scaling the training used, the MLP's
+forward pass (deterministic mean action), and an episode runner that returns a run's metrics.
+
+Shared by examples/train_track.py (its learning curve evaluates this very forward pass) and
+examples/evaluate_track.py. The .npz holds ``obs_scale`` (14,), ``obs_clip``, the hidden layers
+``w0, b0, w1, b1, ...`` (tanh), the action layer ``w_out, b_out``, ``log_std`` (the training
+policy's exploration noise, unused here) and ``obs_names`` (Track-v0's OBS_NAMES, checked on load).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from omnitwin.envs.core import OBS_NAMES
+from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
+
+# Fixed observation scales (not running statistics: the traction and speed limits are constant
+# within the training tasks, and a running variance of ~0 would blow them up on another parameter
+# set). Errors in 0.5 m / 0.5 rad, velocities in 1 m/s, times in 10 s, mu_c g in 10 m/s^2, the
+# speed limit in 5 m/s; then clipped into [-OBS_CLIP, OBS_CLIP].
+OBS_SCALE = np.array([0.5, 0.5, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 10.0, 10.0, 10.0, 5.0])
+OBS_CLIP = 10.0
+assert len(OBS_SCALE) == len(OBS_NAMES)
+
+
+def scale_obs(obs: np.ndarray, scale: np.ndarray = OBS_SCALE, clip: float = OBS_CLIP) -> np.ndarray:
+    return np.clip(np.asarray(obs, dtype=np.float64) / scale, -clip, clip)
+
+
+class NumpyPolicy:
+    """An exported MLP policy: ``policy(obs)`` -> the deterministic action in [-1, 1]^3."""
+
+    def __init__(self, arrays: dict[str, np.ndarray]) -> None:
+        names = tuple(str(n) for n in arrays["obs_names"])
+        if names != OBS_NAMES:
+            raise ValueError(f"observation names {names} differ from Track-v0's {OBS_NAMES}")
+        self.obs_scale = np.asarray(arrays["obs_scale"], dtype=np.float64)
+        self.obs_clip = float(arrays["obs_clip"])
+        hidden = sorted((k for k in arrays if k.startswith("w") and k[1:].isdigit()), key=lambda k: int(k[1:]))
+        self.hidden = [(np.asarray(arrays[k], dtype=np.float64), np.asarray(arrays["b" + k[1:]], dtype=np.float64)) for k in hidden]
+        self.out = (np.asarray(arrays["w_out"], dtype=np.float64), np.asarray(arrays["b_out"], dtype=np.float64))
+
+    @classmethod
+    def load(cls, path: str | Path) -> NumpyPolicy:
+        with np.load(path, allow_pickle=False) as data:
+            return cls({k: data[k] for k in data.files})
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """(..., 14) raw Track-v0 observations -> (..., 3) actions (the mean, clipped into [-1, 1])."""
+        h = scale_obs(obs, self.obs_scale, self.obs_clip)
+        for w, b in self.hidden:
+            h = np.tanh(h @ w.T + b)
+        w, b = self.out
+        return np.clip(h @ w.T + b, -1.0, 1.0)
+
+
+def run_episode(env, policy: NumpyPolicy, options: dict | None = None, seed: int = 0) -> tuple[dict, float]:
+    """One episode of a single Track-v0 env under the policy: (the run's metrics dict, the return)."""
+    obs, _ = env.reset(seed=seed, options=options)
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(policy(obs).astype(np.float32))
+        total += float(reward)
+        done = terminated or truncated
+    return env.unwrapped.episode_metrics(), total
+
+
+def at_end(package: dict) -> bool:
+    """Ended within the delivery tolerance of the reference's end point (final_error_m: to B(t) at
+    the last step, the end point once the curve is over). Stricter than the project's "delivered"
+    (final *path* error <= 0.1 m), which a box left at rest at a curve's start also meets."""
+    return package["final_error_m"] is not None and package["final_error_m"] <= DELIVERY_TOLERANCE_M
+
+
+def package_summary(metrics: list[dict]) -> dict:
+    """The issue's figures over members' metrics (one tracked package each): rates and medians."""
+    pkgs = [m["packages"][0] for m in metrics]
+    conv = [p["convergence_time_s"] for p in pkgs if p["convergence_time_s"] is not None]
+    loss = [p.get("contact_loss_fraction") for p in pkgs if p.get("contact_loss_fraction") is not None]
+    return {
+        "members": len(pkgs),
+        "delivery_rate": float(np.mean([bool(p["delivered"]) for p in pkgs])),
+        "at_end_rate": float(np.mean([at_end(p) for p in pkgs])),
+        "rms_error_median_m": float(np.median([p["rms_error_m"] for p in pkgs])),
+        "convergence_time_median_s": float(np.median(conv)) if conv else None,
+        "converged": len(conv),
+        "yaw_error_max_deg": float(max(p["yaw_error_max_deg"] for p in pkgs)),
+        "contact_loss_fraction_max": float(max(loss)) if loss else None,
+    }

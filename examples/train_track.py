@@ -1,0 +1,256 @@
+"""Train PPO (stable-baselines3, the [rl] extra) on Track-v0's ideal VectorEnv; export the policy to numpy.
+
+    pip install -e ".[rl]" --extra-index-url https://download.pytorch.org/whl/cpu
+    python examples/train_track.py --timesteps 600000 --out examples/policies/track_ppo.npz \
+        --curve docs/figures/track_ppo_curve
+
+Writes OUT (the MLP's weights and the observation scaling, read by examples/track_policy.py with
+numpy only), CURVE.json (timesteps vs the held-out mean episode return and delivery rate, and the
+training episodes' mean return) and CURVE.png. One core (torch.set_num_threads(1)); seeded: the
+same --seed gives the same policy on one machine.
+
+Training tasks: the generator's "train" split with each start moved up to --start-offset m away
+from its curve (Track-v0's start_offset_m), so the policy also learns to converge from away, as
+the paper's cases start 3.2 m off their reference; env i uses parameter set i of --params, cycled
+(default paper, physical: the paper's 10 V drive, and the physical set's 1.5 m/s rim speed cap and
+mu_c 0.8, which the observation's speed and traction limits tell apart). The learning curve is evaluated on the
+generator's "heldout" split, task seeds CURVE_SEEDS (10..15): disjoint from training, and
+disjoint from the report's held-out tasks (HELD_OUT_SEEDS 0, 1, 2), which nothing here selects on.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+
+import omnitwin.envs
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from track_policy import OBS_CLIP, OBS_SCALE, NumpyPolicy, at_end, run_episode, scale_obs
+
+CURVE_SEEDS = tuple(range(10, 16))  # held-out split tasks of the learning curve (not the report's 0, 1, 2)
+
+
+class TrackSB3VecEnv(VecEnv):
+    """An SB3 VecEnv over Track-v0's native Gymnasium VectorEnv, one native VectorEnv per SB3 env.
+
+    Autoreset: the native VectorEnv is NEXT_STEP (an ended env is reset by the *next* step() call,
+    which ignores that env's action and returns its first observation with reward 0); SB3 expects
+    the same step to reset, returning the new episode's first observation with the last one in
+    ``info["terminal_observation"]`` (and ``TimeLimit.truncated`` for a truncation, which PPO
+    bootstraps). A NEXT_STEP VectorEnv of N envs cannot reset one env without stepping the others,
+    so each SB3 env slot is its own native VectorEnv of one env: when slot i ends, the adapter keeps
+    its final observation as terminal_observation and at once calls that VectorEnv's step() once
+    more (a zero action, ignored): that is exactly its NEXT_STEP autoreset, and its observation is
+    the new episode's first. No transition of an ignored action reaches the rollout buffer.
+    Observations are scaled by OBS_SCALE (track_policy.py), as the exported policy scales them.
+    """
+
+    def __init__(self, num_envs: int, seed: int, params: tuple[str, ...], **env_kwargs) -> None:
+        self.natives = [
+            gym.make_vec("omnitwin/Track-v0", num_envs=1, vectorization_mode="vector_entry_point", engine="ideal", params=params[i % len(params)], **env_kwargs)
+            for i in range(num_envs)
+        ]
+        space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (len(OBS_SCALE),), np.float32)
+        super().__init__(num_envs, space, self.natives[0].single_action_space)
+        self.base_seed = seed
+        self._seeds = [seed + i for i in range(num_envs)]
+        self.actions = np.zeros((num_envs, 3), np.float32)
+        self.returns = np.zeros(num_envs)
+        self.lengths = np.zeros(num_envs, dtype=int)
+
+    def reset(self):
+        obs = [self.natives[i].reset(seed=self._seeds[i])[0][0] for i in range(self.num_envs)]
+        self._reset_seeds()
+        self.returns[:] = 0.0
+        self.lengths[:] = 0
+        return scale_obs(np.stack(obs)).astype(np.float32)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self.actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 3)
+
+    def step_wait(self):
+        obs = np.zeros((self.num_envs, len(OBS_SCALE)), np.float32)
+        rewards = np.zeros(self.num_envs, np.float32)
+        dones = np.zeros(self.num_envs, bool)
+        infos: list[dict] = []
+        for i, native in enumerate(self.natives):
+            o, r, term, trunc, _ = native.step(self.actions[i : i + 1])
+            self.returns[i] += r[0]
+            self.lengths[i] += 1
+            info: dict = {}
+            if term[0] or trunc[0]:
+                info = {"terminal_observation": scale_obs(o[0]).astype(np.float32), "TimeLimit.truncated": bool(trunc[0] and not term[0])}
+                info["episode"] = {"r": float(self.returns[i]), "l": int(self.lengths[i])}
+                self.returns[i], self.lengths[i] = 0.0, 0
+                o, r0, _, _, _ = native.step(np.zeros((1, 3), np.float32))  # the NEXT_STEP autoreset
+                assert r0[0] == 0.0
+            obs[i], rewards[i], dones[i] = scale_obs(o[0]), r[0], bool(term[0] or trunc[0])
+            infos.append(info)
+        return obs, rewards, dones, infos
+
+    def close(self) -> None:
+        for native in self.natives:
+            native.close()
+
+    def get_attr(self, attr_name, indices=None):
+        return [getattr(self.natives[i], attr_name) for i in self._get_indices(indices)]
+
+    def set_attr(self, attr_name, value, indices=None) -> None:
+        for i in self._get_indices(indices):
+            setattr(self.natives[i], attr_name, value)
+
+    def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
+        return [getattr(self.natives[i], method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class, indices=None):
+        return [False for _ in self._get_indices(indices)]
+
+
+def export_policy(model: PPO) -> dict[str, np.ndarray]:
+    """The PPO MLP's actor as numpy arrays (track_policy.py's layout)."""
+    policy = model.policy
+    linears = [m for m in policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)]
+    acts = [m for m in policy.mlp_extractor.policy_net if not isinstance(m, torch.nn.Linear)]
+    assert all(isinstance(a, torch.nn.Tanh) for a in acts), "the export assumes tanh hidden layers"
+    out: dict[str, np.ndarray] = {}
+    for k, lin in enumerate(linears):
+        out[f"w{k}"] = lin.weight.detach().numpy().astype(np.float32)
+        out[f"b{k}"] = lin.bias.detach().numpy().astype(np.float32)
+    out["w_out"] = policy.action_net.weight.detach().numpy().astype(np.float32)
+    out["b_out"] = policy.action_net.bias.detach().numpy().astype(np.float32)
+    out["log_std"] = policy.log_std.detach().numpy().astype(np.float32)
+    out["obs_scale"], out["obs_clip"] = OBS_SCALE.astype(np.float64), np.array(OBS_CLIP)
+    out["obs_names"] = np.array(omnitwin.envs.core.OBS_NAMES)
+    return out
+
+
+def heldout_curve_point(policy: NumpyPolicy, params: tuple[str, ...]) -> dict:
+    """Mean episode return and delivery rate of the deterministic policy on the CURVE_SEEDS tasks
+    (delivered: at the curve's end point, track_policy.at_end; the project's path-error delivery
+    also counts a box that never moved from its curve's start)."""
+    envs = [gym.make("omnitwin/Track-v0", engine="ideal", split="heldout", params=p) for p in params]
+    returns, delivered = [], []
+    for k, s in enumerate(CURVE_SEEDS):
+        metrics, ret = run_episode(envs[k % len(envs)], policy, {"task_seed": s})
+        returns.append(ret)
+        delivered.append(at_end(metrics["packages"][0]))
+    for env in envs:
+        env.close()
+    return {"heldout_mean_return": float(np.mean(returns)), "heldout_delivery_rate": float(np.mean(delivered))}
+
+
+class CurveCallback(BaseCallback):
+    """Every `every` timesteps: the exported policy on the held-out curve tasks, and training returns."""
+
+    def __init__(self, every: int, params: tuple[str, ...]) -> None:
+        super().__init__()
+        self.every, self.next, self.points, self.params = every, 0, [], params
+        self.start = time.perf_counter()
+
+    def point(self) -> None:
+        row = {"timesteps": int(self.num_timesteps), "wall_s": round(time.perf_counter() - self.start, 1)}
+        row.update(heldout_curve_point(NumpyPolicy(export_policy(self.model)), self.params))
+        eps = [e["r"] for e in self.model.ep_info_buffer]
+        row["train_mean_return"] = float(np.mean(eps)) if eps else None
+        self.points.append(row)
+        print(json.dumps(row), flush=True)
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self.next:
+            self.point()
+            self.next += self.every
+        return True
+
+
+def write_curve(points: list[dict], meta: dict, stem: Path) -> None:
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    stem.with_suffix(".json").write_text(json.dumps({**meta, "points": points}, indent=1))
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    t = [p["timesteps"] for p in points]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8, 3), dpi=90)
+    ax1.plot(t, [p["heldout_mean_return"] for p in points], "o-", label="held-out tasks (deterministic)")
+    ax1.plot(t, [p["train_mean_return"] if p["train_mean_return"] is not None else np.nan for p in points], "s--", label="training episodes")
+    ax1.set_xlabel("env steps")
+    ax1.set_ylabel("mean episode return")
+    ax1.legend(fontsize=7)
+    ax2.plot(t, [p["heldout_delivery_rate"] for p in points], "o-")
+    ax2.set_xlabel("env steps")
+    ax2.set_ylabel(f"delivered at end point ({len(CURVE_SEEDS)} held-out tasks)")
+    ax2.set_ylim(-0.05, 1.05)
+    fig.suptitle("PPO on Track-v0, ideal engine", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(stem.with_suffix(".png"))
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--timesteps", type=int, default=600_000, help="total env steps (default 600000)")
+    ap.add_argument("--num-envs", type=int, default=8)
+    ap.add_argument("--n-steps", type=int, default=256, help="rollout length per env per update")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--start-offset", type=float, default=4.0, help="training starts moved up to this far [m]")
+    ap.add_argument("--params", default="paper,physical", help="parameter sets, cycled over the envs (and the curve's tasks)")
+    ap.add_argument("--eval-every", type=int, default=50_000, help="learning-curve period [env steps]")
+    ap.add_argument("--out", type=Path, default=Path("examples/policies/track_ppo.npz"))
+    ap.add_argument("--curve", type=Path, default=Path("runs/track_ppo_curve"), help="writes CURVE.json and CURVE.png")
+    ap.add_argument("--save-zip", action="store_true", help="also save SB3's zip beside OUT")
+    args = ap.parse_args(argv)
+    if args.timesteps < 1 or args.num_envs < 1 or args.n_steps < 2:
+        ap.error("--timesteps, --num-envs must be >= 1 and --n-steps >= 2")
+    params = tuple(args.params.split(","))
+    if not set(params) <= {"paper", "physical"}:
+        ap.error(f"--params: valid sets are paper and physical, got {args.params!r}")
+    torch.set_num_threads(1)
+    venv = VecNormalize(TrackSB3VecEnv(args.num_envs, args.seed, params, start_offset_m=args.start_offset), norm_obs=False, norm_reward=True, gamma=0.99)
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=args.n_steps,
+        batch_size=256,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.99,
+        gae_lambda=0.95,
+        clip_range=0.2,
+        ent_coef=0.0,
+        policy_kwargs={"net_arch": {"pi": [64, 64], "vf": [64, 64]}, "log_std_init": -1.0},
+        seed=args.seed,
+        device="cpu",
+        verbose=0,
+    )
+    curve = CurveCallback(args.eval_every, params)
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=args.timesteps, callback=curve)
+    train_s = time.perf_counter() - t0
+    curve.point()
+    arrays = export_policy(model)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(args.out, **arrays)
+    if args.save_zip:
+        model.save(args.out.with_suffix(".zip"))
+    meta = {"timesteps": int(model.num_timesteps), "train_wall_s": round(train_s, 1), "seed": args.seed, "num_envs": args.num_envs, "n_steps": args.n_steps}
+    meta.update(params=list(params), start_offset_m=args.start_offset, curve_seeds=list(CURVE_SEEDS), torch=torch.__version__, policy=str(args.out))
+    write_curve(curve.points, meta, args.curve)
+    print(json.dumps(meta))
+    venv.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
