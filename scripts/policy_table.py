@@ -71,16 +71,48 @@ def fmt(v) -> str:
     return f"{v:.3g}" if isinstance(v, float) else str(v)
 
 
+def combined(out: Path, pset: str, tasks: list[str], controllers: list[str]) -> None:
+    """One markdown table of both engines from OUT's JSONs: delivered (project's / at the end
+    point), rms median, convergence median; twin: also yaw max, contact loss max, largest slip."""
+    print(
+        "| task | controller | ideal: delivered | ideal: rms med. [m] | ideal: conv. med. [s] | twin: delivered | twin: rms med. [m] "
+        "| twin: conv. med. [s] | twin: yaw max [deg] | twin: contact loss max | twin: slip max [m/s] |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name in tasks:
+        for c in controllers:
+            cells = []
+            for engine in ("ideal", "mujoco"):
+                f = out / f"{name}.{engine}.{pset}.{c}.json"
+                if not f.exists():
+                    cells += ["n/r"] * (3 if engine == "ideal" else 6)
+                    continue
+                d = json.loads(f.read_text())
+                n = d["members"]
+                runs = d["member_runs"]
+                ok = f"{round(d['delivery_rate'] * n)}/{n} / {round(d['at_end_rate'] * n)}/{n}"
+                conv = fmt(d["convergence_time_median_s"]) + ("" if d["converged"] == n else f" ({n - d['converged']} n/c)")
+                cells += [ok, fmt(d["rms_error_median_m"]), conv]
+                if engine == "mujoco":
+                    slips = [r["max_slip_m_per_s"] for r in runs if r.get("max_slip_m_per_s") is not None]
+                    cells += [fmt(d["yaw_error_max_deg"]), fmt(d["contact_loss_fraction_max"]), fmt(max(slips)) if slips else "-"]
+            print(f"| {name} | {c} | " + " | ".join(cells) + " |")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--engine", choices=("ideal", "mujoco"), required=True)
+    ap.add_argument("--engine", choices=("ideal", "mujoco"), default="ideal")
     ap.add_argument("--members", type=int, default=4)
     ap.add_argument("--params", choices=("paper", "physical"), default="physical")
     ap.add_argument("--controllers", default="policy,fstc,pid,pose")
     ap.add_argument("--tasks", default=",".join(TASKS))
     ap.add_argument("--policy", type=Path, default=ROOT / "examples/policies/track_ppo.npz")
     ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--combined", action="store_true", help="print one table of both engines from OUT's JSONs (runs nothing)")
     args = ap.parse_args()
+    if args.combined:
+        combined(args.out, args.params, args.tasks.split(","), args.controllers.split(","))
+        return 0
     args.out.mkdir(parents=True, exist_ok=True)
     print(f"| task | controller | N | {' | '.join(COLUMNS)} |")
     print("|---|---|---|" + "---|" * len(COLUMNS))

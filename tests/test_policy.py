@@ -1,0 +1,69 @@
+"""The committed Track-v0 policy (examples/policies/track_ppo.npz) evaluated with numpy only: no torch
+or stable-baselines3 is imported (CI installs neither), the evaluation's JSON keys, a delivery outcome
+that the committed policy was measured to reach, and bad input."""
+
+import importlib.util
+import json
+import sys
+
+import numpy as np
+import pytest
+
+from .conftest import ROOT
+
+POLICY = ROOT / "examples" / "policies" / "track_ppo.npz"
+CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
+SUMMARY_KEYS = {"delivery_rate", "at_end_rate", "rms_error_median_m", "convergence_time_median_s", "yaw_error_max_deg", "contact_loss_fraction_max", "members"}
+
+
+def _evaluate_track():
+    spec = importlib.util.spec_from_file_location("evaluate_track", ROOT / "examples" / "evaluate_track.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_policy_file_is_small_and_numpy():
+    assert POLICY.stat().st_size < 2_000_000
+    total = sum(p.stat().st_size for p in POLICY.parent.iterdir())
+    assert total < 2_000_000, f"examples/policies/ holds {total} bytes"
+    with np.load(POLICY, allow_pickle=False) as data:
+        assert {"w0", "b0", "w_out", "b_out", "obs_scale", "obs_names"} <= set(data.files)
+
+
+def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
+    # Rule: a fact measured on the committed policy (docs/results.md, 2026-12-17): on the ideal engine
+    # it delivers fstc_case1 in members 0 and 1, by the project's definition (final path error <= 0.1 m)
+    # and at the curve's end point. An untrained policy fails it (it starts 3.2 m off the path and
+    # never reaches the end). Retraining the policy means re-measuring this.
+    out = tmp_path / "case1.json"
+    module = _evaluate_track()
+    assert module.main([str(POLICY), "--scenario", str(CASE1), "--engine", "ideal", "--members", "2", "--json", str(out)]) == 0
+    assert "torch" not in sys.modules and "stable_baselines3" not in sys.modules
+    printed = json.loads(capsys.readouterr().out)
+    data = json.loads(out.read_text())
+    assert SUMMARY_KEYS <= set(data) and SUMMARY_KEYS <= set(printed)
+    assert data["members"] == 2 and [r["member"] for r in data["member_runs"]] == [0, 1]
+    assert data["member_runs"][0]["rms_error_m"] != data["member_runs"][1]["rms_error_m"]  # two different members
+    assert data["delivery_rate"] == 1.0 and data["at_end_rate"] == 1.0
+    assert data["contact_loss_fraction_max"] is None  # the ideal engine has no roller contact
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        ([str(ROOT / "no_such.npz"), "--heldout-seed", "0"], "no_such.npz: (file)"),
+        ([str(POLICY), "--scenario", str(ROOT / "no_such.toml")], "no_such.toml: (file): no such file"),
+        ([str(POLICY), "--scenario", str(ROOT / "scenarios" / "paper" / "two_packages.toml")], "one package that has a trajectory"),
+        ([str(POLICY), "--heldout-seed", "0", "--members", "0"], "--members"),
+        ([str(POLICY), "--heldout-seed", "-1"], "--heldout-seed"),
+        ([str(POLICY)], "--scenario"),
+    ],
+)
+def test_bad_input_exits_2_on_one_line(args, needle, capsys):
+    with pytest.raises(SystemExit) as exc:
+        _evaluate_track().main(args)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and "\n" not in err and "Traceback" not in err
