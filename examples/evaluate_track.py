@@ -52,6 +52,18 @@ MEMBER_KEYS = (
 )
 
 
+class TurnMasked:
+    """A policy with its turn command (action 2) set to 0."""
+
+    def __init__(self, policy: NumpyPolicy) -> None:
+        self.policy = policy
+
+    def __call__(self, obs):
+        a = self.policy(obs)
+        a[..., 2] = 0.0
+        return a
+
+
 def evaluate(
     policy: NumpyPolicy,
     engine: str,
@@ -60,8 +72,13 @@ def evaluate(
     heldout_seed: int | None = None,
     params: str | None = None,
     record: Path | None = None,
+    no_turn: bool = False,
 ) -> dict:
-    """The summary (package_summary's keys) and each member's metrics of the policy's episodes."""
+    """The summary (package_summary's keys) and each member's metrics of the policy's episodes.
+    no_turn: the policy's turn command zeroed (a diagnostic: the ideal engine has no rotation, so
+    training never shaped that output)."""
+    if no_turn:
+        policy = TurnMasked(policy)
     kwargs = {"scenario": scenario} if scenario is not None else {"split": "heldout"}
     env = gym.make("omnitwin/Track-v0", engine=engine, params=params, record=record, **kwargs)
     runs, t0 = [], time.perf_counter()
@@ -73,7 +90,12 @@ def evaluate(
             runs.append({"member": m, "return": ret, "sim_time_s": metrics["sim_time_s"], **{k: pkg.get(k) for k in MEMBER_KEYS}, "_metrics": metrics})
     finally:
         env.close()
-    out = {"task": scenario if scenario is not None else f"heldout task {heldout_seed}", "engine": engine, "params": runs[0]["_metrics"]["parameter_set"]}
+    out = {
+        "task": scenario if scenario is not None else f"heldout task {heldout_seed}",
+        "engine": engine,
+        "params": runs[0]["_metrics"]["parameter_set"],
+        "no_turn": no_turn,
+    }
     out.update(package_summary([r.pop("_metrics") for r in runs]))
     out["wall_s"] = round(time.perf_counter() - t0, 1)
     out["member_runs"] = runs
@@ -91,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--members", type=ensemble_size("--members"), default=1)
     ap.add_argument("--params", choices=("paper", "physical"), default=None, help="parameter set (default: the task's own)")
     ap.add_argument("--json", type=output_file("--json"), default=None, help="write the summary and each member's figures here")
+    ap.add_argument("--no-turn", action="store_true", help="zero the policy's turn command (diagnostic)")
     ap.add_argument("--record", type=output_file("--record"), default=None, help="a .rrd path: each member's episode as NAME.epM.rrd")
     args = ap.parse_args(argv)
     try:
@@ -102,7 +125,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.record is not None and args.record.suffix != ".rrd":
         ap.error(f"--record: must end in .rrd, got {args.record}")
     try:
-        result = evaluate(policy, args.engine, args.members, None if args.scenario is None else str(args.scenario), args.heldout_seed, args.params, args.record)
+        result = evaluate(
+            policy, args.engine, args.members, None if args.scenario is None else str(args.scenario), args.heldout_seed, args.params, args.record, args.no_turn
+        )
     except ScenarioError as exc:
         ap.error(str(exc))
     except ValueError as exc:  # Track-v0's own checks: e.g. not one tracked package (its message names the file)

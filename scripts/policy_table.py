@@ -9,8 +9,12 @@ with its own duration, on the parameter set --params (default physical: on the t
 loses roller contact even under FSTC, docs/results.md). Members 0..N-1 (omnitwin/scenario/members.py)
 for every controller: FSTC, PID and pose through the check's ensemble runner (the task's package
 switched to the controller), the policy through examples/evaluate_track.py (Track-v0, which ends an
-episode at delivery). One JSON per (task, engine, controller) in OUT, reused when it holds N members
-(delete it to rerun); then a markdown table of examples/track_policy.py's package_summary.
+episode at delivery); ``policy_noturn`` is the policy with its turn command zeroed (a diagnostic).
+One JSON per (task, engine, set, controller) in OUT, reused when it holds N members (delete it to
+rerun); then a markdown table of examples/track_policy.py's package_summary (``--combined``: one
+table of both engines from OUT's JSONs, running nothing).
+
+    PYTHONPATH=. python scripts/policy_table.py --combined --params physical --out runs/policy_table
 """
 
 from __future__ import annotations
@@ -51,9 +55,9 @@ def row(name: str, task: Path | int, engine: str, pset: str, controller: str, me
         data = json.loads(file.read_text())
         if data["members"] >= members:
             return data
-    if controller == "policy":
+    if controller in ("policy", "policy_noturn"):  # policy_noturn: its turn command zeroed (diagnostic)
         kw = {"scenario": str(task)} if isinstance(task, Path) else {"heldout_seed": task}
-        data = evaluate(NumpyPolicy.load(policy), engine, members, params=pset, **kw)
+        data = evaluate(NumpyPolicy.load(policy), engine, members, params=pset, no_turn=controller == "policy_noturn", **kw)
     else:
         scenario = controller_scenario(task, controller, engine, pset)
         metrics = run_members(member_specs(scenario, engine, pset, range(members)), workers=1)
