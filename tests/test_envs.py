@@ -15,6 +15,7 @@ from omnitwin.envs.core import COLLISION_PENALTY, OFF_FLOOR_PENALTY, to_frame
 from omnitwin.envs.tasks import HELD_OUT_SEEDS, build_task, generated_task
 from omnitwin.envs.track import TrackEnv
 from omnitwin.envs.vector import TrackVectorEnv
+from omnitwin.scenario.members import member_scenario
 from omnitwin.scenario.schema import ScenarioError
 
 from .conftest import ROOT
@@ -142,6 +143,32 @@ def test_noise_and_latency_are_scenario_keys():
     noisy = _rollout(TrackEnv(engine="ideal", scenario_keys={"sensing": {"noise_std_m": 0.01, "latency_s": 0.02}}), 4, np.zeros((5, 3), np.float32))
     assert not np.array_equal(clean[-1][:2], noisy[-1][:2])
     assert np.array_equal(clean[-1][3:7], noisy[-1][3:7])  # the reference does not see the camera
+
+
+def test_member_option_runs_the_checks_member_and_start_offset_moves_the_start():
+    env = TrackEnv(engine="ideal", scenario=CASE1, duration_s=SHORT)
+    starts = []
+    for m in (0, 1, 2):
+        env.reset(seed=0, options={"member": m})
+        assert env.tracker is not None
+        starts.append(env.tracker.scenario.packages[0].body.start_xyyaw)
+        assert env.tracker.scenario == member_scenario(env.tasks.fixed, m)  # the member of `omnitwin check`
+    assert starts[0] == (0.0, 4.0, 0.0) and len(set(starts)) == 3
+    with pytest.raises(ValueError, match="member"):
+        env.reset(seed=0, options={"member": -1})
+    moved = TrackEnv(engine="ideal", split="heldout", start_offset_m=3.0)
+    plain = TrackEnv(engine="ideal", split="heldout")
+    d = []
+    for seed in range(8):
+        moved.reset(seed=seed, options={"task_seed": 0})
+        plain.reset(seed=seed, options={"task_seed": 0})
+        assert moved.tracker is not None and plain.tracker is not None
+        a, b = (np.array(e.tracker.scenario.packages[0].body.start_xyyaw) for e in (moved, plain))
+        assert a[2] == b[2] and 0.0 <= a[0] <= 10.0 and 0.0 <= a[1] <= 10.0
+        d.append(np.hypot(*(a[:2] - b[:2])))
+    assert max(d) <= 3.0 and min(d) < max(d) and max(d) > 0.5
+    with pytest.raises(ValueError, match="start_offset_m"):
+        TrackEnv(engine="ideal", start_offset_m=-1.0)
 
 
 def test_bad_input_is_refused_with_one_line():

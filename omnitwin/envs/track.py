@@ -122,14 +122,13 @@ class TrackEnv(gym.Env):
         self.observation_space = gym.spaces.Box(-OBS_BOUND, OBS_BOUND, (len(OBS_NAMES),), np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
-        super().reset(seed=seed)
-        if self.tracker is not None:
-            self.tracker.close()
-        task = self._offset(self.tasks.task(self.np_random, options))
         member = int((options or {}).get("member", 0))
         if member < 0:
             raise ValueError(f"member must be >= 0, got {member}")
-        task = member_scenario(task, member)
+        super().reset(seed=seed)
+        if self.tracker is not None:
+            self.tracker.close()
+        task = member_scenario(self._offset(self.tasks.task(self.np_random, options)), member)
         self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
         self.episodes += 1
         obs = self.tracker.reset()
