@@ -76,7 +76,7 @@ def evaluate(
 ) -> dict:
     """The summary (package_summary's keys) and each member's metrics of the policy's episodes.
     no_turn: the policy's turn command zeroed (a diagnostic: the ideal engine has no rotation, so
-    training never shaped that output)."""
+    that output acts there only through the wheels' allocation, and training barely shaped it)."""
     if no_turn:
         policy = TurnMasked(policy)
     kwargs = {"scenario": scenario} if scenario is not None else {"split": "heldout"}

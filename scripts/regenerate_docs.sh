@@ -2,7 +2,7 @@
 # Regenerate the raw files behind docs/results.md, which are not committed (.gitignore), and the
 # committed reports and figures that come with them.
 #
-#   scripts/regenerate_docs.sh [ensembles|pose|compare|sweeps|figures|all ...]
+#   scripts/regenerate_docs.sh [ensembles|pose|policy|compare|sweeps|figures|all ...]
 #
 # Parts (default: all, in this order; each logs its duration). Each writes under $OUT (default docs):
 #   ensembles  $OUT/ensembles/<scenario>.<engine>.<set>.members.json: the members every [expect]
@@ -15,6 +15,10 @@
 #              first minute: 8); twin, pose, 8 members (paper, crowding, extra, the soak's first
 #              minute); twin, fstc and pid, 4 members (paper). Prints the tables of docs/results.md,
 #              then the side-by-side table (scripts/controller_tables.py).
+#   policy     $OUT/policy/runs/<task>.<engine>.<set>.<controller>.json (scripts/policy_table.py): the
+#              committed Track-v0 policy beside fstc/pid/pose, 4 members, on the paper cases 1-2 and
+#              held-out tasks 0-2; ideal engine, both sets; twin, physical, with policy_noturn.
+#              Prints the tables of issue 24's entry. (Training is not rerun: examples/train_track.py.)
 #   compare    $OUT/compare/: omnitwin compare --all --no-record (reports, figures, JSON, summary.md)
 #   sweeps     $OUT/sweeps/<name>/: omnitwin sweep of sweeps/noise_claim_ideal.toml (noise_ideal),
 #              noise_claim_twin.toml (noise_twin) and pose_noise_twin.toml (pose_noise_twin):
@@ -23,7 +27,7 @@
 #              docs/ under 3 MB; run it after compare and sweeps (all does)
 #
 # Committed: the reports (*.md), the figures (*.png, after `figures`), sweep.toml. Not committed
-# (ignored): *.members.json, docs/pose/**/*.json, *.compare.json, results.parquet, parts/.
+# (ignored): *.members.json, docs/pose/**/*.json, docs/policy/runs/, *.compare.json, results.parquet, parts/.
 # Files that exist are reused where the tool allows it (controller_ensembles.py reuses a file
 # holding enough members); delete a folder to rerun it from scratch. Cost on this project's 2-core
 # machine: hours for the twin parts (a twin member takes 10-200 s, crowd_12 about 4 min).
@@ -81,6 +85,14 @@ pose() {
     scenarios/paper/*.toml
 }
 
+policy() {
+  local tab=(python scripts/policy_table.py --members 4 --out "$OUT/policy/runs")
+  run "${tab[@]}" --engine ideal --params physical --controllers policy,fstc,pid,pose
+  run "${tab[@]}" --engine ideal --params paper --controllers policy,fstc,pid,pose
+  run "${tab[@]}" --engine mujoco --params physical --controllers policy,policy_noturn,fstc,pid,pose
+  run "${tab[@]}" --combined --params physical --controllers policy,policy_noturn,fstc,pid,pose
+}
+
 compare() {
   run python -m omnitwin compare --all --no-record --out "$OUT/compare"
 }
@@ -117,10 +129,11 @@ for p in "${parts[@]}"; do
   case $p in
     ensembles) part ensembles ensembles ;;
     pose) part pose pose ;;
+    policy) part policy policy ;;
     compare) part compare compare ;;
     sweeps) part sweeps sweeps ;;
     figures) part figures figures ;;
-    all) part ensembles ensembles; part pose pose; part compare compare; part sweeps sweeps; part figures figures ;;
+    all) part ensembles ensembles; part pose pose; part policy policy; part compare compare; part sweeps sweeps; part figures figures ;;
     *) echo "unknown part $p" >&2; exit 2 ;;
   esac
 done
