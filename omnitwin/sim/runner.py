@@ -218,9 +218,10 @@ class Simulation:
     period and senses the next step; ``metrics()`` gives one metrics dict per member, the same as
     ``metrics.json``; ``close()`` releases the engines. It is a context manager.
 
-    Members step one after another on the ideal engine; on the twin, B > 1 members step in
-    ``threads`` threads (``mj_step`` releases the GIL). Members stop on their own (the duration, a
-    non-physical state); a stopped member ignores further actions and ``obs.done[b]`` is true.
+    On the ideal engine the B members are one IdealPlant, stepped in one vectorised call per control
+    period; on the twin, B > 1 members step in ``threads`` threads (``mj_step`` releases the GIL).
+    Members stop on their own (the duration, a non-physical state); a stopped member ignores
+    further actions and ``obs.done[b]`` is true.
     """
 
     def __init__(
