@@ -200,7 +200,7 @@ class ConveyorController:
             if c.reference is None or not self.active[i]:
                 rows.append(xy[i])
                 continue
-            key = c.reference if getattr(c.reference, "__hash__", None) else id(c.reference)
+            key = _reference_key(c.reference)
             if key not in cache:
                 cache[key] = c.reference.position(t_s)
             rows.append(cache[key])
@@ -275,6 +275,15 @@ class MemberSlots:
 
     def release(self, i: int) -> None:
         self.controller.release(self.b, i)
+
+
+def _reference_key(reference: Reference) -> object:
+    """A reference as a cache key: itself where it hashes (equal curves, one key), else its identity."""
+    try:
+        hash(reference)
+    except TypeError:  # no __hash__, or a frozen dataclass of arrays whose __hash__ raises
+        return id(reference)
+    return reference
 
 
 def _row_groups(pairs: list) -> list[tuple]:

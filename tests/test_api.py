@@ -1,6 +1,7 @@
 """The public API: omnitwin.__all__, Simulation with a member axis, your own controller from
 Python and from the command line, and the errors a bad controller or action gets."""
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -228,3 +229,60 @@ def test_metrics_need_a_step_and_truth_is_apart_from_the_observation():
             sim.metrics()
         np.testing.assert_array_equal(sim.true_poses(), obs.poses)  # no sensing noise in this file
         assert sim.true_velocities().shape == (1, 1, 2)
+
+
+def test_a_stopped_ideal_member_keeps_its_last_sensed_state():
+    """true_velocities() describes the state true_poses() does: after the run's last step, not the parked plant's rest."""
+    with Simulation(load_scenario(CASE1), engine="ideal", duration_s=0.2) as sim:
+        obs = sim.reset()
+        while True:
+            v_before, p_before = sim.true_velocities(), sim.true_poses()
+            obs = sim.step(PackageCommands(np.full((1, 1, 2), 3.0)))
+            if obs.done[0]:
+                break
+        assert np.hypot(*v_before[0, 0]) > 0.1  # moving at its end
+        assert np.array_equal(sim.true_velocities(), v_before) and np.array_equal(sim.true_poses(), p_before)
+
+
+def test_an_ideal_member_that_diverges_when_sensed_is_parked_and_the_others_run_on():
+    """Member 0 blows up (200 m/s, found when sensed); it is parked, no warning arises from its state, and
+    member 1 runs as it would alone (pytest turns every warning into an error here)."""
+    scenario = load_scenario(CASE1)
+    n_wheels = scenario.floor.n_wheels
+    volts = np.zeros((2, n_wheels))
+    volts[0] = 9000.0
+    with Simulation(scenario, engine="ideal", members=2, duration_s=0.3) as sim:
+        obs = sim.reset()
+        while not obs.done.all():
+            obs = sim.step(WheelVoltages(volts))
+        plant = sim._shared  # the members' one IdealPlant: member 0 is parked at its start, at rest, and not stepped on
+        assert plant is not None and np.array_equal(plant.pose[:1], plant.starts[0]) and not np.any(plant.velocity[:1])
+        both = sim.metrics()
+    assert both[0]["diverged"] is True and "beyond 50 m/s" in both[0]["aborted"]
+    with Simulation(scenario, engine="ideal", first_member=1, duration_s=0.3) as alone:
+        obs = alone.reset()
+        while not obs.done.all():
+            obs = alone.step(WheelVoltages(np.zeros(n_wheels)))
+        single = alone.metrics()[0]
+    strip = lambda m: {k: v for k, v in m.items() if k not in ("wall_time_s", "real_time_factor")}  # noqa: E731
+    assert strip(both[1]) == strip(single)
+
+
+def test_a_reference_whose_hash_raises_is_keyed_by_identity():
+    """A frozen dataclass of arrays has a __hash__ that raises: the controller's reference cache must not."""
+
+    @dataclasses.dataclass(frozen=True)
+    class ArrayReference:
+        point: np.ndarray
+
+        def position(self, t_s: float) -> np.ndarray:
+            return self.point
+
+        def velocity(self, t_s: float) -> np.ndarray:
+            return np.zeros(2)
+
+    scenario = load_scenario(CASE1)
+    package = replace(scenario.packages[0], trajectory=ArrayReference(np.array([2.0, 2.0])))
+    controller = build_controller([replace(scenario, packages=(package,))], [parameter_set("paper")])
+    out = controller.update(0.0, np.array([[[1.0, 1.0, 0.0]]]))[0]
+    assert np.array_equal(out.reference_xy, [[2.0, 2.0]]) and np.any(out.wheel_voltages_v != 0.0)

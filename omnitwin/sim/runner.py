@@ -115,6 +115,7 @@ class MemberRun:
         self.aborted: str | None = None
         self.done = False
         self.true = self.measured = np.zeros((n, 3))
+        self.velocity = np.zeros((n, 2))
         self.applied_v = np.zeros(scenario.floor.n_wheels)
         self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
         self.trajectories = [p.trajectory for p in scenario.packages]
@@ -133,6 +134,7 @@ class MemberRun:
         if self.feed is not None:
             self.feed.update(t, self.plant.package_poses(), self.plant, feed_controller)
         self.true = self.plant.package_poses()
+        self.velocity = np.asarray(self.plant.package_velocities(), dtype=float).reshape(-1, 2)  # the same sensed state
         cause = divergence(self.plant, self.true, None, self.scenario)
         if cause is not None:  # before the controllers see it
             self.stop(f"diverged at t = {t:.3f} s: {cause}")
@@ -258,6 +260,7 @@ class Simulation:
         self.outputs: Sequence[ControlOutput | None] | None = None  # their outputs, logged instead of an allocation's
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
+        self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
         self._references: tuple[int, list[tuple[np.ndarray, np.ndarray]]] = (-1, [])  # (step, each member's B(t), B'(t)) of the last observation
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
@@ -299,6 +302,7 @@ class Simulation:
         else:
             raise ValueError(f"unknown engine {self.engine!r}; valid: ideal, mujoco")
         self.runs = [MemberRun(s, self.engine, p, self._recorders(b), clock, plants[b]) for b, (s, p) in enumerate(pairs)]
+        self._parked = [False] * self.members
         self.results = [None] * self.members
         self.k = 0
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
@@ -368,17 +372,19 @@ class Simulation:
         return refs[b][0] if k == self.k else self.runs[b].reference(t, {})[0]
 
     def _advance_ideal(self, running: list[int]) -> None:
-        """One call steps every member of the shared IdealPlant; a member that stopped is parked at its start."""
+        """One call steps every member of the shared IdealPlant. A member that stopped (at its end, on
+        request, or diverged when sensed or acted) is parked once at its start, at rest: a
+        non-physical state is not stepped on; its last sensed state stays in its MemberRun."""
         plant = self._shared
         assert plant is not None
         volts = np.zeros((self.members, self.info.floor.n_wheels))
-        for b in running:
-            run = self.runs[b]
-            if run.done:
+        for b, run in enumerate(self.runs):
+            if run.done and not self._parked[b]:
                 plant.reset_member(b, plant.starts[b])
-            else:
+                self._parked[b] = True
+            elif not run.done:
                 volts[b] = run.applied_v
-        if any(not self.runs[b].done for b in running):
+        if not all(self._parked):
             plant.step(volts, self.info.control_period_s)
         self.runs[running[0]].clock.lap("physics")
 
@@ -407,8 +413,9 @@ class Simulation:
         return np.stack([run.true for run in self.runs])
 
     def true_velocities(self) -> np.ndarray:
-        """(B, n, 2) true planar velocities [m/s] at this step: for rewards and metrics, never for a controller."""
-        return np.stack([np.asarray(run.plant.package_velocities(), dtype=float).reshape(-1, 2) for run in self.runs])
+        """(B, n, 2) true planar velocities [m/s] at this step (sensed with :meth:`true_poses`; a stopped
+        member keeps its last): for rewards and metrics, never for a controller."""
+        return np.stack([run.velocity for run in self.runs])
 
     def close(self) -> None:
         for run in self.runs:
