@@ -15,17 +15,20 @@ from matplotlib.image import imread
 from rerun.chunk import RrdReader
 
 from omnitwin.analysis.capture import ContactCapture
+from omnitwin.analysis.claims import ensemble_claims, rate_interval, survives
 from omnitwin.analysis.compare import compare_scenario, summary_markdown
 from omnitwin.analysis.fidelity import compare_results, engine_series
 from omnitwin.analysis.figures import figure_error, figure_paths, figure_slip, png_bytes
 from omnitwin.cli.main import main
 from omnitwin.model.params import PAPER, PHYSICAL
 from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.members import member_scenario
 from omnitwin.sim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 OBSTACLE = ROOT / "scenarios" / "paper" / "static_obstacle.toml"
 CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
+TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
 SHORT_S = 2.5
 
 
@@ -166,8 +169,83 @@ def test_summary_lists_machine_and_every_package(written):
     md = summary_markdown(
         [("paper", comparison, "paper/static_obstacle.compare.md")], "2026-01-01", {"platform": "Linux-x", "cpu": "CPU-y", "cores": 4, "python": "3.11"}
     )
-    assert "Linux-x" in md and "CPU-y" in md and "4 cores" in md
+    assert "Linux-x" in md and "CPU-y" in md and "4 cores" in md and "members 0 (n = 1)" in md
     assert md.count("| static_obstacle | paper | P1 |") == 1
+    assert md.count("| static_obstacle | paper | P1 converges |") == 1 and md.count("| static_obstacle | paper | P1 delivers |") == 1
+
+
+# --- rates over members ---------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("k", "n", "low", "high"),
+    [
+        # Newcombe (1998), Stat. Med. 17:857, table I, method 3 (Wilson score), to 4 decimals
+        (81, 263, 0.2553, 0.3662),
+        (15, 148, 0.0624, 0.1605),
+        (0, 20, 0.0, 0.1611),
+        (1, 29, 0.0061, 0.1718),
+        # closed form at n = 1: z^2 / (1 + z^2) with z = 1.959964
+        (0, 1, 0.0, 0.7935),
+        (1, 1, 0.2065, 1.0),
+    ],
+)
+def test_rate_interval_is_the_wilson_95_interval(k, n, low, high):
+    r = rate_interval(k, n)
+    assert (r["k"], r["n"], r["rate"]) == (k, n, k / n)
+    assert r["low"] == pytest.approx(low, abs=5e-5) and r["high"] == pytest.approx(high, abs=5e-5)
+
+
+@pytest.mark.parametrize("n", range(1, 41))
+def test_rate_interval_ends_are_exact_at_none_and_all(n):
+    """Floating point gives 0.9999999999999999 for n of n at some n (10, 13): the rule compares with 1.0."""
+    assert rate_interval(n, n)["high"] == 1.0 and rate_interval(0, n)["low"] == 0.0
+
+
+def test_rate_interval_refuses_impossible_counts():
+    for k, n in ((3, 2), (-1, 4), (0, 0)):
+        with pytest.raises(ValueError):
+            rate_interval(k, n)
+
+
+@pytest.mark.parametrize(
+    ("ideal", "twin", "expected"),
+    [
+        ((8, 8), (8, 8), True),
+        ((8, 8), (7, 8), False),  # 7/8's upper end 0.98 < 1: one failure in 8 is credibly below "always"
+        ((29, 32), (3, 8), False),  # the issue's four_packages P4: 3/8's upper end 0.69 < 0.906
+        ((3, 8), (2, 8), True),  # 2/8's upper end 0.59 >= 0.375
+        ((4, 4), (2, 4), False),  # 2/4's upper end 0.85 < 1
+        ((1, 1), (1, 1), True),  # n = 1: the single-run verdict
+        ((1, 1), (0, 1), False),
+        ((0, 8), (0, 8), None),  # the ideal engine never makes the claim
+        ((0, 8), (5, 8), None),
+    ],
+)
+def test_survive_rule_on_hand_made_rates(ideal, twin, expected):
+    assert survives(rate_interval(*ideal), rate_interval(*twin)) is expected
+
+
+def test_ensemble_claims_count_each_claim_over_members():
+    def record(member, a, b):
+        return {"member": member, "verdict": [{"claim": "converges", "subject": "P1", "ideal": a, "mujoco": b}]}
+
+    records = [record(0, True, True), record(1, True, False), record(2, False, False), record(3, True, True)]
+    (claim,) = ensemble_claims(records, ("ideal", "mujoco"))
+    assert (claim["ideal"]["k"], claim["ideal"]["n"], claim["mujoco"]["k"]) == (3, 4, 2)
+    assert claim["lost_on_members"] == [1]
+    assert claim["survives"] is True  # 2/4's upper end 0.85 >= 3/4
+
+
+def test_one_member_keeps_the_single_run_verdict(written):
+    """n = 1: the rule reproduces the member's own verdict claim by claim."""
+    _, comparison, _ = written
+    assert comparison["members"] == {**comparison["members"], "n": 1, "first": 0, "list": [0]}
+    single = {(c["subject"], c["claim"]): c["survives"] for c in comparison["verdict"]}
+    assert {(c["subject"], c["claim"]): c["survives"] for c in comparison["ensemble"]["claims"]} == single
+    assert all(
+        s["p90"] is None and s["n"] == 1
+        for pkg in comparison["ensemble"]["packages"]
+        for s in (pkg["distance_rms_m"], pkg["ideal_paper"]["slip_median_m_per_s"])
+    )
 
 
 # --- CLI ------------------------------------------------------------------------------------------
@@ -181,6 +259,64 @@ def test_cli_writes_the_files(tmp_path, capsys):
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == [f"fstc_case1.compare.{x}" for x in ("error.png", "json", "md", "paths.png", "slip.png")]
     assert "fstc_case1.compare.json" in capsys.readouterr().out
+
+
+def test_cli_members_run_the_same_members_on_both_engines(tmp_path, capsys):
+    """The twin for 0.2 s, members 3 and 4: the JSON's rates, figures and rule; each member's two runs share member, seed and starts."""
+    code = _main(
+        ["compare", str(TWO), "--members", "2", "--first-member", "3", "--duration", "0.2", "--params", "physical", "--out", str(tmp_path), "--no-record"]
+    )
+    assert code == 0
+    assert "(n = 2)" in capsys.readouterr().out
+    data = json.loads((tmp_path / "two_packages.compare.json").read_text())
+    assert {k: data["members"][k] for k in ("requested", "n", "first", "list")} == {"requested": 2, "n": 2, "first": 3, "list": [3, 4]}
+    assert data["runs"]["ideal"]["member"] == data["runs"]["mujoco"]["member"] == 3  # the illustration is the first member
+    scenario = load_scenario(TWO)
+    for rec, m in zip(data["members"]["records"], (3, 4), strict=True):
+        ideal, twin = rec["runs"]["ideal"], rec["runs"]["mujoco"]
+        assert rec["member"] == ideal["member"] == twin["member"] == m
+        assert ideal["seed"] == twin["seed"] == scenario.seed
+        assert ideal["starts_xyyaw"] == twin["starts_xyyaw"] == [list(p.body.start_xyyaw) for p in member_scenario(scenario, m).packages]
+        assert (ideal["engine"], twin["engine"]) == ("ideal", "mujoco")
+    assert data["members"]["records"][0]["runs"]["ideal"]["starts_xyyaw"] != data["members"]["records"][1]["runs"]["ideal"]["starts_xyyaw"]
+    ens = data["ensemble"]
+    assert ens["n"] == 2 and "Wilson" in ens["interval"] and "upper end of the twin" in ens["survive_rule"] and "10" in ens["p90_rule"]
+    assert [(c["subject"], c["claim"]) for c in ens["claims"]] == [
+        ("P1", "converges"),
+        ("P1", "delivers"),
+        ("P2", "converges"),
+        ("P2", "delivers"),
+        ("run", "avoids"),
+    ]
+    for c in ens["claims"]:
+        for label in ("ideal", "mujoco"):
+            hits = [next(v[label] for v in rec["verdict"] if (v["subject"], v["claim"]) == (c["subject"], c["claim"])) for rec in data["members"]["records"]]
+            assert c[label] == rate_interval(sum(hits), 2)
+        assert c["survives"] == survives(c["ideal"], c["mujoco"])
+    for pkg in ens["packages"]:
+        assert pkg["distance_rms_m"]["n"] == 2 and pkg["distance_rms_m"]["p90"] is None  # n < 10: no p90
+        distances = sorted(rec["packages"][ens["packages"].index(pkg)]["distance_rms_m"] for rec in data["members"]["records"])
+        assert pkg["distance_rms_m"]["median"] == pytest.approx(sum(distances) / 2)
+        assert set(pkg["mujoco"]) >= {"slip_median_m_per_s", "traction_fraction_above_limit", "convergence_time_s"}
+    md = (tmp_path / "two_packages.compare.md").read_text()
+    assert "| claim | ideal rate [interval] | mujoco rate [interval] | survives |" in md and "n < 10" in md and "members 3-4 (n = 2" in md
+
+
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (["--members", "0"], "--members: must be between 1 and"),
+        (["--members", "x"], "--members: must be an integer, got 'x'"),
+        (["--members", "1.5"], "--members: must be an integer"),
+        (["--first-member", "-1"], "--first-member: must be between 0 and"),
+    ],
+)
+def test_cli_bad_member_flags_exit_2_with_one_line(tmp_path, capsys, flags, message):
+    out = tmp_path / "out"
+    assert _main(["compare", str(CASE1), "--engines", "ideal,ideal", *flags, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"omnitwin: error: {message}")
+    assert not out.exists()
 
 
 @pytest.mark.parametrize(

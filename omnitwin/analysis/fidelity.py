@@ -25,12 +25,12 @@ GRAVITY_M_PER_S2 = 9.81
 DEFAULT_ENGINES = ("ideal", "mujoco")
 
 
-def _clean(v: Any) -> Any:
+def json_ready(v: Any) -> Any:
     """JSON-safe: NaN and inf become None, numpy scalars become Python numbers."""
     if isinstance(v, dict):
-        return {k: _clean(x) for k, x in v.items()}
+        return {k: json_ready(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_clean(x) for x in v]
+        return [json_ready(x) for x in v]
     if isinstance(v, np.generic):
         v = v.item()
     if isinstance(v, float) and not math.isfinite(v):
@@ -160,6 +160,8 @@ def _run_entry(result: Any) -> dict:
         "engine": result.context.engine,
         "parameter_set": result.context.params.name,
         "seed": result.context.seed,
+        "member": result.context.scenario.member,
+        "starts_xyyaw": [list(p.body.start_xyyaw) for p in result.context.scenario.packages],
         "min_clearance_m": m.get("min_clearance_m"),
         "collisions": m.get("collisions"),
         "aborted": m.get("aborted"),
@@ -215,4 +217,4 @@ def compare_results(
         "packages": packages,
     }
     out["verdict"] = verdict(out, s)
-    return _clean(out)
+    return json_ready(out)

@@ -7,6 +7,8 @@ import platform
 from collections.abc import Sequence
 from typing import Any
 
+from omnitwin.analysis.bounds import P90_MIN_MEMBERS
+from omnitwin.analysis.claims import DISTANCE_FIGURES, ENGINE_FIGURES, INTERVAL, SURVIVE_RULE, ensemble_sentence
 from omnitwin.analysis.fidelity import DEFAULT_ENGINES
 from omnitwin.analysis.verdict import verdict_sentence
 from omnitwin.scenario.schema import Scenario
@@ -23,6 +25,18 @@ _PACKAGE_ROWS = (
     ("traction demand median [N]", "traction_median_n", 1),
     ("traction demand peak / limit [-]", "traction_peak_ratio", 2),
 )
+_FIGURE_TITLES = {
+    "distance_rms_m": "distance between the engines, rms [m]",
+    "distance_max_m": "distance between the engines, max [m]",
+    "distance_final_m": "distance between the engines, final [m]",
+    "convergence_time_s": "convergence time [s] (never: +inf)",
+    "final_error_m": "final error [m]",
+    "slip_median_m_per_s": "slip median [m/s]",
+    "slip_p95_m_per_s": "slip 95th percentile [m/s]",
+    "traction_median_n": "traction demand median [N]",
+    "traction_peak_ratio": "traction demand peak / limit [-]",
+    "traction_fraction_above_limit": "time above the friction limit [-]",
+}
 _CAPTIONS = {
     "paths": "XY paths of both engines over the planned trajectory (dashed).",
     "error": "Tracking error against time (and clearance, when there are bodies to collide).",
@@ -63,24 +77,91 @@ def _header(comparison: dict, scenario: Scenario) -> list[str]:
     runs = comparison["runs"]
     machine = comparison.get("machine", {})
     other_set = f" on {la}, `{runs[lb]['parameter_set']}` on {lb}" if runs[lb]["parameter_set"] != runs[la]["parameter_set"] else ""
+    mem = comparison["members"]
     return [
         f"# {comparison['scenario']}: {la} vs {lb}",
         "",
         f"{scenario.description}".strip(),
         "",
         (
-            f"Parameter set `{runs[la]['parameter_set']}`{other_set}, seed {comparison['seed']}, {comparison['duration_s']:g} s; "
-            "same controllers and camera on both engines. "
+            f"Parameter set `{runs[la]['parameter_set']}`{other_set}, seed {comparison['seed']}, {comparison['duration_s']:g} s, "
+            f"members {_member_range(mem)} (n = {mem['n']}, omnitwin/scenario/members.py); "
+            "same controllers, camera and members on both engines. "
             f"Measured {comparison.get('date', '-')} on {machine.get('cpu', '-')} ({machine.get('cores', '-')} cores)."
         ),
         "",
     ]
 
 
+def _shown(comparison: dict) -> int:
+    """The illustration member: the one whose runs, figures and recording the comparison keeps."""
+    return comparison["runs"][comparison["labels"][0]].get("member", 0)
+
+
+def _member_range(mem: dict) -> str:
+    first, last = mem["list"][0], mem["list"][-1]
+    return str(first) if first == last else f"{first}-{last}"
+
+
+def _rate(r: dict) -> str:
+    return f"{r['k']}/{r['n']} = {r['rate']:.2f} [{r['low']:.2f}, {r['high']:.2f}]"
+
+
+def _claims_table(comparison: dict) -> list[str]:
+    """The ensemble's claims: each engine's rate with its interval, survives, the members the twin lost it on."""
+    la, lb = comparison["labels"]
+    ens = comparison["ensemble"]
+    lines = [
+        "## Does the ideal model's conclusion survive real contact?",
+        "",
+        ensemble_sentence(ens, (la, lb)),
+        "",
+        f"Rates: members reaching the claim of n = {ens['n']}, {INTERVAL} interval. Rule: {SURVIVE_RULE} (omnitwin/analysis/claims.py).",
+        "",
+        f"| claim | {la} rate [interval] | {lb} rate [interval] | survives | {lb} lost it on members |",
+        "|---|---:|---:|---|---|",
+    ]
+    for c in ens["claims"]:
+        status = "not claimed" if c["survives"] is None else ("yes" if c["survives"] else "**no**")
+        lost = ", ".join(str(m) for m in c["lost_on_members"]) or "-"
+        lines.append(f"| {c['subject']} {c['claim']} | {_rate(c[la])} | {_rate(c[lb])} | {status} | {lost} |")
+    return [*lines, ""]
+
+
+def _stat(s: dict, key: str, digits: int, which: str) -> str:
+    v = s[which]
+    if which == "p90" and v is None and s["n"] < P90_MIN_MEMBERS:
+        return f"n < {P90_MIN_MEMBERS}"
+    if v is None and key == "convergence_time_s" and s["n"]:
+        return "never"
+    return _f(v, digits)
+
+
+def _figures_table(comparison: dict) -> list[str]:
+    """Medians and p90 over members of the distance between the engines and of each engine's figures."""
+    la, lb = comparison["labels"]
+    ens = comparison["ensemble"]
+    lines = [
+        f"## Over the members (median, p90; n = {ens['n']})",
+        "",
+        f"| package | figure | {la} median | {la} p90 | {lb} median | {lb} p90 |",
+        "|---|---|---:|---:|---:|---:|",
+    ]
+    for pkg in ens["packages"]:
+        for key in DISTANCE_FIGURES:
+            s = pkg[key]
+            lines.append(f"| {pkg['name']} | {_FIGURE_TITLES[key]} | {_stat(s, key, 3, 'median')} | {_stat(s, key, 3, 'p90')} | (same) | (same) |")
+        for key in ENGINE_FIGURES:
+            a, b = pkg[la][key], pkg[lb][key]
+            cells = [_stat(x, key, 3, which) for x in (a, b) for which in ("median", "p90")]
+            lines.append(f"| {pkg['name']} | {_FIGURE_TITLES[key]} | " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
 def _conclusions(comparison: dict, figures: dict[str, str]) -> list[str]:
     la, lb = comparison["labels"]
     runs = comparison["runs"]
-    lines = ["## Does the ideal model's conclusion survive real contact?", "", verdict_sentence(comparison), ""]
+    lines = [f"## Member {_shown(comparison)}, the illustration (n = 1)", "", verdict_sentence(comparison), ""]
     for c in comparison["verdict"]:
         status = "not claimed by the ideal run" if c["survives"] is None else ("survives" if c["survives"] else "**does not survive**")
         fig = figures.get(c["figure"])
@@ -103,7 +184,7 @@ def _conclusions(comparison: dict, figures: dict[str, str]) -> list[str]:
 
 def _package_table(comparison: dict) -> list[str]:
     la, lb = comparison["labels"]
-    lines = ["## Per package", "", f"| package | metric | {la} | {lb} |", "|---|---|---:|---:|"]
+    lines = [f"## Per package, member {_shown(comparison)}", "", f"| package | metric | {la} | {lb} |", "|---|---|---:|---:|"]
     for pkg in comparison["packages"]:
         a, b, name = pkg[la], pkg[lb], pkg["name"]
         lines.append(f"| {name} | distance between the two runs [m] | rms {_f(pkg['distance_rms_m'])} | max {_f(pkg['distance_max_m'])} |")
@@ -120,7 +201,7 @@ def _run_table(comparison: dict) -> list[str]:
     ra, rb = comparison["runs"][la], comparison["runs"][lb]
     return [
         "",
-        "## Run",
+        f"## Run, member {_shown(comparison)}",
         "",
         f"| metric | {la} | {lb} |",
         "|---|---:|---:|",
@@ -135,8 +216,9 @@ def _run_table(comparison: dict) -> list[str]:
 def report_markdown(comparison: dict, figures: dict[str, str], scenario: Scenario) -> str:
     """The per-scenario report: comparison (from compare_results), figures {key: file name}, the scenario run."""
     lb = comparison["labels"][1]
-    lines = _header(comparison, scenario) + _conclusions(comparison, figures) + _package_table(comparison) + _run_table(comparison)
-    lines += ["## Figures", ""]
+    lines = _header(comparison, scenario) + _claims_table(comparison) + _figures_table(comparison)
+    lines += _conclusions(comparison, figures) + _package_table(comparison) + _run_table(comparison)
+    lines += [f"## Figures, member {_shown(comparison)}", ""]
     for key, fig in figures.items():
         lines += [f"{_CAPTIONS.get(key, key)}", "", f"![{key}]({fig})", ""]
     slip_sources = sorted({pkg[lb]["slip_source"] for pkg in comparison["packages"]})
@@ -152,36 +234,53 @@ def report_markdown(comparison: dict, figures: dict[str, str], scenario: Scenari
     return "\n".join(lines)
 
 
-def _survives(c: dict) -> str:
-    made = [v for v in c["verdict"] if v["survives"] is not None]
-    if not made:
-        return "-"
-    if all(v["survives"] for v in made):
-        return "yes"
-    return "no: " + ", ".join(f"{v['subject']} {v['claim']}" for v in made if not v["survives"])
+def _med(s: dict, key: str, digits: int) -> str:
+    """Median, with the p90 in brackets where there is one."""
+    text = _stat(s, key, digits, "median")
+    return text if s["p90"] is None else f"{text} ({_stat(s, key, digits, 'p90')})"
+
+
+def _sizes(rows: Sequence[tuple[str, dict, str]]) -> str:
+    found = sorted({(c["members"]["n"], _member_range(c["members"])) for _, c, _ in rows})
+    return "; ".join(f"members {r} (n = {n})" for n, r in found) or "no members"
 
 
 def summary_markdown(rows: Sequence[tuple[str, dict, str]], date: str, machine: dict) -> str:
-    """The ``--all`` table. rows: (parameter set, comparison, link to its report); machine: as machine_info()."""
+    """The ``--all`` tables. rows: (parameter set, comparison, link to its report); machine: as machine_info()."""
     la, lb = rows[0][1]["labels"] if rows else DEFAULT_ENGINES
     lines = [
         "# omnitwin compare --all",
         "",
-        f"Measured {date} on {machine['platform']}, CPU {machine['cpu']}, {machine['cores']} cores (Python {machine['python']}).",
+        f"Measured {date} on {machine['platform']}, CPU {machine['cpu']}, {machine['cores']} cores (Python {machine['python']}); "
+        f"{_sizes(rows)} of each scenario, the same on both engines.",
         "",
-        f"| scenario | params | package | conv. {la} [s] | conv. {lb} [s] | distance rms / max [m] | slip {lb} median / p95 [m/s] | "
-        f"time over friction limit ({la}) | collisions {la} / {lb} | conclusions survive? | report |",
-        "|---|---|---|---:|---:|---:|---:|---:|---:|---|---|",
+        "## Claims",
+        "",
+        f"Rates: members reaching the claim, {INTERVAL} interval. Rule: {SURVIVE_RULE} (omnitwin/analysis/claims.py).",
+        "",
+        f"| scenario | params | claim | {la} rate [interval] | {lb} rate [interval] | survives | report |",
+        "|---|---|---|---:|---:|---|---|",
     ]
     for pset, c, link in rows:
-        la, lb = c["labels"]
-        runs = c["runs"]
-        survive = _survives(c)
-        for pkg in c["packages"]:
+        for claim in c["ensemble"]["claims"]:
+            status = "not claimed" if claim["survives"] is None else ("yes" if claim["survives"] else "**no**")
+            lines.append(
+                f"| {c['scenario']} | {pset} | {claim['subject']} {claim['claim']} | {_rate(claim[la])} | {_rate(claim[lb])} | {status} | [report]({link}) |"
+            )
+    lines += [
+        "",
+        f"## Per package: median over the members (p90 in brackets where n >= {P90_MIN_MEMBERS})",
+        "",
+        f"| scenario | params | package | n | conv. {la} [s] | conv. {lb} [s] | distance rms [m] | distance max [m] | slip {lb} median [m/s] | "
+        f"time over friction limit ({la}) | report |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for pset, c, link in rows:
+        for pkg in c["ensemble"]["packages"]:
             a, b = pkg[la], pkg[lb]
             lines.append(
-                f"| {c['scenario']} | {pset} | {pkg['name']} | {_f(a['convergence_time_s'], 2)} | {_f(b['convergence_time_s'], 2)} | "
-                f"{_f(pkg['distance_rms_m'])} / {_f(pkg['distance_max_m'])} | {_f(b['slip_median_m_per_s'])} / {_f(b['slip_p95_m_per_s'])} | "
-                f"{_pct(a['traction_fraction_above_limit'])} | {_f(runs[la]['collisions'])} / {_f(runs[lb]['collisions'])} | {survive} | [report]({link}) |"
+                f"| {c['scenario']} | {pset} | {pkg['name']} | {c['ensemble']['n']} | {_med(a['convergence_time_s'], 'convergence_time_s', 2)} | "
+                f"{_med(b['convergence_time_s'], 'convergence_time_s', 2)} | {_med(pkg['distance_rms_m'], '', 3)} | {_med(pkg['distance_max_m'], '', 3)} | "
+                f"{_med(b['slip_median_m_per_s'], '', 3)} | {_med(a['traction_fraction_above_limit'], '', 2)} | [report]({link}) |"
             )
     return "\n".join(lines) + "\n"

@@ -9,11 +9,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from omnitwin.analysis.claims import ensemble_sentence
 from omnitwin.analysis.compare import compare_scenario, paper_scenarios
 from omnitwin.analysis.fidelity import DEFAULT_ENGINES
 from omnitwin.analysis.report import machine_info, summary_markdown
-from omnitwin.analysis.verdict import verdict_sentence
-from omnitwin.cli.args import EXIT_INTERRUPTED, UsageError, positive_float, seed
+from omnitwin.cli.args import EXIT_INTERRUPTED, MAX_MEMBER_INDEX, UsageError, ensemble_size, int_in_range, positive_float, seed
 from omnitwin.cli.progress import Progress
 from omnitwin.cli.run import add_controller_flag, checked_controller, controller_label
 from omnitwin.cli.signals import StopOnSignal
@@ -33,6 +33,8 @@ def add_compare_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--duration", type=positive_float("--duration"))
     p.add_argument("--params", choices=tuple(PARAMETER_SETS), help="parameter set for both engines (default: the scenario's; with --all: both sets)")
     p.add_argument("--engines", default=",".join(DEFAULT_ENGINES), help="the two engines to compare, reference first (default: ideal,mujoco)")
+    p.add_argument("--members", default="1", help="members run on both engines (default 1: member --first-member only); claims become rates over them")
+    p.add_argument("--first-member", default="0", help="first member (default 0, the file as written); it is the illustration: figures and .rrd")
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
     p.add_argument("--record-hz", type=positive_float("--record-hz"), default=50.0)
     add_controller_flag(p)
@@ -47,9 +49,22 @@ def _parse_engines(text: str) -> tuple[str, str]:
     return parts
 
 
+def _member_flags(args: argparse.Namespace) -> tuple[int, int]:
+    """(--members, --first-member) as integers; a bad value is a UsageError "--members: REASON"
+    (parsed here, not by argparse, whose message would start "argument --members: --members")."""
+    out = []
+    for text, parse in ((args.members, ensemble_size("--members:")), (args.first_member, int_in_range("--first-member:", 0, MAX_MEMBER_INDEX))):
+        try:
+            out.append(parse(text))
+        except argparse.ArgumentTypeError as exc:
+            raise UsageError(str(exc)) from None
+    return out[0], out[1]
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     if args.all == (args.scenario is not None):
         raise UsageError("give a scenario file or --all (not both)")
+    members, first_member = _member_flags(args)
     engines = _parse_engines(args.engines)
     if args.all:
         paths = paper_scenarios(Path.cwd())
@@ -71,11 +86,24 @@ def cmd_compare(args: argparse.Namespace) -> int:
         output_path(out_dir, f"{s.name}.compare.json")
     progress = None if not sys.stderr.isatty() else Progress
     with StopOnSignal() as stop:
-        if not args.all:
-            comparison, files = compare_scenario(
-                scenarios[0], out_dir, args.params, engines, not args.no_record, args.record_hz, progress=progress, stop_requested=lambda: stop.requested
+
+        def compare(s: Any, where: Path, pset: str | None) -> tuple[dict, Any]:
+            return compare_scenario(
+                s,
+                where,
+                pset,
+                engines,
+                not args.no_record,
+                args.record_hz,
+                progress=progress,
+                stop_requested=lambda: stop.requested,
+                members=members,
+                first_member=first_member,
             )
-            print(verdict_sentence(comparison))
+
+        if not args.all:
+            comparison, files = compare(scenarios[0], out_dir, args.params)
+            print(ensemble_sentence(comparison["ensemble"], comparison["labels"]))
             print(f"wrote {files.json}, {files.markdown}, " + ", ".join(str(p) for p in files.figures.values()) + (f", {files.rrd}" if files.rrd else ""))
             return EXIT_INTERRUPTED if stop.requested else 0
         sets = [args.params] if args.params else list(PARAMETER_SETS)
@@ -85,11 +113,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
             for s in scenarios:
                 if stop.requested:
                     break
-                comparison, files = compare_scenario(
-                    s, sub, pset, engines, not args.no_record, args.record_hz, progress=progress, stop_requested=lambda: stop.requested
-                )
+                comparison, files = compare(s, sub, pset)
                 rows.append((pset, comparison, f"{pset}/{files.markdown.name}"))
-                print(f"{s.name} ({pset}): {verdict_sentence(comparison)}")
+                print(f"{s.name} ({pset}): {ensemble_sentence(comparison['ensemble'], comparison['labels'])}", flush=True)
         summary = output_path(out_dir, "summary.md")
         write_atomic(summary, summary_markdown(rows, _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"), machine_info()).encode())
         print(f"wrote {summary}")
