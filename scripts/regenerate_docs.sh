@@ -15,7 +15,8 @@
 #              first minute: 8); twin, pose, 8 members (paper, crowding, extra, the soak's first
 #              minute); twin, fstc and pid, 4 members (paper). Prints the tables of docs/results.md,
 #              then the side-by-side table (scripts/controller_tables.py).
-#   compare    $OUT/compare/: omnitwin compare --all --no-record (reports, figures, JSON, summary.md)
+#   compare    $OUT/compare/: omnitwin compare --all --no-record --members $COMPARE_MEMBERS (default 4;
+#              reports, figures, JSON, summary.md)
 #   sweeps     $OUT/sweeps/<name>/: omnitwin sweep of sweeps/noise_claim_ideal.toml (noise_ideal),
 #              noise_claim_twin.toml (noise_twin) and pose_noise_twin.toml (pose_noise_twin):
 #              summary.md, plots/, sweep.toml, results.parquet
@@ -82,7 +83,7 @@ pose() {
 }
 
 compare() {
-  run python -m omnitwin compare --all --no-record --out "$OUT/compare"
+  run python -m omnitwin compare --all --no-record --members "${COMPARE_MEMBERS:-4}" --out "$OUT/compare"
 }
 
 sweeps() {
