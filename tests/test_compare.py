@@ -14,6 +14,7 @@ import pytest
 from matplotlib.image import imread
 from rerun.chunk import RrdReader
 
+import omnitwin.analysis.compare as compare_module
 from omnitwin.analysis.capture import ContactCapture
 from omnitwin.analysis.claims import ensemble_claims, rate_interval, survives
 from omnitwin.analysis.compare import compare_scenario, summary_markdown
@@ -233,6 +234,25 @@ def test_ensemble_claims_count_each_claim_over_members():
     assert (claim["ideal"]["k"], claim["ideal"]["n"], claim["mujoco"]["k"]) == (3, 4, 2)
     assert claim["lost_on_members"] == [1]
     assert claim["survives"] is True  # 2/4's upper end 0.85 >= 3/4
+
+
+def test_a_member_that_fails_twice_stops_the_comparison(tmp_path, monkeypatch, short_obstacle):
+    """A rate must not stand on the members that happened to run: member 1 raising (on each try) raises, naming it."""
+    real = compare_module.run_scenario
+    tries = []
+
+    def flaky(scenario, *args, **kwargs):
+        if scenario.member == 1:
+            tries.append(1)
+            raise RuntimeError("boom")
+        return real(scenario, *args, **kwargs)
+
+    monkeypatch.setattr(compare_module, "run_scenario", flaky)
+    short = short_obstacle.with_overrides(duration_s=0.2)
+    with pytest.raises(RuntimeError, match="1 of 2 members failed; first: static_obstacle member 1: RuntimeError: boom"):
+        compare_scenario(short, tmp_path, engines=("ideal", "ideal"), params=(PAPER, PHYSICAL), record=False, members=3)
+    assert len(tries) == 2  # member 1: its try and the one retry
+    assert not list(tmp_path.iterdir())  # nothing written
 
 
 def test_one_member_keeps_the_single_run_verdict(written):
