@@ -170,7 +170,7 @@ def test_summary_lists_machine_and_every_package(written):
     md = summary_markdown(
         [("paper", comparison, "paper/static_obstacle.compare.md")], "2026-01-01", {"platform": "Linux-x", "cpu": "CPU-y", "cores": 4, "python": "3.11"}
     )
-    assert "Linux-x" in md and "CPU-y" in md and "4 cores" in md and "members 0 (n = 1)" in md
+    assert "Linux-x" in md and "CPU-y" in md and "4 cores" in md and "member 0 (n = 1)" in md
     assert md.count("| static_obstacle | paper | P1 |") == 1
     assert md.count("| static_obstacle | paper | P1 converges |") == 1 and md.count("| static_obstacle | paper | P1 delivers |") == 1
 

@@ -85,7 +85,7 @@ def _header(comparison: dict, scenario: Scenario) -> list[str]:
         "",
         (
             f"Parameter set `{runs[la]['parameter_set']}`{other_set}, seed {comparison['seed']}, {comparison['duration_s']:g} s, "
-            f"members {_member_range(mem)} (n = {mem['n']}, omnitwin/scenario/members.py); "
+            f"{_member_range(mem)} (n = {mem['n']}, omnitwin/scenario/members.py); "
             "same controllers, camera and members on both engines. "
             f"Measured {comparison.get('date', '-')} on {machine.get('cpu', '-')} ({machine.get('cores', '-')} cores)."
         ),
@@ -100,7 +100,7 @@ def _shown(comparison: dict) -> int:
 
 def _member_range(mem: dict) -> str:
     first, last = mem["list"][0], mem["list"][-1]
-    return str(first) if first == last else f"{first}-{last}"
+    return f"member {first}" if first == last else f"members {first}-{last}"
 
 
 def _rate(r: dict) -> str:
@@ -242,7 +242,7 @@ def _med(s: dict, key: str, digits: int) -> str:
 
 def _sizes(rows: Sequence[tuple[str, dict, str]]) -> str:
     found = sorted({(c["members"]["n"], _member_range(c["members"])) for _, c, _ in rows})
-    return "; ".join(f"members {r} (n = {n})" for n, r in found) or "no members"
+    return "; ".join(f"{r} (n = {n})" for n, r in found) or "no members"
 
 
 def summary_markdown(rows: Sequence[tuple[str, dict, str]], date: str, machine: dict) -> str:
