@@ -241,8 +241,8 @@ def _med(s: dict, key: str, digits: int) -> str:
 
 
 def _sizes(rows: Sequence[tuple[str, dict, str]]) -> str:
-    found = sorted({(c["members"]["n"], _member_range(c["members"])) for _, c, _ in rows})
-    return "; ".join(f"{r} (n = {n})" for n, r in found) or "no members"
+    found = dict.fromkeys((pset, c["members"]["n"], _member_range(c["members"])) for pset, c, _ in rows)  # first-seen order
+    return "; ".join(f"{pset}: {r} (n = {n})" for pset, n, r in found) or "no members"
 
 
 def summary_markdown(rows: Sequence[tuple[str, dict, str]], date: str, machine: dict) -> str:
