@@ -19,7 +19,8 @@
 #              committed Track-v0 policy beside fstc/pid/pose, 4 members, on the paper cases 1-2 and
 #              held-out tasks 0-2; ideal engine, both sets; twin, physical, with policy_noturn.
 #              Prints the tables of issue 24's entry. (Training is not rerun: examples/train_track.py.)
-#   compare    $OUT/compare/: omnitwin compare --all --no-record (reports, figures, JSON, summary.md)
+#   compare    $OUT/compare/: omnitwin compare --all --no-record --members $COMPARE_MEMBERS (default 4;
+#              reports, figures, JSON, summary.md)
 #   sweeps     $OUT/sweeps/<name>/: omnitwin sweep of sweeps/noise_claim_ideal.toml (noise_ideal),
 #              noise_claim_twin.toml (noise_twin) and pose_noise_twin.toml (pose_noise_twin):
 #              summary.md, plots/, sweep.toml, results.parquet
@@ -94,7 +95,7 @@ policy() {
 }
 
 compare() {
-  run python -m omnitwin compare --all --no-record --out "$OUT/compare"
+  run python -m omnitwin compare --all --no-record --members "${COMPARE_MEMBERS:-4}" --out "$OUT/compare"
 }
 
 sweeps() {
