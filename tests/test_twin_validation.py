@@ -22,6 +22,10 @@ from omnitwin.engines.mujoco.window import window_slots_needed
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import PHYSICAL, ConveyorParams
+from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.runner import run_scenario
+
+from .conftest import ROOT
 
 CLUSTER = Floor(1.8, 1.6)  # 5 x 6 modules around (0.9, 0.78)
 START = (0.9, 0.78, 0.0)
@@ -238,3 +242,23 @@ def test_place_package_parks_off_the_floor_and_returns():
     np.testing.assert_allclose(plant.package_poses()[0], [0.9, 0.78, 0.3], atol=1e-4)
     assert abs(plant.package_heights_m()[0] - (parts.envelope_top_z_m(PHYSICAL) + 0.1)) < 1e-4
     assert plant.warning_count() == 0 and plant.warning_message() is None
+
+
+def test_a_box_too_fast_for_one_window_update_gets_several():
+    """A 10 ms step moving a box more than the margin allows (about 7.6 m/s) is split into window updates."""
+    plant = MujocoPlant(Floor(3.0, 1.0), PHYSICAL, [BoxBody("box", 0.8, 0.4, 0.2, 2.0, (1.5, 0.5, 0.0))], [], layout="window", use_cache=False)
+    size = np.array([[0.8, 0.4]])
+    slow = plant.slots.updates_needed(np.array([[5.0, 0.0]]), np.zeros(1), size, 0.01, 20)
+    fast = plant.slots.updates_needed(np.array([[10.0, 0.0]]), np.zeros(1), size, 0.01, 20)
+    spinning = plant.slots.updates_needed(np.array([[5.0, 0.0]]), np.array([30.0]), size, 0.01, 20)
+    capped = plant.slots.updates_needed(np.array([[1e4, 0.0]]), np.zeros(1), size, 0.01, 20)
+    assert (slow, fast, spinning, capped) == (1, 2, 3, 20)  # 0.05, 0.1, 0.05 + 30 x 0.447 x 0.01 = 0.184, 100 m per step over 0.076 m
+
+
+def test_the_paper_set_twin_runs_past_the_window_margin():
+    """fstc_case1 on the paper set slides and spins (centre speed up to 2.2 m/s, a spin of tens of rad/s at the corners):
+    the twin stopped it at 4.15 s ("a package moves 0.079 m in one step: more than the window margin allows") before a
+    fast box got several window updates per step."""
+    scenario = load_scenario(ROOT / "scenarios/paper/fstc_case1.toml").with_overrides(duration_s=5.0)
+    result = run_scenario(scenario, "mujoco")
+    assert result.aborted is None and float(result.t_s[-1]) == pytest.approx(5.0)

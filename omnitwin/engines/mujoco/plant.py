@@ -193,6 +193,23 @@ class MujocoPlant:
             raise ValueError(f"wheel_voltages_v must have shape ({self.n_wheels},), got {v.shape}")
         v = np.where(self.faults.dead | self.faults.seized, 0.0, v)  # open circuit: no current either
         n = whole_steps(duration_s, self.physics_dt_s)
+        parts = self._window_updates(n, duration_s)
+        if parts == 1:
+            self._advance(v, n, duration_s)
+            return
+        for i in range(parts):  # whole physics steps each: n // parts, the first n % parts one more
+            steps = n // parts + (1 if i < n % parts else 0)
+            self._advance(v, steps, steps * self.physics_dt_s)
+
+    def _window_updates(self, n: int, duration_s: float) -> int:
+        """How many times the window is updated in the next n physics steps (1 unless a box is too fast for one)."""
+        if self.layout != "window" or self._fixed_window is not None:
+            return 1
+        velocities, spin = self._package_motion()
+        return self.slots.updates_needed(velocities, spin, self._size_xy, duration_s, n)
+
+    def _advance(self, v: np.ndarray, n: int, duration_s: float) -> None:
+        """n physics steps (duration_s [s]) at voltages v, after one window update for them."""
         if self.layout == "window":
             self._update_window(duration_s)
         active = self.slots.active()
@@ -344,7 +361,12 @@ class MujocoPlant:
         if self._fixed_window is not None:
             self.slots.assign(self._fixed_window, duration_s)
             return
-        # world yaw rate of each box: its free joint's local angular velocity turned by its orientation
+        velocities, spin = self._package_motion()
+        self.slots.update(self.package_poses(), velocities, spin, self._size_xy, duration_s)
+
+    def _package_motion(self) -> tuple[np.ndarray, np.ndarray]:
+        """(n, 2) planar velocities [m/s] and (n,) |world yaw rate| [rad/s] of the boxes: each free
+        joint's local angular velocity turned by its orientation."""
         w_local = self.data.qvel[self.index.pkg_dof[:, None] + np.arange(3, 6)]
         spin = np.abs(np.einsum("nj,nj->n", self.data.xmat[self.index.pkg_body, 6:9], w_local))
-        self.slots.update(self.package_poses(), self.package_velocities(), spin, self._size_xy, duration_s)
+        return self.package_velocities(), spin

@@ -33,7 +33,7 @@ from omnitwin.model.params import ConveyorParams, ModuleGeometry
 
 # Window reach beyond a package footprint that the pool is sized for [m]: a roller touches a
 # package up to contact_reach_m (3.4 cm) from its wheel centre, and a package at 7 m/s moves 0.07 m
-# in a 10 ms control step (faster is refused).
+# in a 10 ms control step (a faster box gets several window updates in a step: updates_needed).
 WINDOW_MARGIN_M = 0.12
 # Added to every step's reach [m]: a tilted box's footprint, and round-off at the edge.
 WINDOW_SAFETY_M = 0.01
@@ -192,14 +192,28 @@ class SlotPool:
         """(len(slots), k) floor wheels of the given active slots."""
         return self.k * self.slot_unit[np.asarray(slots, dtype=np.int64), None] + np.arange(self.k)
 
+    def _motion_m(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> np.ndarray:
+        """(n,) how far each package's footprint can move in duration_s [s]: speed + spin x half-diagonal.
+        A non-finite velocity is a broken state that MuJoCo's own step reports (mjWARN_BADQVEL, which
+        stops the run with its time and cause); the window keeps its finite footprints meanwhile."""
+        with np.errstate(invalid="ignore"):
+            motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
+        return np.where(np.isfinite(motion), motion, 0.0)
+
+    def updates_needed(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float, most: int) -> int:
+        """How many window updates the next duration_s [s] needs so that no package moves more than
+        the margin allows between two of them (1 for any box slower than about 7.6 m/s in a 10 ms
+        step), at most ``most`` (one per physics step)."""
+        motion = self._motion_m(velocities, spin_rad_s, size_xy, duration_s)
+        allowed = WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M
+        if not len(motion) or np.max(motion) <= allowed:
+            return 1
+        return int(min(most, math.ceil(np.max(motion) / allowed)))
+
     def step_reach_m(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> np.ndarray:
         """(n,) how far beyond its footprint each package can touch a wheel centre during the next
         duration_s [s]: contact reach + motion (speed + spin x half-diagonal) + safety, rounded up."""
-        with np.errstate(invalid="ignore"):
-            motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
-        # a non-finite velocity is a broken state that MuJoCo's own step reports (mjWARN_BADQVEL,
-        # which stops the run with its time and cause); the window keeps its finite footprints meanwhile
-        motion = np.where(np.isfinite(motion), motion, 0.0)
+        motion = self._motion_m(velocities, spin_rad_s, size_xy, duration_s)
         if len(motion) and np.max(motion) > WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M:
             raise RuntimeError(f"a package moves {np.max(motion):.3f} m in one step: more than the window margin allows")
         reach = self._reach_m + motion + WINDOW_SAFETY_M
