@@ -200,7 +200,7 @@ class ConveyorController:
             if c.reference is None or not self.active[i]:
                 rows.append(xy[i])
                 continue
-            key = _reference_key(c.reference)
+            key = reference_key(c.reference)
             if key not in cache:
                 cache[key] = c.reference.position(t_s)
             rows.append(cache[key])
@@ -277,8 +277,9 @@ class MemberSlots:
         self.controller.release(self.b, i)
 
 
-def _reference_key(reference: Reference) -> object:
-    """A reference as a cache key: itself where it hashes (equal curves, one key), else its identity."""
+def reference_key(reference: object) -> object:
+    """A reference (trajectory) as a cache key: itself where it hashes (a frozen BezierTrajectory:
+    equal curves, one key), else its identity. The controller's and the run loop's caches use it."""
     try:
         hash(reference)
     except TypeError:  # no __hash__, or a frozen dataclass of arrays whose __hash__ raises

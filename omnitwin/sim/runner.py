@@ -16,7 +16,7 @@ from typing import Self
 
 import numpy as np
 
-from controllers.conveyor import ControlOutput
+from controllers.conveyor import ControlOutput, reference_key
 from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
@@ -84,15 +84,6 @@ def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xy
     )
 
 
-def trajectory_key(trajectory: object) -> object:
-    """A trajectory as a cache key: itself where it hashes (a frozen BezierTrajectory: equal curves, one key), else its identity."""
-    try:
-        hash(trajectory)
-    except TypeError:
-        return id(trajectory)
-    return trajectory
-
-
 class MemberRun:
     """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
 
@@ -148,7 +139,7 @@ class MemberRun:
         xy, v = self.measured[:, :2].copy(), np.zeros((len(self.measured), 2))
         for i, tr in enumerate(self.trajectories):
             if tr is not None:
-                key = trajectory_key(tr)
+                key = reference_key(tr)
                 found = cache.get(key)
                 if found is None:
                     found = cache[key] = (tr.position(t_s), tr.velocity(t_s))
