@@ -11,13 +11,15 @@ from omnitwin.cli.main import main
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
 from omnitwin.model.optics import CameraPose, floor_grid_xyz
+from omnitwin.model.params import parameter_set
 from omnitwin.scenario.camera import floor_extent, with_camera_model
 from omnitwin.scenario.load import ScenarioError, load_scenario, parse_scenario
 from omnitwin.scenario.schema import SensingSpec
-from omnitwin.sim.runner import run_scenario
+from omnitwin.sim.runner import Simulation, run_scenario
 from omnitwin.sim.sensing import Camera
 from omnitwin.sim.vision import detect, markers
-from omnitwin.sim.vision.scene import RenderScene, label_height_m
+from omnitwin.sim.vision.pipeline import VisionSource
+from omnitwin.sim.vision.scene import HIDDEN_GROUP, RenderScene, TwinScene, label_height_m
 
 from .conftest import ROOT
 from .test_recording import read
@@ -128,6 +130,35 @@ def test_short_camera_run_headless(engine, tmp_path):
     assert 0 < np.max(error) < 0.1  # latency and pixels, not the truth
     chunks = read(tmp_path / "run.rrd")
     assert "/camera/C1/image" in chunks and "/camera/C1/detections" in chunks
+
+
+@pytest.mark.slow
+def test_the_twin_camera_sees_the_twin_model():
+    """On the twin the cameras render the plant's own model (rollers, window slots, the boxes'
+    3D poses), mirrored before each frame: a box moved in the plant moves in the frame, the
+    simulated model holds no camera or label, and parked window slots are left out of the frame."""
+    scenario = with_camera_model(load_scenario(ROOT / "scenarios/paper/four_packages.toml", engine="mujoco"))
+    sim = Simulation([scenario], "mujoco", [parameter_set("physical")])
+    sim.reset()
+    try:
+        plant = sim.runs[0].plant
+        source = sim.runs[0].camera.source
+        assert isinstance(source, VisionSource) and isinstance(source.scene, TwinScene)
+        assert plant.model.ncam == 0 and source.scene.model.nbody == plant.model.nbody + len(scenario.packages)
+        true = plant.package_poses()
+        _, seen = source.frame(0.0, true)
+        assert np.all(np.hypot(*(seen[:, :2] - true[:, :2]).T) < 0.010), seen - true  # the at-rest budget of validate_camera
+        plant.data.qpos[plant.index.pkg_qpos[1]] += 0.25  # the plant's box 1 moves 0.25 m along x; the others stay
+        moved = plant.package_poses()
+        source.observe(moved)  # at rest there (no blur from the jump)
+        _, seen = source.frame(0.01, moved)
+        np.testing.assert_allclose(seen[:, 0] - true[:, 0], [0.0, 0.25, 0.0, 0.0], atol=0.010)
+        parked = ~plant.slots.active()
+        assert parked.any() and plant.layout == "window"
+        groups = source.scene.model.geom_group[: plant.model.ngeom][plant.index.geom_slot >= 0]
+        assert np.all((groups == HIDDEN_GROUP) == parked[plant.index.geom_slot[plant.index.geom_slot >= 0]])
+    finally:
+        sim.close()
 
 
 def test_camera_runs_are_deterministic():

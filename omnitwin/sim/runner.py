@@ -94,7 +94,7 @@ class MemberRun:
         faults = wheel_faults(scenario)
         self.plant = plant
         self.period = scenario.control_period_s
-        self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member))
+        self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member), plant)
         self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
         n = len(scenario.packages)
         self.n_steps = round(scenario.duration_s / self.period)

@@ -117,11 +117,12 @@ class Camera:
             self.source.close()
 
 
-def make_camera(scenario: Scenario, rng: np.random.Generator) -> Camera:
-    """The scenario's camera: Gaussian, or rendered and detected (model "camera")."""
+def make_camera(scenario: Scenario, rng: np.random.Generator, plant: object = None) -> Camera:
+    """The scenario's camera: Gaussian, or rendered and detected (model "camera"; on the twin,
+    ``plant``'s own scene is rendered: omnitwin/sim/vision/scene.py)."""
     source = None
     if scenario.sensing.model == "camera":
         from omnitwin.sim.vision.pipeline import VisionSource  # noqa: PLC0415  (OpenCV and the renderer load only for camera runs)
 
-        source = VisionSource(scenario, rng)
+        source = VisionSource(scenario, rng, plant)
     return Camera(scenario.sensing, scenario.control_period_s, rng, source)

@@ -22,10 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.scenario.camera import floor_extent
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.vision import detect, markers
-from omnitwin.sim.vision.scene import RenderScene, label_height_m
+from omnitwin.sim.vision.scene import RenderScene, TwinScene
 
 READ_NOISE_DN = 2.0  # std of the sensor's read noise, in 8-bit grey levels
 SCENE_BORDER_M = 20.0  # the floor plane reaches this far beyond the tiled floor (what an oblique camera sees)
@@ -44,7 +45,9 @@ class Frame:
 class VisionSource:
     """Renders, detects and fuses one frame per call; keeps the run's camera statistics."""
 
-    def __init__(self, scenario: Scenario, rng: np.random.Generator) -> None:
+    def __init__(self, scenario: Scenario, rng: np.random.Generator, plant: object = None) -> None:
+        """plant: the twin's MujocoPlant, whose own scene the cameras then see (TwinScene); else
+        the render scene is posed from the true poses (RenderScene: the ideal engine, validate)."""
         s = scenario.sensing
         self.spec, self.rng = s, rng
         self.period_s = scenario.control_period_s
@@ -52,9 +55,9 @@ class VisionSource:
         (x0, x1), (y0, y1) = floor_extent(scenario.floor)
         self._floor_box = (x0, x1, y0, y1)
         extent = max(x1 - x0, y1 - y0) / 2 + SCENE_BORDER_M
-        self.scene = RenderScene(bodies, scenario.obstacles, s.cameras, extent)
+        self.scene = TwinScene(plant, s.cameras) if isinstance(plant, MujocoPlant) else RenderScene(bodies, scenario.obstacles, s.cameras, extent)
         self.detector = detect.make_detector(markers.dictionary(len(bodies)))
-        self.label_z_m = np.array([label_height_m(b) for b in bodies])
+        self.label_z_m = self.scene.label_z_m
         self.n = len(bodies)
         self.last_frame: Frame | None = None
         self._previous: np.ndarray | None = None
