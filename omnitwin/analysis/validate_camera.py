@@ -9,6 +9,11 @@ the pixel grid quantises edges worst), at the case's speed, through the run's ow
 (omnitwin/sim/vision: render with blur, read noise, detection, back-projection), and compares
 the detections with the truth at mid-exposure. Seeded: the same figures on one machine, except
 the wall times.
+
+Every case runs on both scenes a camera can see (omnitwin/sim/vision/scene.py): the render scene
+of the ideal engine, and the twin's own scene, where the boxes are placed on the twin's rollers
+at each frame's poses (``MujocoPlant.place_package``, which moves the window's wheels under them),
+with the same budgets. The cost items are the mean over every case of both.
 """
 
 from __future__ import annotations
@@ -21,11 +26,14 @@ import numpy as np
 
 from omnitwin.analysis.validate import Item, Validation
 from omnitwin.model.geometry import BoxBody, rectangle_corners, rectangles_overlap
+from omnitwin.model.params import parameter_set
 from omnitwin.scenario.load import parse_scenario
 from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.runner import make_plant
 from omnitwin.sim.vision.pipeline import VisionSource
 
 CASES = ((0.0, "random"), (0.0, "aligned"), (0.5, "random"), (1.0, "random"), (1.0, "aligned"))  # speed [m/s], yaw
+SCENES = ("render", "twin")  # the ideal engine's render scene; the twin's own (physical parameter set)
 FRAMES = 30
 PACKAGES = 4
 SEED = 2026
@@ -74,25 +82,33 @@ def random_poses(rng: np.random.Generator, scenario: Scenario, aligned: bool = F
             return poses
 
 
-def measure(speed_m_s: float, yaw: str, scenario: Scenario, rng: np.random.Generator) -> dict:
-    """The camera statistics of FRAMES frames of one case (VisionSource.metrics)."""
-    source = VisionSource(scenario, rng)
+def measure(speed_m_s: float, yaw: str, scenario: Scenario, rng: np.random.Generator, scene: str = "render") -> dict:
+    """The camera statistics of FRAMES frames of one case (VisionSource.metrics) on one scene."""
+    plant = make_plant(scenario, parameter_set("physical")) if scene == "twin" else None
     period = scenario.control_period_s
     aligned = yaw == "aligned"
     try:
-        for k in range(FRAMES):
-            now = random_poses(rng, scenario, aligned)
-            heading = rng.integers(0, 4, PACKAGES) * (math.pi / 2) if aligned else rng.uniform(-math.pi, math.pi, PACKAGES)
-            before = now - np.column_stack([np.cos(heading), np.sin(heading), np.zeros(PACKAGES)]) * speed_m_s * period
-            source.observe(before)
-            source.frame(k * period, now)
-        return source.metrics()
+        source = VisionSource(scenario, rng, plant)
+        try:
+            for k in range(FRAMES):
+                now = random_poses(rng, scenario, aligned)
+                heading = rng.integers(0, 4, PACKAGES) * (math.pi / 2) if aligned else rng.uniform(-math.pi, math.pi, PACKAGES)
+                before = now - np.column_stack([np.cos(heading), np.sin(heading), np.zeros(PACKAGES)]) * speed_m_s * period
+                if plant is not None:
+                    for i, pose in enumerate(now):
+                        plant.place_package(i, pose)
+                source.observe(before)
+                source.frame(k * period, now)
+            return source.metrics()
+        finally:
+            source.close()
     finally:
-        source.close()
+        if plant is not None:
+            plant.close()
 
 
-def _items(speed: float, yaw: str, m: dict) -> list[Item]:
-    at = f"camera at {speed:g} m/s, {yaw} yaw"
+def _items(speed: float, yaw: str, m: dict, scene: str) -> list[Item]:
+    at = f"camera ({scene} scene) at {speed:g} m/s, {yaw} yaw"
     mm = 1e3
     return [
         Item(f"{at}: position error mean", m["position_error_mean_m"] * mm, POSITION_MEAN_MM[speed], "mm"),
@@ -104,22 +120,23 @@ def _items(speed: float, yaw: str, m: dict) -> list[Item]:
 
 
 def run_camera_validation(progress=None) -> Validation:
-    """Every case of CASES on the paper rig; the cost per frame over all cases."""
+    """Every case of CASES on the paper rig, on each of SCENES; the cost per frame over all cases."""
     scenario = calibration_scenario()
-    rng = np.random.default_rng(SEED)
     items, results, seconds = [], {}, {}
-    for speed, yaw in CASES:
-        case = f"{speed:g}_m_s_{yaw}"
-        if progress is not None:
-            progress(f"camera at {speed:g} m/s, {yaw} yaw")
-        t0 = time.perf_counter()
-        results[case] = m = measure(speed, yaw, scenario, rng)
-        seconds[case] = time.perf_counter() - t0
-        items.extend(_items(speed, yaw, m))
+    for scene in SCENES:
+        rng = np.random.default_rng(SEED)  # both scenes see the same poses
+        for speed, yaw in CASES:
+            case = f"{scene}_{speed:g}_m_s_{yaw}"
+            if progress is not None:
+                progress(f"camera ({scene} scene) at {speed:g} m/s, {yaw} yaw")
+            t0 = time.perf_counter()
+            results[case] = m = measure(speed, yaw, scenario, rng, scene)
+            seconds[case] = time.perf_counter() - t0
+            items.extend(_items(speed, yaw, m, scene))
     render = float(np.mean([r["ms_per_frame_stages"]["render_cpu"] for r in results.values()]))
     detect = float(np.mean([r["ms_per_frame_stages"]["detect_cpu"] for r in results.values()]))
     items += [Item("camera: render per frame, CPU", render, RENDER_MS, "ms"), Item("camera: detect per frame, CPU", detect, DETECT_MS, "ms")]
     camera = scenario.sensing.cameras[0]
     rig = f"camera {camera.resolution_px[0]}x{camera.resolution_px[1]} px, {1e3 * camera.ground_sample_m(BOX.height_m):.1f} mm/px"
-    title = f"validate --camera: paper rig, {rig}, {FRAMES} frames of {PACKAGES} boxes a case"
+    title = f"validate --camera: paper rig, {rig}, {FRAMES} frames of {PACKAGES} boxes a case, render and twin scenes"
     return Validation("camera", scenario.control_period_s, items, results, seconds, title=title)

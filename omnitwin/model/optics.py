@@ -102,15 +102,18 @@ def floor_grid_xyz(x_range_m: tuple[float, float], y_range_m: tuple[float, float
     return np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
 
 
-def overhead_rig(x_range_m: tuple[float, float], y_range_m: tuple[float, float], fovy_deg: float, ground_sample_m: float, max_px: int) -> CameraPose:
+def overhead_rig(
+    x_range_m: tuple[float, float], y_range_m: tuple[float, float], fovy_deg: float, ground_sample_m: float, max_px: int, top_z_m: float = 0.0
+) -> CameraPose:
     """One camera above the rectangle's centre looking straight down, high enough that the whole
-    rectangle fits the image, with the resolution that gives ground_sample_m at z = 0 (rounded up
-    to a multiple of 16 px, at most max_px per side)."""
+    rectangle fits the image at height top_z_m (and so at every height below it), with the
+    resolution that gives ground_sample_m at z = 0, where a pixel is largest (rounded up to a
+    multiple of 16 px, at most max_px per side)."""
     width_m, height_m = x_range_m[1] - x_range_m[0], y_range_m[1] - y_range_m[0]
     aspect = max(1.0, width_m / height_m)
     tan_half = math.tan(0.5 * math.radians(fovy_deg))
-    z = max(0.5 * height_m, 0.5 * width_m / aspect) / tan_half
-    px_h = min(max_px, 16 * math.ceil(height_m / ground_sample_m / 16))
+    z = top_z_m + max(0.5 * height_m, 0.5 * width_m / aspect) / tan_half
+    px_h = min(max_px, 16 * math.ceil(2.0 * z * tan_half / ground_sample_m / 16))  # the image's height at z = 0
     px_w = min(max_px, 16 * math.ceil(px_h * aspect / 16))
     cx, cy = 0.5 * (x_range_m[0] + x_range_m[1]), 0.5 * (y_range_m[0] + y_range_m[1])
     return CameraPose("overhead", (cx, cy, z), (cx, cy, 0.0), fovy_deg, (px_w, px_h))

@@ -26,6 +26,10 @@ DEFAULT_FOVY_DEG = 60.0
 DEFAULT_GROUND_SAMPLE_M = 0.016  # 3.4 px per cell of the 0.33 m marker on a 0.4 m box (omnitwin/sim/vision/markers.py)
 DEFAULT_RIG_MAX_PX = 1024
 RIG_BORDER_M = 0.3  # the default rig also sees a box that overhangs the floor's edge by this much
+# ... at the height of its label: a 0.4 m tall box on the twin's rollers (their tops 8 cm up). At
+# z = 0 instead, a 0.2 m box on the twin kept only 13 cm of that border, and labels of boxes over
+# the floor's edge fell out of the frame (validate --camera, twin scene: 4 of 120 missed at rest).
+RIG_TOP_Z_M = 0.5
 
 
 def floor_extent(floor: Floor) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -61,7 +65,7 @@ def camera_values(values: dict[str, Any], table: dict, floor: Floor, control_per
     else:
         (x0, x1), (y0, y1) = floor_extent(floor)
         b = RIG_BORDER_M
-        rig = (overhead_rig((x0 - b, x1 + b), (y0 - b, y1 + b), DEFAULT_FOVY_DEG, ground_sample, DEFAULT_RIG_MAX_PX),)
+        rig = (overhead_rig((x0 - b, x1 + b), (y0 - b, y1 + b), DEFAULT_FOVY_DEG, ground_sample, DEFAULT_RIG_MAX_PX, RIG_TOP_Z_M),)
     _check_rig(rig, floor, fail)
     values["cameras"] = rig
     return values

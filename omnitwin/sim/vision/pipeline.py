@@ -26,10 +26,9 @@ from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.scenario.camera import floor_extent
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.vision import detect, markers
-from omnitwin.sim.vision.scene import RenderScene, TwinScene
+from omnitwin.sim.vision.scene import SCENE_BORDER_M, RenderScene, TwinScene
 
 READ_NOISE_DN = 2.0  # std of the sensor's read noise, in 8-bit grey levels
-SCENE_BORDER_M = 20.0  # the floor plane reaches this far beyond the tiled floor (what an oblique camera sees)
 
 
 @dataclass(frozen=True)

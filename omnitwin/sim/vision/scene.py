@@ -12,8 +12,8 @@
   frame (qpos, and the window's ``body_pos``/``body_quat``). Labels and cameras are never in the
   simulated model, so a camera run's physics is the Gaussian run's, call for call.
 
-Both render with shadows off (one overhead light, and llvmpipe renders a shadow map per frame at
-twice the cost).
+Both render with shadows off (llvmpipe renders a shadow map per frame at twice the cost) under one
+light, a ring light at the lens (:func:`_ring_light`).
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ OBSTACLE_RGBA = (0.45, 0.2, 0.2, 1.0)
 FLOOR_CHECKER_M = 0.36  # the module pitch
 LABEL_LIFT_M = 0.0005  # the label geom floats this far above the box top (no z-fighting)
 HEADLIGHT = (0.45, 0.55)  # ambient, diffuse
+SCENE_BORDER_M = 20.0  # the hall floor reaches this far beyond the tiled floor (what an oblique camera sees)
 
 
 def label_height_m(box: BoxBody) -> float:
@@ -70,14 +71,23 @@ def _add_cameras(spec: mujoco.MjSpec, cameras: Sequence[CameraPose]) -> None:
         spec.worldbody.add_camera(name=c.name, pos=list(c.position_m), quat=list(c.quat_wxyz()), fovy=c.fovy_deg)
 
 
-def build_render_spec(packages: Sequence[BoxBody], obstacles: Sequence[BoxBody], cameras: Sequence[CameraPose], extent_m: float) -> mujoco.MjSpec:
-    """The render scene's spec: packages p0, p1, ... (mocap, labelled with marker id i), obstacles, cameras."""
-    spec = mujoco.MjSpec()
-    spec.modelname = "omnitwin_camera_scene"
+def _ring_light(spec: mujoco.MjSpec) -> None:
+    """The cameras' only light: MuJoCo's headlight, which shines from the viewpoint, as a ring light
+    around the lens does (diffuse, no specular highlight, no shadow). Measured on the twin's scene:
+    under the viewer's overhead sun instead, the boxes' unlit side faces beside the labels pulled
+    the corners of boxes at the image's edge 5.5-5.9 mm towards its centre (four_packages at rest),
+    against at most 1.7 mm under this light."""
     spec.visual.headlight.active = 1
     spec.visual.headlight.ambient = [HEADLIGHT[0]] * 3
     spec.visual.headlight.diffuse = [HEADLIGHT[1]] * 3
     spec.visual.headlight.specular = [0.0] * 3
+
+
+def build_render_spec(packages: Sequence[BoxBody], obstacles: Sequence[BoxBody], cameras: Sequence[CameraPose], extent_m: float) -> mujoco.MjSpec:
+    """The render scene's spec: packages p0, p1, ... (mocap, labelled with marker id i), obstacles, cameras."""
+    spec = mujoco.MjSpec()
+    spec.modelname = "omnitwin_camera_scene"
+    _ring_light(spec)
     checker = spec.add_texture(name="floor", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=64, height=64)
     checker.rgb1, checker.rgb2 = [0.32, 0.32, 0.34], [0.22, 0.22, 0.24]
     floor = spec.add_material(name="floor", texrepeat=[1.0 / FLOOR_CHECKER_M] * 2, texuniform=True)
@@ -165,11 +175,12 @@ class TwinScene(_Scene):
             label = spec.worldbody.add_body(name=f"label{i}", mocap=True, pos=[*box.start_xyyaw[:2], -1.0])
             _add_label(label, box, _label_material(spec, dict_, i), 0.0)
         _add_cameras(spec, cameras)
+        ground = spec.geom("ground_visual")  # the hall floor around the conveyor, as the render scene's (not the void)
+        ground.size[:2] = [plant.floor.width_m / 2 + SCENE_BORDER_M, plant.floor.height_m / 2 + SCENE_BORDER_M]
         spec.visual.quality.numslices, spec.visual.quality.numstacks = TWIN_SLICES, TWIN_STACKS
-        for light in spec.lights:
-            light.castshadow = False
-            light.specular = [0.0] * 3  # a highlight on a label moves its corners' gradients (measured: 6 mm off at the image's edge)
-        spec.visual.headlight.specular = [0.0] * 3
+        for light in spec.lights:  # the viewer's sun lights the tops and leaves the side faces black
+            light.active = False
+        _ring_light(spec)
         model = spec.compile()
         sim = plant.model
         n = len(plant.packages)
