@@ -12,7 +12,7 @@ from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
 from omnitwin.model.optics import CameraPose, floor_grid_xyz
 from omnitwin.model.params import parameter_set
-from omnitwin.scenario.camera import floor_extent, with_camera_model
+from omnitwin.scenario.camera import RIG_BORDER_M, RIG_TOP_Z_M, floor_extent, with_camera_model
 from omnitwin.scenario.load import ScenarioError, load_scenario, parse_scenario
 from omnitwin.scenario.schema import SensingSpec
 from omnitwin.sim.runner import Simulation, run_scenario
@@ -161,11 +161,13 @@ def test_the_twin_camera_sees_the_twin_model():
         sim.close()
 
 
-def test_camera_runs_are_deterministic():
+@pytest.mark.parametrize("engine", ["ideal", pytest.param("mujoco", marks=pytest.mark.slow)])
+def test_camera_runs_are_deterministic(engine):
     data = scenario_data()
     data["duration_s"] = 0.3
-    a, b = (run_scenario(load(data), "ideal") for _ in range(2))
+    a, b = (run_scenario(load(data), engine) for _ in range(2))
     np.testing.assert_array_equal(a.measured_xyyaw, b.measured_xyyaw)
+    np.testing.assert_array_equal(a.true_xyyaw, b.true_xyyaw)
 
 
 BAD = {
@@ -222,4 +224,9 @@ def test_default_rig_sees_the_whole_floor_at_box_height():
     grid = floor_grid_xyz(*floor_extent(scenario.floor))
     grid[:, 2] = 0.2
     assert camera.sees(grid).all()
-    assert camera.ground_sample_m(0.2) <= 0.016
+    assert camera.ground_sample_m(0.0) <= 0.016  # z = 0, where a pixel is largest
+    (x0, x1), (y0, y1) = floor_extent(scenario.floor)
+    b = RIG_BORDER_M
+    border = np.array([[x, y, RIG_TOP_Z_M] for x in (x0 - b, x1 + b) for y in (y0 - b, y1 + b)])  # its corners at the rig's design height
+    assert camera.sees(border).all()
+    assert not camera.sees(border + [[0.05, 0.05, 0.0]] * np.sign(border - [[5.0, 5.0, 0.0]])).all()  # and just so: the rig is no higher than needed

@@ -13,7 +13,7 @@ the wall times.
 Every case runs on both scenes a camera can see (omnitwin/sim/vision/scene.py): the render scene
 of the ideal engine, and the twin's own scene, where the boxes are placed on the twin's rollers
 at each frame's poses (``MujocoPlant.place_package``, which moves the window's wheels under them),
-with the same budgets. The cost items are the mean over every case of both.
+with the same budgets. The cost items are each scene's mean over its cases.
 """
 
 from __future__ import annotations
@@ -133,9 +133,14 @@ def run_camera_validation(progress=None) -> Validation:
             results[case] = m = measure(speed, yaw, scenario, rng, scene)
             seconds[case] = time.perf_counter() - t0
             items.extend(_items(speed, yaw, m, scene))
-    render = float(np.mean([r["ms_per_frame_stages"]["render_cpu"] for r in results.values()]))
-    detect = float(np.mean([r["ms_per_frame_stages"]["detect_cpu"] for r in results.values()]))
-    items += [Item("camera: render per frame, CPU", render, RENDER_MS, "ms"), Item("camera: detect per frame, CPU", detect, DETECT_MS, "ms")]
+    for scene in SCENES:  # each scene's own cost: a twin camera run pays the twin's
+        own = [r for case, r in results.items() if case.startswith(f"{scene}_")]
+        render = float(np.mean([r["ms_per_frame_stages"]["render_cpu"] for r in own]))
+        detect = float(np.mean([r["ms_per_frame_stages"]["detect_cpu"] for r in own]))
+        items += [
+            Item(f"camera ({scene} scene): render per frame, CPU", render, RENDER_MS, "ms"),
+            Item(f"camera ({scene} scene): detect per frame, CPU", detect, DETECT_MS, "ms"),
+        ]
     camera = scenario.sensing.cameras[0]
     rig = f"camera {camera.resolution_px[0]}x{camera.resolution_px[1]} px, {1e3 * camera.ground_sample_m(BOX.height_m):.1f} mm/px"
     title = f"validate --camera: paper rig, {rig}, {FRAMES} frames of {PACKAGES} boxes a case, render and twin scenes"

@@ -10,7 +10,7 @@
   the engine put them, the boxes with their tilt and bounce), rebuilt from the same inputs with a
   label on every box top and the cameras added, and mirrored from the running plant before each
   frame (qpos, and the window's ``body_pos``/``body_quat``). Labels and cameras are never in the
-  simulated model, so a camera run's physics is the Gaussian run's, call for call.
+  simulated model: the model the engine steps, and every call it makes, are the Gaussian run's.
 
 Both render with shadows off (llvmpipe renders a shadow map per frame at twice the cost) under one
 light, a ring light at the lens (:func:`_ring_light`).
@@ -36,6 +36,7 @@ FLOOR_CHECKER_M = 0.36  # the module pitch
 LABEL_LIFT_M = 0.0005  # the label geom floats this far above the box top (no z-fighting)
 HEADLIGHT = (0.45, 0.55)  # ambient, diffuse
 SCENE_BORDER_M = 20.0  # the hall floor reaches this far beyond the tiled floor (what an oblique camera sees)
+NEAR_M, FAR_M = 0.05, 200.0  # clipping planes from the lens [m], the same in both scenes (MuJoCo's are relative to the model's extent)
 
 
 def label_height_m(box: BoxBody) -> float:
@@ -116,6 +117,7 @@ class _Scene:
 
     def __init__(self, model: mujoco.MjModel, cameras: Sequence[CameraPose], label_z_m: np.ndarray) -> None:
         self.cameras, self.model = list(cameras), model
+        model.vis.map.znear, model.vis.map.zfar = NEAR_M / model.stat.extent, FAR_M / model.stat.extent
         self.data = mujoco.MjData(model)
         self.label_z_m = label_z_m  # (n,) each label's height above z = 0 [m]: the plane its corners are back-projected on
         self.option = mujoco.MjvOption()
@@ -139,6 +141,7 @@ class _Scene:
         for r in self._renderers:
             r.close()
         self._renderers = []
+        self.data = None  # type: ignore[assignment]  # a closed scene renders nothing
 
 
 class RenderScene(_Scene):
@@ -178,6 +181,7 @@ class TwinScene(_Scene):
         ground = spec.geom("ground_visual")  # the hall floor around the conveyor, as the render scene's (not the void)
         ground.size[:2] = [plant.floor.width_m / 2 + SCENE_BORDER_M, plant.floor.height_m / 2 + SCENE_BORDER_M]
         spec.visual.quality.numslices, spec.visual.quality.numstacks = TWIN_SLICES, TWIN_STACKS
+        spec.memory = -1  # MuJoCo's default arena: the render data runs kinematics only, never contacts
         for light in spec.lights:  # the viewer's sun lights the tops and leaves the side faces black
             light.active = False
         _ring_light(spec)
