@@ -141,7 +141,7 @@ class _Scene:
         for r in self._renderers:
             r.close()
         self._renderers = []
-        self.data = None  # type: ignore[assignment]  # a closed scene renders nothing
+        self.data = None  # a closed scene renders nothing
 
 
 class RenderScene(_Scene):
