@@ -248,3 +248,30 @@ def test_metrics_file_is_written_when_a_value_is_undefined(tmp_path):
     slips = {p["name"]: p["max_slip_m_per_s"] for p in metrics["packages"]}
     assert slips["F12"] is None  # never released in 2 s
     assert slips["F1"] is not None and slips["F1"] >= 0  # released at t = 0
+
+
+def test_a_member_that_cannot_open_closes_what_was_opened(monkeypatch):
+    """Simulation.reset: when member 1's camera fails to open, every twin plant already built is
+    closed (no MjData or renderer is left behind) and the error reaches the caller."""
+    import omnitwin.sim.runner as runner  # noqa: PLC0415  (the module whose make_camera is patched)
+
+    scenario = load_scenario(ROOT / "scenarios" / "paper" / "fstc_case1.toml").with_overrides(duration_s=0.1)
+    opened, closed = [], []
+    real_camera, real_close = runner.make_camera, MujocoPlant.close
+
+    def camera(s, rng, plant=None):
+        opened.append(plant)
+        if len(opened) == 2:
+            raise RuntimeError("no EGL display")
+        return real_camera(s, rng, plant)
+
+    def close(self):
+        closed.append(self)
+        real_close(self)
+
+    monkeypatch.setattr(runner, "make_camera", camera)
+    monkeypatch.setattr(MujocoPlant, "close", close)
+    sim = runner.Simulation([scenario, scenario], "mujoco", [PHYSICAL, PHYSICAL])
+    with pytest.raises(RuntimeError, match="no EGL display"):
+        sim.reset()
+    assert len(opened) == 2 and {id(p) for p in closed} >= {id(p) for p in opened} and sim.runs == []

@@ -292,7 +292,18 @@ class Simulation:
             plants = [make_plant(s, p, self.plant_options) for s, p in zip(self.scenarios, self.params, strict=True)]
         else:
             raise ValueError(f"unknown engine {self.engine!r}; valid: ideal, mujoco")
-        self.runs = [MemberRun(s, self.engine, p, self._recorders(b), clock, plants[b]) for b, (s, p) in enumerate(pairs)]
+        runs: list[MemberRun] = []
+        try:
+            for b, (s, p) in enumerate(pairs):
+                runs.append(MemberRun(s, self.engine, p, self._recorders(b), clock, plants[b]))
+        except BaseException:  # a camera that cannot open (say): close what was opened, then fail
+            for run in runs:
+                run.close()
+            for plant in plants[len(runs) :]:
+                plant.close()
+            self.close()
+            raise
+        self.runs = runs
         self._parked = [False] * self.members
         self.results = [None] * self.members
         self.k = 0
