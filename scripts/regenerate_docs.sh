@@ -2,7 +2,7 @@
 # Regenerate the raw files behind docs/results.md, which are not committed (.gitignore), and the
 # committed reports and figures that come with them.
 #
-#   scripts/regenerate_docs.sh [ensembles|pose|policy|compare|sweeps|figures|all ...]
+#   scripts/regenerate_docs.sh [ensembles|pose|policy|camera|compare|sweeps|figures|all ...]
 #
 # Parts (default: all, in this order; each logs its duration). Each writes under $OUT (default docs):
 #   ensembles  $OUT/ensembles/<scenario>.<engine>.<set>.members.json: the members every [expect]
@@ -19,6 +19,12 @@
 #              committed Track-v0 policy beside fstc/pid/pose, 4 members, on the paper cases 1-2 and
 #              held-out tasks 0-2; ideal engine, both sets; twin, physical, with policy_noturn.
 #              Prints the tables of issue 24's entry. (Training is not rerun: examples/train_track.py.)
+#   camera     $OUT/camera/{twin,gauss}/<scenario>.mujoco.<controller>.physical[.camera].json
+#              (scripts/controller_ensembles.py): the twin, physical set, the camera model's default
+#              rig against the file's sensing: pose and fstc, 8 members, on four_packages and
+#              two_packages_noise; pose, 8 members, on the other distinct paper tasks (pid_case1/2
+#              are fstc_case1/2's tasks). Prints the tables of docs/results.md (scripts/camera_table.py)
+#              and validate --camera's JSON ($OUT/camera/validate_camera.json).
 #   compare    $OUT/compare/: omnitwin compare --all --no-record --members $COMPARE_MEMBERS (default 4;
 #              reports, figures, JSON, summary.md)
 #   sweeps     $OUT/sweeps/<name>/: omnitwin sweep of sweeps/noise_claim_ideal.toml (noise_ideal),
@@ -94,6 +100,18 @@ policy() {
   run "${tab[@]}" --combined --params physical --controllers policy,policy_noturn,fstc,pid,pose
 }
 
+camera() {
+  local ens=(python scripts/controller_ensembles.py --engine mujoco --params physical --workers "$WORKERS")
+  local noise=(scenarios/paper/four_packages.toml scenarios/paper/two_packages_noise.toml)
+  local rest=(scenarios/paper/fstc_case1.toml scenarios/paper/fstc_case2.toml scenarios/paper/two_packages.toml scenarios/paper/static_obstacle.toml)
+  run "${ens[@]}" --controllers pose,fstc --members 8 --out "$OUT/camera/gauss" "${noise[@]}"
+  run "${ens[@]}" --controllers pose,fstc --members 8 --sensing camera --out "$OUT/camera/twin" "${noise[@]}"
+  run "${ens[@]}" --controllers pose --members 8 --sensing camera --out "$OUT/camera/twin" "${rest[@]}"
+  run python scripts/camera_table.py "$OUT/camera/twin" --gaussian "$OUT/camera/gauss" \
+    four_packages.pose four_packages.fstc two_packages_noise.pose two_packages_noise.fstc
+  run python -m omnitwin validate --camera --json "$OUT/camera/validate_camera.json"
+}
+
 compare() {
   run python -m omnitwin compare --all --no-record --members "${COMPARE_MEMBERS:-4}" --out "$OUT/compare"
 }
@@ -131,10 +149,11 @@ for p in "${parts[@]}"; do
     ensembles) part ensembles ensembles ;;
     pose) part pose pose ;;
     policy) part policy policy ;;
+    camera) part camera camera ;;
     compare) part compare compare ;;
     sweeps) part sweeps sweeps ;;
     figures) part figures figures ;;
-    all) part ensembles ensembles; part pose pose; part policy policy; part compare compare; part sweeps sweeps; part figures figures ;;
+    all) part ensembles ensembles; part pose pose; part policy policy; part camera camera; part compare compare; part sweeps sweeps; part figures figures ;;
     *) echo "unknown part $p" >&2; exit 2 ;;
   esac
 done
