@@ -248,11 +248,13 @@ def test_a_box_too_fast_for_one_window_update_gets_several():
     """A 10 ms step moving a box more than the margin allows (about 7.6 m/s) is split into window updates."""
     plant = MujocoPlant(Floor(3.0, 1.0), PHYSICAL, [BoxBody("box", 0.8, 0.4, 0.2, 2.0, (1.5, 0.5, 0.0))], [], layout="window", use_cache=False)
     size = np.array([[0.8, 0.4]])
-    slow = plant.slots.updates_needed(np.array([[5.0, 0.0]]), np.zeros(1), size, 0.01, 20)
-    fast = plant.slots.updates_needed(np.array([[10.0, 0.0]]), np.zeros(1), size, 0.01, 20)
-    spinning = plant.slots.updates_needed(np.array([[5.0, 0.0]]), np.array([30.0]), size, 0.01, 20)
-    capped = plant.slots.updates_needed(np.array([[1e4, 0.0]]), np.zeros(1), size, 0.01, 20)
-    assert (slow, fast, spinning, capped) == (1, 2, 3, 20)  # 0.05, 0.1, 0.05 + 30 x 0.447 x 0.01 = 0.184, 100 m per step over 0.076 m
+
+    def per_update(v, spin=0.0, steps=20):
+        return plant.slots.steps_per_update(np.array([[v, 0.0]]), np.array([spin]), size, 0.01, steps)
+
+    # 0.05 m in the step: one update; 0.1 m: 15 of 20 steps (0.075 <= 0.076 m); 0.05 + 30 x 0.447 x 0.01 = 0.184 m: 8;
+    # 100 m in the step: 1 step each. 0.14 m over 5 steps: 2 (0.056 m), where an even split in two gave one of 3 steps (0.084 m)
+    assert (per_update(5.0), per_update(10.0), per_update(5.0, 30.0), per_update(1e4), per_update(14.0, steps=5)) == (20, 15, 8, 1, 2)
 
 
 def test_the_paper_set_twin_runs_past_the_window_margin():

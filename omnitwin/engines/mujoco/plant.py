@@ -193,20 +193,21 @@ class MujocoPlant:
             raise ValueError(f"wheel_voltages_v must have shape ({self.n_wheels},), got {v.shape}")
         v = np.where(self.faults.dead | self.faults.seized, 0.0, v)  # open circuit: no current either
         n = whole_steps(duration_s, self.physics_dt_s)
-        parts = self._window_updates(n, duration_s)
-        if parts == 1:
+        k = self._steps_per_update(n, duration_s)
+        if k == n:
             self._advance(v, n, duration_s)
             return
-        for i in range(parts):  # whole physics steps each: n // parts, the first n % parts one more
-            steps = n // parts + (1 if i < n % parts else 0)
-            self._advance(v, steps, steps * self.physics_dt_s)
+        while n > 0:  # a box too fast for one window update: updates of k whole physics steps, k re-measured before each
+            self._advance(v, k, k * self.physics_dt_s)
+            n -= k
+            k = self._steps_per_update(n, n * self.physics_dt_s) if n else 0
 
-    def _window_updates(self, n: int, duration_s: float) -> int:
-        """How many times the window is updated in the next n physics steps (1 unless a box is too fast for one)."""
+    def _steps_per_update(self, n: int, duration_s: float) -> int:
+        """How many of the next n physics steps one window update covers (all n unless a box is too fast for one)."""
         if self.layout != "window" or self._fixed_window is not None:
-            return 1
+            return n
         velocities, spin = self._package_motion()
-        return self.slots.updates_needed(velocities, spin, self._size_xy, duration_s, n)
+        return self.slots.steps_per_update(velocities, spin, self._size_xy, duration_s, n)
 
     def _advance(self, v: np.ndarray, n: int, duration_s: float) -> None:
         """n physics steps (duration_s [s]) at voltages v, after one window update for them."""

@@ -33,7 +33,7 @@ from omnitwin.model.params import ConveyorParams, ModuleGeometry
 
 # Window reach beyond a package footprint that the pool is sized for [m]: a roller touches a
 # package up to contact_reach_m (3.4 cm) from its wheel centre, and a package at 7 m/s moves 0.07 m
-# in a 10 ms control step (a faster box gets several window updates in a step: updates_needed).
+# in a 10 ms control step (a faster box gets several window updates in a step: steps_per_update).
 WINDOW_MARGIN_M = 0.12
 # Added to every step's reach [m]: a tilted box's footprint, and round-off at the edge.
 WINDOW_SAFETY_M = 0.01
@@ -200,15 +200,16 @@ class SlotPool:
             motion = (np.linalg.norm(velocities, axis=1) + spin_rad_s * 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])) * duration_s
         return np.where(np.isfinite(motion), motion, 0.0)
 
-    def updates_needed(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float, most: int) -> int:
-        """How many window updates the next duration_s [s] needs so that no package moves more than
-        the margin allows between two of them (1 for any box slower than about 7.6 m/s in a 10 ms
-        step), at most ``most`` (one per physics step)."""
+    def steps_per_update(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float, steps: int) -> int:
+        """How many of the next ``steps`` physics steps (duration_s [s] in all) one window update may
+        cover: all of them when no package moves more than the margin allows in duration_s (any box
+        slower than about 7.6 m/s in a 10 ms step), else as many as keep every package within it, at
+        least 1 (a box faster than that in one physics step stops the run at the update)."""
         motion = self._motion_m(velocities, spin_rad_s, size_xy, duration_s)
         allowed = WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M
         if not len(motion) or np.max(motion) <= allowed:
-            return 1
-        return int(min(most, math.ceil(np.max(motion) / allowed)))
+            return steps
+        return int(max(1, min(steps, math.floor(allowed / (np.max(motion) / steps)))))
 
     def step_reach_m(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float) -> np.ndarray:
         """(n,) how far beyond its footprint each package can touch a wheel centre during the next
