@@ -120,7 +120,7 @@ def _items(speed: float, yaw: str, m: dict, scene: str) -> list[Item]:
 
 
 def run_camera_validation(progress=None) -> Validation:
-    """Every case of CASES on the paper rig, on each of SCENES; the cost per frame over all cases."""
+    """Every case of CASES on the paper rig, on each of SCENES; each scene's cost per frame over its cases."""
     scenario = calibration_scenario()
     items, results, seconds = [], {}, {}
     for scene in SCENES:
