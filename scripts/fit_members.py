@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 from omnitwin.scenario.load import load_scenario
-from omnitwin.sim.ensemble import MemberTask, run_member
+from omnitwin.sim.executor import RunSpec, execute_spec
 
 
 def _lines(path: Path) -> list[dict]:
@@ -47,7 +47,10 @@ def run(out: Path, groups: list[str]) -> None:
                 continue
             k = todo.pop(0)
             t0 = time.perf_counter()
-            metrics = run_member(MemberTask(scenario, engine, pset, k))
+            outcome = execute_spec(RunSpec(scenario, engine, pset, member=k))
+            if outcome.metrics is None:  # a fit must not skip the members that failed
+                raise SystemExit(f"{scenario.name} {engine} {pset} member {k}: {outcome.error}")
+            metrics = outcome.metrics
             with path.open("a") as f:
                 f.write(json.dumps(metrics) + "\n")
             print(f"{time.strftime('%H:%M:%S')} {scenario.name} {engine} {pset} member {k}: {time.perf_counter() - t0:.1f} s", flush=True)

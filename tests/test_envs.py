@@ -125,7 +125,10 @@ def test_a_tracking_controller_is_delivered_and_terminates():
             break
     assert terminated and not truncated and info["delivered"] and not info["off_floor"]
     assert env.tracker is not None and env.tracker.time_s() >= 20.0 - 1e-9  # not before the curve's end
-    assert env.episode_metrics()["packages"][0]["delivered"] is True  # the project's definition agrees
+    end_state = np.hypot(*(env.tracker.end_xy[0] - env.tracker.true_poses()[0, :2]))
+    metrics = env.episode_metrics()["packages"][0]
+    assert metrics["delivered"] is True  # the project's definition agrees
+    assert metrics["final_error_m"] == pytest.approx(end_state, abs=1e-12)  # on the state the episode ended in, not the step before
 
 
 def test_leaving_the_floor_terminates_with_the_penalty():

@@ -25,7 +25,7 @@ from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Observation, allocate
+from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Observation, PackageCommands, allocate
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
@@ -394,7 +394,18 @@ class Simulation:
         return bool(self.runs) and all(run.done for run in self.runs)
 
     def run_results(self) -> list[RunResult]:
-        """Each member's RunResult (arrays and metrics); members still running are cut at this step."""
+        """Each member's RunResult (arrays and metrics); members still running are cut at this step.
+        A cut member's last row is the state it was last sensed in (the one the caller's last
+        observation, reward or episode end saw), logged with a zero command and its run stopped
+        as interrupted: the state after the last step is never dropped."""
+        cut = [b for b, run in enumerate(self.runs) if self.results[b] is None and not run.done and run.recorded == self.k]
+        if cut:
+            n = len(self.info.package_names)
+            measured = np.stack([run.measured for run in self.runs])
+            hold = allocate(PackageCommands(np.zeros((self.members, n, 2))), self.members, measured, self.info.floor, self.info.package_sizes_m)
+            t = self.k * self.info.control_period_s
+            for b in cut:
+                self.runs[b].act(self.k, control_output(hold[b], self._reference(b, t), self.runs[b].measured), True)
         for b, run in enumerate(self.runs):
             if self.results[b] is None:
                 if not run.done:
