@@ -264,12 +264,6 @@ def _reversed_sum_allocation(command_xy, owner, wheel_drive_xy):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="fstc_case2's twin paper-set bounds are still fitted on 8 members: a twin member took 211 s on the shared machine "
-    "(issue 23); fit 32 with `python scripts/fit_members.py runs/fit scenarios/paper/fstc_case2.toml:mujoco:paper:0:31 && "
-    "python scripts/fit_members.py runs/fit --merge`, then `suggest-expect --members-from ... --replace`, and drop this mark",
-)
 def test_twin_bounds_fitted_on_0_31_hold_on_100_103_and_under_rounding_changes(monkeypatch):
     scenario = load_scenario(TWIN_PORTABLE)
     side = (ROOT / "scenarios/paper/fstc_case2.expect.toml").read_text()
