@@ -16,6 +16,12 @@ the paper's cases start 3.2 m off their reference; env i uses parameter set i of
 mu_c 0.8, which the observation's speed and traction limits tell apart). The learning curve is evaluated on the
 generator's "heldout" split, task seeds CURVE_SEEDS (10..15): disjoint from training, and
 disjoint from the report's held-out tasks (HELD_OUT_SEEDS 0, 1, 2), which nothing here selects on.
+
+The turn command (``--turn``): the ideal engine has no rotation (eq. 1), so nothing it simulates
+rewards or punishes Track-v0's third action; a policy that learns it there keeps whatever bias it
+starts with, and that bias turns the box on the twin (docs/results.md, the policy entry). By
+default (``--turn zero``) the policy learns the two translation commands only and is exported with
+a turn output of exactly 0 (a zero row in ``w_out``); ``--turn learn`` trains all three.
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import torch
+from gymnasium.vector import AutoresetMode
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
@@ -42,83 +49,93 @@ CURVE_SEEDS = tuple(range(10, 16))  # held-out split tasks of the learning curve
 
 
 class TrackSB3VecEnv(VecEnv):
-    """An SB3 VecEnv over Track-v0's native Gymnasium VectorEnv, one native VectorEnv per SB3 env.
-
-    Autoreset: the native VectorEnv is NEXT_STEP (an ended env is reset by the *next* step() call,
-    which ignores that env's action and returns its first observation with reward 0); SB3 expects
-    the same step to reset, returning the new episode's first observation with the last one in
-    ``info["terminal_observation"]`` (and ``TimeLimit.truncated`` for a truncation, which PPO
-    bootstraps). A NEXT_STEP VectorEnv of N envs cannot reset one env without stepping the others,
-    so each SB3 env slot is its own native VectorEnv of one env: when slot i ends, the adapter keeps
-    its final observation as terminal_observation and at once calls that VectorEnv's step() once
-    more (a zero action, ignored): that is exactly its NEXT_STEP autoreset, and its observation is
-    the new episode's first. No transition of an ignored action reaches the rollout buffer.
-    Observations are scaled by OBS_SCALE (track_policy.py), as the exported policy scales them.
+    """An SB3 VecEnv over Track-v0's native Gymnasium VectorEnv in SAME_STEP autoreset mode (SB3's
+    own convention: the step that ends an episode returns the next one's first observation, the
+    last one in ``info["terminal_observation"]``, and ``TimeLimit.truncated`` for a truncation,
+    which PPO bootstraps). Env slot i uses parameter set i of ``params`` (cycled): one native
+    VectorEnv per parameter set, its envs seeded seed + i for the slots i it holds, so slot i's
+    numbers are those of a single Track-v0 env seeded seed + i. Observations are scaled by
+    OBS_SCALE (track_policy.py), as the exported policy scales them.
     """
 
-    def __init__(self, num_envs: int, seed: int, params: tuple[str, ...], **env_kwargs) -> None:
+    def __init__(self, num_envs: int, seed: int, params: tuple[str, ...], learn_turn: bool = True, **env_kwargs) -> None:
+        self.slots = [np.arange(p, num_envs, len(params)) for p in range(min(len(params), num_envs))]
         self.natives = [
-            gym.make_vec("omnitwin/Track-v0", num_envs=1, vectorization_mode="vector_entry_point", engine="ideal", params=params[i % len(params)], **env_kwargs)
-            for i in range(num_envs)
+            gym.make_vec(
+                "omnitwin/Track-v0",
+                num_envs=len(slots),
+                vectorization_mode="vector_entry_point",
+                engine="ideal",
+                params=params[p],
+                autoreset_mode=AutoresetMode.SAME_STEP,
+                **env_kwargs,
+            )
+            for p, slots in enumerate(self.slots)
         ]
         space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (len(OBS_SCALE),), np.float32)
-        super().__init__(num_envs, space, self.natives[0].single_action_space)
+        self.learn_turn = learn_turn  # False: the policy's actions are (along, across), the turn is 0
+        actions = self.natives[0].single_action_space if learn_turn else gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        super().__init__(num_envs, space, actions)
         self.base_seed = seed
-        self._seeds = [seed + i for i in range(num_envs)]
         self.actions = np.zeros((num_envs, 3), np.float32)
         self.returns = np.zeros(num_envs)
         self.lengths = np.zeros(num_envs, dtype=int)
 
     def reset(self):
-        obs = [self.natives[i].reset(seed=self._seeds[i])[0][0] for i in range(self.num_envs)]
+        obs = np.zeros((self.num_envs, len(OBS_SCALE)), np.float32)
+        for native, slots in zip(self.natives, self.slots, strict=True):
+            obs[slots] = native.reset(seed=[self.base_seed + int(i) for i in slots])[0]
         self._reset_seeds()
         self.returns[:] = 0.0
         self.lengths[:] = 0
-        return scale_obs(np.stack(obs)).astype(np.float32)
+        return scale_obs(obs).astype(np.float32)
 
     def step_async(self, actions: np.ndarray) -> None:
-        self.actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 3)
+        a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
+        self.actions = a if self.learn_turn else np.concatenate([a, np.zeros((self.num_envs, 1), np.float32)], axis=1)
 
     def step_wait(self):
         obs = np.zeros((self.num_envs, len(OBS_SCALE)), np.float32)
         rewards = np.zeros(self.num_envs, np.float32)
         dones = np.zeros(self.num_envs, bool)
-        infos: list[dict] = []
-        for i, native in enumerate(self.natives):
-            o, r, term, trunc, _ = native.step(self.actions[i : i + 1])
-            self.returns[i] += r[0]
-            self.lengths[i] += 1
-            info: dict = {}
-            if term[0] or trunc[0]:
-                info = {"terminal_observation": scale_obs(o[0]).astype(np.float32), "TimeLimit.truncated": bool(trunc[0] and not term[0])}
-                info["episode"] = {"r": float(self.returns[i]), "l": int(self.lengths[i])}
-                self.returns[i], self.lengths[i] = 0.0, 0
-                o, r0, _, _, _ = native.step(np.zeros((1, 3), np.float32))  # the NEXT_STEP autoreset
-                assert r0[0] == 0.0
-            obs[i], rewards[i], dones[i] = scale_obs(o[0]), r[0], bool(term[0] or trunc[0])
-            infos.append(info)
+        infos: list[dict] = [{} for _ in range(self.num_envs)]
+        for native, slots in zip(self.natives, self.slots, strict=True):
+            o, r, term, trunc, info = native.step(self.actions[slots])
+            for j, i in enumerate(slots):
+                self.returns[i] += r[j]
+                self.lengths[i] += 1
+                if term[j] or trunc[j]:
+                    final = scale_obs(info["final_obs"][j]).astype(np.float32)
+                    infos[i] = {"terminal_observation": final, "TimeLimit.truncated": bool(trunc[j] and not term[j])}
+                    infos[i]["episode"] = {"r": float(self.returns[i]), "l": int(self.lengths[i])}
+                    self.returns[i], self.lengths[i] = 0.0, 0
+                obs[i], rewards[i], dones[i] = scale_obs(o[j]), r[j], bool(term[j] or trunc[j])
         return obs, rewards, dones, infos
 
     def close(self) -> None:
         for native in self.natives:
             native.close()
 
+    def _native(self, i: int):
+        return self.natives[i % len(self.natives)]  # slot i's native VectorEnv
+
     def get_attr(self, attr_name, indices=None):
-        return [getattr(self.natives[i], attr_name) for i in self._get_indices(indices)]
+        return [getattr(self._native(i), attr_name) for i in self._get_indices(indices)]
 
     def set_attr(self, attr_name, value, indices=None) -> None:
         for i in self._get_indices(indices):
-            setattr(self.natives[i], attr_name, value)
+            setattr(self._native(i), attr_name, value)
 
     def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
-        return [getattr(self.natives[i], method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
+        return [getattr(self._native(i), method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
 
     def env_is_wrapped(self, wrapper_class, indices=None):
         return [False for _ in self._get_indices(indices)]
 
 
 def export_policy(model: PPO) -> dict[str, np.ndarray]:
-    """The PPO MLP's actor as numpy arrays (track_policy.py's layout)."""
+    """The PPO MLP's actor as numpy arrays (track_policy.py's layout); a policy of the two
+    translation commands gets a turn output of exactly 0 (a zero row, zero bias)."""
     policy = model.policy
     linears = [m for m in policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)]
     acts = [m for m in policy.mlp_extractor.policy_net if not isinstance(m, torch.nn.Linear)]
@@ -130,6 +147,9 @@ def export_policy(model: PPO) -> dict[str, np.ndarray]:
     out["w_out"] = policy.action_net.weight.detach().numpy().astype(np.float32)
     out["b_out"] = policy.action_net.bias.detach().numpy().astype(np.float32)
     out["log_std"] = policy.log_std.detach().numpy().astype(np.float32)
+    if out["w_out"].shape[0] == 2:
+        out["w_out"] = np.vstack([out["w_out"], np.zeros((1, out["w_out"].shape[1]), np.float32)])
+        out["b_out"], out["log_std"] = np.append(out["b_out"], np.float32(0.0)), np.append(out["log_std"], np.float32(-np.inf))
     out["obs_scale"], out["obs_clip"] = OBS_SCALE.astype(np.float64), np.array(OBS_CLIP)
     out["obs_names"] = np.array(omnitwin.envs.core.OBS_NAMES)
     return out
@@ -210,6 +230,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("examples/policies/track_ppo.npz"))
     ap.add_argument("--curve", type=Path, default=Path("runs/track_ppo_curve"), help="writes CURVE.json and CURVE.png")
     ap.add_argument("--save-zip", action="store_true", help="also save SB3's zip beside OUT")
+    ap.add_argument("--turn", choices=("zero", "learn"), default="zero", help="zero (default): learn the translation commands, export turn 0; learn: all three")
     args = ap.parse_args(argv)
     if args.timesteps < 1 or args.num_envs < 1 or args.n_steps < 2:
         ap.error("--timesteps, --num-envs must be >= 1 and --n-steps >= 2")
@@ -217,7 +238,8 @@ def main(argv: list[str] | None = None) -> int:
     if not set(params) <= {"paper", "physical"}:
         ap.error(f"--params: valid sets are paper and physical, got {args.params!r}")
     torch.set_num_threads(1)
-    venv = VecNormalize(TrackSB3VecEnv(args.num_envs, args.seed, params, start_offset_m=args.start_offset), norm_obs=False, norm_reward=True, gamma=0.99)
+    envs = TrackSB3VecEnv(args.num_envs, args.seed, params, learn_turn=args.turn == "learn", start_offset_m=args.start_offset)
+    venv = VecNormalize(envs, norm_obs=False, norm_reward=True, gamma=0.99)
     model = PPO(
         "MlpPolicy",
         venv,
@@ -245,7 +267,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.save_zip:
         model.save(args.out.with_suffix(".zip"))
     meta = {"timesteps": int(model.num_timesteps), "train_wall_s": round(train_s, 1), "seed": args.seed, "num_envs": args.num_envs, "n_steps": args.n_steps}
-    meta.update(params=list(params), start_offset_m=args.start_offset, curve_seeds=list(CURVE_SEEDS), torch=torch.__version__, policy=str(args.out))
+    meta.update(params=list(params), turn=args.turn)
+    meta.update(start_offset_m=args.start_offset, curve_seeds=list(CURVE_SEEDS), torch=torch.__version__, policy=str(args.out))
     write_curve(curve.points, meta, args.curve)
     print(json.dumps(meta))
     venv.close()

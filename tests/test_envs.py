@@ -62,11 +62,12 @@ def test_same_seed_and_actions_give_the_same_observations():
     assert not np.array_equal(a[0], c[0])  # another seed: another task
 
 
-def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = None, **kwargs) -> int:
-    """Step the native VectorEnv and Gymnasium's SyncVectorEnv of n single envs side by side; the
-    number of episodes that ended (so autoreset was exercised)."""
-    native = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="vector_entry_point", engine=engine, threads=threads, **kwargs)
-    sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="sync", engine=engine, **kwargs)
+def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = None, mode=gym.vector.AutoresetMode.NEXT_STEP, **kwargs) -> int:
+    """Step the native VectorEnv and Gymnasium's SyncVectorEnv of n single envs side by side, in
+    autoreset mode `mode`; the number of episodes that ended (so autoreset was exercised)."""
+    native = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="vector_entry_point", engine=engine, threads=threads, autoreset_mode=mode, **kwargs)
+    sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, engine=engine, **kwargs)
+    assert native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"] == mode
     rng = np.random.default_rng(0)
     a, b = native.reset(seed=11), sync.reset(seed=11)
     assert np.array_equal(a[0], b[0])
@@ -76,6 +77,14 @@ def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = N
         a, b = native.step(act), sync.step(act)
         for x, y in zip(a[:4], b[:4], strict=True):
             assert np.array_equal(x, y)
+        for key in ("final_obs", "_final_obs", "task", "_task", "delivered", "_delivered"):
+            assert (key in a[4]) == (key in b[4]), key
+        if "final_obs" in b[4]:
+            done = b[4]["_final_obs"]
+            assert np.array_equal(a[4]["_final_obs"], done)
+            assert all(np.array_equal(x, y) for x, y in zip(a[4]["final_obs"][done], b[4]["final_obs"][done], strict=True))
+            fa, fb = a[4]["final_info"], b[4]["final_info"]
+            assert np.array_equal(fa["_delivered"], fb["_delivered"]) and np.array_equal(fa["delivered"][done], fb["delivered"][done])
         ended += int(np.sum(a[2] | a[3]))
     native.close()
     sync.close()
@@ -84,6 +93,14 @@ def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = N
 
 def test_one_vector_step_equals_n_single_steps_across_autoresets():
     assert _vector_equals_sync("ideal", 3, 50, duration_s=SHORT) >= 3
+
+
+def test_same_step_autoreset_equals_sync_vector_env():
+    # SAME_STEP: the step that ends an episode returns the next one's first observation, the last
+    # one in infos["final_obs"]; generated tasks of different lengths end at different steps
+    assert _vector_equals_sync("ideal", 3, 50, mode=gym.vector.AutoresetMode.SAME_STEP, duration_s=SHORT) >= 3
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        TrackVectorEnv(num_envs=2, autoreset_mode="Disabled")
 
 
 @pytest.mark.slow
@@ -124,8 +141,8 @@ def test_a_tracking_controller_is_delivered_and_terminates():
         if terminated or truncated:
             break
     assert terminated and not truncated and info["delivered"] and not info["off_floor"]
-    assert env.tracker is not None and env.tracker.time_s() >= 20.0 - 1e-9  # not before the curve's end
-    end_state = np.hypot(*(env.tracker.end_xy[0] - env.tracker.true_poses()[0, :2]))
+    assert env.tracker is not None and env.tracker.times()[0] >= 20.0 - 1e-9  # not before the curve's end
+    end_state = np.hypot(*(env.tracker.curves.end[0] - env.tracker.true_poses()[0, 0, :2]))
     metrics = env.episode_metrics()["packages"][0]
     assert metrics["delivered"] is True  # the project's definition agrees
     assert metrics["final_error_m"] == pytest.approx(end_state, abs=1e-12)  # on the state the episode ended in, not the step before
@@ -154,8 +171,8 @@ def test_member_option_runs_the_checks_member_and_start_offset_moves_the_start()
     for m in (0, 1, 2):
         env.reset(seed=0, options={"member": m})
         assert env.tracker is not None
-        starts.append(env.tracker.scenario.packages[0].body.start_xyyaw)
-        assert env.tracker.scenario == member_scenario(env.tasks.fixed, m)  # the member of `omnitwin check`
+        starts.append(env.tracker.scenarios[0].packages[0].body.start_xyyaw)
+        assert env.tracker.scenarios[0] == member_scenario(env.tasks.fixed, m)  # the member of `omnitwin check`
     assert starts[0] == (0.0, 4.0, 0.0) and len(set(starts)) == 3
     with pytest.raises(ValueError, match="member"):
         env.reset(seed=0, options={"member": -1})
@@ -166,7 +183,7 @@ def test_member_option_runs_the_checks_member_and_start_offset_moves_the_start()
         moved.reset(seed=seed, options={"task_seed": 0})
         plain.reset(seed=seed, options={"task_seed": 0})
         assert moved.tracker is not None and plain.tracker is not None
-        a, b = (np.array(e.tracker.scenario.packages[0].body.start_xyyaw) for e in (moved, plain))
+        a, b = (np.array(e.tracker.scenarios[0].packages[0].body.start_xyyaw) for e in (moved, plain))
         assert a[2] == b[2] and 0.0 <= a[0] <= 10.0 and 0.0 <= a[1] <= 10.0
         d.append(np.hypot(*(a[:2] - b[:2])))
     assert max(d) <= 3.0 and min(d) < max(d) and max(d) > 0.5
@@ -200,14 +217,14 @@ def test_collision_is_penalised():
     tr = env.tracker
     assert tr is not None
     for _ in range(400):  # each package driven at full command toward the other's measured centre
-        toward = tr.poses[[1, 0], :2] - tr.poses[:, :2]
-        local = to_frame(toward / np.linalg.norm(toward, axis=1, keepdims=True), tr.heading(tr.time_s()))
+        toward = tr.poses[0, [1, 0], :2] - tr.poses[0, :, :2]
+        local = to_frame(toward / np.linalg.norm(toward, axis=1, keepdims=True), tr.heading()[0])
         actions = np.append(local, np.zeros((2, 1)), axis=1).astype(np.float32)
         _, rewards, *_ = env.step({name: actions[j] for j, name in enumerate(env.possible_agents)})
         if tr.contacts().any():
             break
     assert tr.contacts().all()
-    cost = tr.period * tr.tracking_cost(np.sum(actions.astype(float) ** 2, axis=1))
+    cost = tr.period * tr.tracking_cost(np.sum(actions.astype(float) ** 2, axis=1)[None])[0]
     assert [rewards[n] for n in env.possible_agents] == pytest.approx(list(-cost - COLLISION_PENALTY), rel=1e-12)
 
 
@@ -243,5 +260,6 @@ def test_bench_envs_writes_its_rows(tmp_path):
     out = tmp_path / "envs.json"
     assert main(["bench", "--envs", "--env-steps", "1", "--json", str(out)]) == 0
     rows = json.loads(out.read_text())["envs"]["rows"]
-    assert [(r["engine"], r["num_envs"], r["threads"]) for r in rows] == [("ideal", 1, 1), ("ideal", 64, 1), ("mujoco", 2, 1), ("mujoco", 2, 2)]
+    expected = [("ideal", 1, 1), ("ideal", 64, 1), ("ideal", 1024, 1), ("mujoco", 2, 1), ("mujoco", 2, 2)]
+    assert [(r["engine"], r["num_envs"], r["threads"]) for r in rows] == expected
     assert all(r["steps_per_s"] > 0 for r in rows)

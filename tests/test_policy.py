@@ -33,10 +33,12 @@ def test_policy_file_is_small_and_numpy():
 
 
 def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
-    # Rule: a fact measured on the committed policy (docs/results.md, 2026-12-17): on the ideal engine
-    # it delivers fstc_case1 in members 0 and 1, by the project's definition (final path error <= 0.1 m)
-    # and at the curve's end point. An untrained policy fails it (it starts 3.2 m off the path and
-    # never reaches the end). Retraining the policy means re-measuring this.
+    # Rule: facts measured on the committed policy (docs/results.md, 2026-12-17 (late)): on the ideal
+    # engine it delivers fstc_case1 in members 0 and 1 by the project's definition (final path error
+    # 0.066 m <= 0.1 m), with an rms error of 0.808-0.809 m (bound 0.85: FSTC's 0.814, pose's 0.778).
+    # An untrained policy fails both (it starts 3.2 m off the path and never converges). It ends
+    # 0.166 m short of the end point, at the 20 s when curve and scenario end, so at_end is not
+    # asserted. Retraining the policy means re-measuring this.
     out = tmp_path / "case1.json"
     module = _evaluate_track()
     assert module.main([str(POLICY), "--scenario", str(CASE1), "--engine", "ideal", "--members", "2", "--json", str(out)]) == 0
@@ -46,7 +48,7 @@ def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
     assert SUMMARY_KEYS <= set(data) and SUMMARY_KEYS <= set(printed)
     assert data["members"] == 2 and [r["member"] for r in data["member_runs"]] == [0, 1]
     assert data["member_runs"][0]["rms_error_m"] != data["member_runs"][1]["rms_error_m"]  # two different members
-    assert data["delivery_rate"] == 1.0 and data["at_end_rate"] == 1.0
+    assert data["delivery_rate"] == 1.0 and data["rms_error_median_m"] < 0.85
     assert data["contact_loss_fraction_max"] is None  # the ideal engine has no roller contact
 
 

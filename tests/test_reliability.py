@@ -253,11 +253,12 @@ def test_metrics_file_is_written_when_a_value_is_undefined(tmp_path):
 def test_a_member_that_cannot_open_closes_what_was_opened(monkeypatch):
     """Simulation.reset: when member 1's camera fails to open, every twin plant already built is
     closed (no MjData or renderer is left behind) and the error reaches the caller."""
-    import omnitwin.sim.runner as runner  # noqa: PLC0415  (the module whose make_camera is patched)
+    import omnitwin.sim.member as member  # noqa: PLC0415  (the module whose make_camera is patched)
+    import omnitwin.sim.runner as runner  # noqa: PLC0415
 
     scenario = load_scenario(ROOT / "scenarios" / "paper" / "fstc_case1.toml").with_overrides(duration_s=0.1)
     opened, closed = [], []
-    real_camera, real_close = runner.make_camera, MujocoPlant.close
+    real_camera, real_close = member.make_camera, MujocoPlant.close
 
     def camera(s, rng, plant=None):
         opened.append(plant)
@@ -269,7 +270,7 @@ def test_a_member_that_cannot_open_closes_what_was_opened(monkeypatch):
         closed.append(self)
         real_close(self)
 
-    monkeypatch.setattr(runner, "make_camera", camera)
+    monkeypatch.setattr(member, "make_camera", camera)
     monkeypatch.setattr(MujocoPlant, "close", close)
     sim = runner.Simulation([scenario, scenario], "mujoco", [PHYSICAL, PHYSICAL])
     with pytest.raises(RuntimeError, match="no EGL display"):

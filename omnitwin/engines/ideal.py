@@ -33,7 +33,7 @@ order whatever B is:
   one gemv per package;
 * the rolling wheels' speeds ``D_rolling @ v``: gemv results depend on the row count, so packages
   are grouped by their number of rolling wheels and each group is one stacked call of that size;
-* free wheels: one (2, 2) @ (2, F) gemm per parameter set, whose columns do not depend on F.
+* free wheels: the 2 x 2 ZOH written out elementwise, on the wheels not at rest.
 
 tests/test_batch.py compares every logged array and the metrics of B members with == against the
 same members run one at a time.
@@ -124,13 +124,7 @@ class IdealPlant:
         faults = faults or [WheelFaults.none(w)] * b
         # one IdealModel per distinct parameter set: its ZOH matrices and caches, shared
         self._models: list[IdealModel] = []
-        self.model_of = np.zeros(b, dtype=np.int64)
-        for i, p in enumerate(params):
-            found = next((k for k, m in enumerate(self._models) if m.params == p), None)
-            if found is None:
-                found = len(self._models)
-                self._models.append(IdealModel(floor, p, step_s))
-            self.model_of[i] = found
+        self.model_of = np.array([self._model_index(p) for p in params], dtype=np.int64)
         self.starts = [np.array([box.start_xyyaw for box in member], dtype=float).reshape(n, 3) for member in packages]
         flat = [box for member in packages for box in member]
         self.mass_kg = np.array([box.mass_kg for box in flat], dtype=float)
@@ -150,12 +144,24 @@ class IdealPlant:
         self._systems: dict[tuple, int] = {}
         self._phi = np.zeros((0, 7, 7))
         self._gamma = np.zeros((0, 7, 5))
-        r = [m.params.motor.resistance_ohm for m in self._models]
-        self._resistance = np.array(r)[self.model_of][self.member_of]
-        self._decay = np.array([m.deviation_decay for m in self._models])[self.model_of][self.member_of]
-        self._radius = np.array([m.params.wheel.radius_m for m in self._models])[self.model_of][self.member_of]
+        self._per_package()
+
+    def _per_package(self) -> None:
+        """Each package's motor and wheel constants, from its member's parameter set."""
+        model = self.model_of[self.member_of]
+        self._resistance = np.array([m.params.motor.resistance_ohm for m in self._models])[model]
+        self._decay = np.array([m.deviation_decay for m in self._models])[model]
+        self._radius = np.array([m.params.wheel.radius_m for m in self._models])[model]
 
     # -- helpers ------------------------------------------------------------------------------------
+    def _model_index(self, params: ConveyorParams) -> int:
+        """The IdealModel of params, built the first time a member uses it."""
+        found = next((k for k, m in enumerate(self._models) if m.params == params), None)
+        if found is None:
+            found = len(self._models)
+            self._models.append(IdealModel(self.floor, params, self.step_s))
+        return found
+
     def _system_index(self, rolling: np.ndarray, live: np.ndarray) -> np.ndarray:
         """Index into the stacked ZOH matrices of each package's (rolling, live, mass, params)."""
         model = self.model_of[self.member_of]
@@ -175,16 +181,19 @@ class IdealPlant:
         return index[inverse.reshape(-1)]
 
     def _free_wheels(self, under: np.ndarray, voltages: np.ndarray) -> None:
-        """Every wheel through the free 2 x 2 ZOH (gemm columns do not depend on the others),
-        kept only where the wheel is free and driven."""
-        free = ~under & self.live
+        """The free, live wheels through the 2 x 2 ZOH, written out elementwise (so a wheel's
+        numbers do not depend on which others are stepped with it). A wheel at rest (speed and
+        current exactly 0) under 0 V stays at rest, so only the others are stepped: a floor's
+        wheels are almost all at rest."""
+        stirred = ~under & self.live & ((self.omega != 0.0) | (self.current != 0.0) | (voltages != 0.0))
+        member, wheel = np.nonzero(stirred)
         for k, model in enumerate(self._models):
-            rows = slice(None) if len(self._models) == 1 else self.model_of == k
-            state = np.stack([self.omega[rows].reshape(-1), self.current[rows].reshape(-1)])
-            new = model.free_phi @ state + model.free_gamma @ voltages[rows].reshape(1, -1)
-            shape = self.omega[rows].shape
-            self.omega[rows] = np.where(free[rows], new[0].reshape(shape), self.omega[rows])
-            self.current[rows] = np.where(free[rows], new[1].reshape(shape), self.current[rows])
+            pick = slice(None) if len(self._models) == 1 else self.model_of[member] == k
+            m, w = member[pick], wheel[pick]
+            omega, current, volts = self.omega[m, w], self.current[m, w], voltages[m, w]
+            phi, gamma = model.free_phi, model.free_gamma
+            self.omega[m, w] = phi[0, 0] * omega + phi[0, 1] * current + gamma[0, 0] * volts
+            self.current[m, w] = phi[1, 0] * omega + phi[1, 1] * current + gamma[1, 0] * volts
         if self.any_faults:
             coast = np.array([m.coast_decay for m in self._models])[self.model_of]
             dead_free = ~under & self.dead
@@ -267,6 +276,27 @@ class IdealPlant:
     def place_package(self, member: int, i: int, xyyaw: tuple[float, float, float]) -> None:
         self.pose[member * self.n + i] = xyyaw
         self.velocity[member * self.n + i] = 0.0
+
+    def restart_member(self, member: int, params: ConveyorParams, packages: list[BoxBody], faults: WheelFaults) -> None:
+        """Member `member` afresh, as if built with these arguments (an environment's next episode):
+        its packages at rest at their starts, its wheels at rest, its parameter set and faults. The
+        other members are untouched."""
+        if len(packages) != self.n:
+            raise ValueError(f"member {member}: {len(packages)} packages, the plant has {self.n} per member")
+        half = max((0.5 * float(np.hypot(*box.size_xy)) for box in packages), default=0.0)
+        if half > self.footprints.max_half_diagonal_m:
+            raise ValueError(f"member {member}: a package of half diagonal {half:.3f} m exceeds the plant's {self.footprints.max_half_diagonal_m:.3f} m")
+        rows = slice(member * self.n, (member + 1) * self.n)
+        self.model_of[member] = self._model_index(params)
+        self.starts[member] = np.array([box.start_xyyaw for box in packages], dtype=float).reshape(self.n, 3)
+        self.mass_kg[rows] = [box.mass_kg for box in packages]
+        self.size_xy[rows] = np.array([box.size_xy for box in packages], dtype=float).reshape(self.n, 2)
+        self.reset_member(member, self.starts[member])
+        self.dead[member], self.seized[member] = faults.dead, faults.seized
+        self.live[member] = ~(faults.dead | faults.seized)
+        self.any_faults = bool(np.any(self.dead) or np.any(self.seized))
+        self.wheels_under_count[member] = 0
+        self._per_package()
 
     def reset_member(self, member: int, poses: np.ndarray) -> None:
         """Park an aborted member out of harm's way: its numbers are no longer used."""

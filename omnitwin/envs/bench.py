@@ -13,8 +13,8 @@ import numpy as np
 
 from omnitwin.envs.vector import TrackVectorEnv
 
-# (engine, num_envs, threads): the ideal VectorEnv at 1 and 64 envs, the twin at 1 and 2 threads
-DEFAULT_ROWS = (("ideal", 1, 1), ("ideal", 64, 1), ("mujoco", 2, 1), ("mujoco", 2, 2))
+# (engine, num_envs, threads): the ideal VectorEnv at 1, 64 and 1,024 envs, the twin at 1 and 2 threads
+DEFAULT_ROWS = (("ideal", 1, 1), ("ideal", 64, 1), ("ideal", 1024, 1), ("mujoco", 2, 1), ("mujoco", 2, 2))
 WARMUP_STEPS = 3
 
 

@@ -74,17 +74,17 @@ class ConveyorParallelEnv(ParallelEnv):
             self.tracker.close()
         assert self.task is not None  # set in __init__
         task = self.task if seed is None else self.task.with_overrides(seed=seed)
-        self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
+        self.tracker = Tracker([task], self.engine, [episode_path(self.record, self.episodes) if self.record is not None else None])
         self.episodes += 1
         self.agents = list(self.possible_agents)
-        obs = self._observations(self.tracker.reset())
+        obs = self._observations(self.tracker.reset()[0])
         return obs, {a: {} for a in self.agents}
 
     def _observations(self, own: np.ndarray) -> dict[str, np.ndarray]:
         tr = self.tracker
         assert tr is not None
-        heading = tr.heading(tr.time_s())
-        xy, v = tr.poses[:, :2], tr.rates[:, :2]
+        heading = tr.heading()[0]
+        xy, v = tr.poses[0, :, :2], tr.rates[0, :, :2]
         out = {}
         for j, name in enumerate(self.possible_agents):
             if name not in self.agents:
@@ -107,11 +107,12 @@ class ConveyorParallelEnv(ParallelEnv):
         for j, name in enumerate(self.possible_agents):
             if name in self.agents and name in actions:
                 a[j] = np.asarray(actions[name], dtype=float)
-        own, effort, ended = tr.step(a)
-        reward = -tr.period * tr.tracking_cost(effort) - OFF_FLOOR_PENALTY * tr.off_floor() - COLLISION_PENALTY * tr.contacts()
-        off, delivered = tr.off_floor(), tr.delivered()
-        tr.log(a, reward)
-        obs = self._observations(own)
+        own, effort, done = tr.step(a[None])
+        off, delivered = tr.off_floor()[0], tr.delivered()[0]
+        reward = -tr.period * tr.tracking_cost(effort)[0] - OFF_FLOOR_PENALTY * off - COLLISION_PENALTY * tr.contacts()[0]
+        ended = bool(done[0])
+        tr.log(0, a, reward)
+        obs = self._observations(own[0])
         rewards, terms, truncs, infos = {}, {}, {}, {}
         for j, name in enumerate(self.possible_agents):
             if name not in self.agents:

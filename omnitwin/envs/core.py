@@ -1,6 +1,8 @@
-"""The packages of one run as learning agents: observations, actions, rewards and episode ends
-on top of :class:`omnitwin.sim.runner.Simulation` (one member). Track-v0 uses it for one package,
-the PettingZoo env for every package of a scenario.
+"""The packages of B runs as learning agents: observations, actions, rewards and episode ends on
+top of :class:`omnitwin.sim.runner.Simulation`, with its member axis. Track-v0 uses it for one
+package of one member, its VectorEnv for one package of each of N members (each member its own
+episode: :meth:`Tracker.reset_member` restarts one while the others run on), the PettingZoo env
+for every package of one member.
 
 Per package, in the *reference frame* (origin at the reference point B(t), x along the
 reference's tangent, the heading of B'(t); at rest or past the curve's end the tangent at its
@@ -33,9 +35,11 @@ from controllers.traction import GRAVITY_M_PER_S2
 from omnitwin.envs.record import EpisodeRecording
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
 from omnitwin.model.params import parameter_set
+from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import PackageCommands
+from omnitwin.sim.api import Observation, PackageCommands
+from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.runner import Simulation
 
 OBS_NAMES = (
@@ -86,155 +90,232 @@ def voltage_cap_v(max_voltage_v: float, max_rim_speed_m_per_s: float, k_v: float
     return min(caps) if caps else PAPER_VOLTAGE_V
 
 
-class Tracker:
-    """The tracked packages of one scenario run (one Simulation member) as agents."""
+def member_times(obs: Observation) -> np.ndarray:
+    """(B,) each member's own time [s] (a Simulation's observations always carry them)."""
+    if obs.member_time_s is None:
+        raise ValueError("an Observation without member_time_s")
+    return np.array(obs.member_time_s, dtype=float)
 
-    def __init__(self, scenario: Scenario, engine: str, record: Path | None = None) -> None:
-        """record: this episode's .rrd (omnitwin/envs/record.py), or None."""
-        self.scenario, self.engine = scenario, engine
-        self.agents = [i for i, p in enumerate(scenario.packages) if p.trajectory is not None]
+
+class Tracker:
+    """The tracked packages of B scenario runs (one Simulation, B members) as agents: arrays are
+    (B, A, ...) for the A agents of each member, or (B, n, ...) for all n packages."""
+
+    def __init__(self, scenarios: list[Scenario], engine: str, records: list[Path | None] | None = None, threads: int = 1) -> None:
+        """records: each member's .rrd of this episode (omnitwin/envs/record.py), or None."""
+        self.engine = engine
+        self.scenarios = list(scenarios)
+        first = self.scenarios[0]
+        self.agents = [i for i, p in enumerate(first.packages) if p.trajectory is not None]
         if not self.agents:
-            raise ValueError(f"{scenario.name}: no package has a trajectory to track")
-        params = parameter_set(scenario.parameter_set)
-        names = [scenario.packages[i].body.name for i in self.agents]
-        self.recording = EpisodeRecording(record, scenario, engine, names) if record is not None else None
-        recording = self.recording
-        self.sim = Simulation([scenario], engine, [params], recorders=(lambda b: (recording.recorder,)) if recording is not None else None)
-        info = self.sim.info
-        self.period, k_v = info.control_period_s, info.rim_speed_per_volt_m_per_s
-        self.v_cap = voltage_cap_v(info.limits.max_voltage_v, info.limits.max_rim_speed_m_per_s, k_v)
-        self.speed_limit = k_v * self.v_cap
-        self.traction = params.friction.contact_friction * GRAVITY_M_PER_S2
-        self.trajs = [tr for i in self.agents if (tr := scenario.packages[i].trajectory) is not None]
-        if len(self.trajs) != len(self.agents):
-            raise ValueError(f"{scenario.name}: every agent needs a trajectory")
-        self.sizes = info.package_sizes_m
+            raise ValueError(f"{first.name}: no package has a trajectory to track")
+        records = list(records) if records is not None else [None] * len(self.scenarios)
+        self.recordings = [self._recording(s, r) for s, r in zip(self.scenarios, records, strict=True)]
+        self.sim = Simulation(self.scenarios, engine, [parameter_set(s.parameter_set) for s in self.scenarios], recorders=self._recorders, threads=threads)
+        self.period = self.sim.info.control_period_s
+        self.sizes = self.sim.info.package_sizes_m
         self.arm = 0.5 * np.hypot(self.sizes[:, 0], self.sizes[:, 1])
-        self.end_xy = np.array([tr.position(tr.duration_s) for tr in self.trajs])
-        self.curve_s = np.array([tr.duration_s for tr in self.trajs])
-        self.n_all = len(scenario.packages)
+        self.n_all = len(first.packages)
+        self.members = len(self.scenarios)
+        self.v_cap, self.speed_limit, self.traction, self.duration = (np.zeros(self.members) for _ in range(4))
+        self.curves = Curves([self._trajectories(s)[j] for s in self.scenarios for j in range(len(self.agents))])
+        for b, s in enumerate(self.scenarios):
+            self._member_constants(b, s)
+
+    def _recording(self, scenario: Scenario, path: Path | None) -> EpisodeRecording | None:
+        return EpisodeRecording(path, scenario, self.engine, [scenario.packages[i].body.name for i in self.agents]) if path is not None else None
+
+    def _recorders(self, b: int) -> tuple:
+        recording = self.recordings[b]
+        return (recording.recorder,) if recording is not None else ()
+
+    def _trajectories(self, scenario: Scenario) -> list[BezierTrajectory]:
+        agents = [i for i, p in enumerate(scenario.packages) if p.trajectory is not None]
+        if agents != self.agents:
+            raise ValueError(f"{scenario.name}: its tracked packages differ from the other members'")
+        return [tr for i in agents if (tr := scenario.packages[i].trajectory) is not None]
+
+    def _member_constants(self, b: int, scenario: Scenario) -> None:
+        params = parameter_set(scenario.parameter_set)
+        limits = combine_limits(scenario.limits, params.drive)
+        k_v = params.rim_speed_per_volt_m_per_s
+        self.v_cap[b] = voltage_cap_v(limits.max_voltage_v, limits.max_rim_speed_m_per_s, k_v)
+        self.speed_limit[b] = k_v * self.v_cap[b]
+        self.traction[b] = params.friction.contact_friction * GRAVITY_M_PER_S2
+        self.duration[b] = scenario.duration_s
+
+    def _rows(self, b: int) -> slice:
+        a = len(self.agents)
+        return slice(b * a, (b + 1) * a)
 
     # -- the reference frame -------------------------------------------------------------------
-    def heading(self, t: float) -> np.ndarray:
-        out = np.zeros(len(self.trajs))
-        for j, tr in enumerate(self.trajs):
-            v = tr.velocity(min(t, tr.duration_s))
-            if np.hypot(*v) < 1e-9:
-                v = np.asarray(tr.control_points_xy[-1]) - np.asarray(tr.control_points_xy[0])
-            out[j] = math.atan2(v[1], v[0])
-        return out
+    def times(self) -> np.ndarray:
+        """(B,) each member's own time [s]."""
+        return self.t
 
-    def time_s(self) -> float:
-        return self.sim.k * self.period
+    def _agent_times(self) -> np.ndarray:
+        return np.repeat(self.t, len(self.agents))
 
-    # -- episode -------------------------------------------------------------------------------
+    def heading(self) -> np.ndarray:
+        """(B, A) each agent's reference-frame heading at its member's time."""
+        return self.curves.heading(self._agent_times()).reshape(self.members, -1)
+
+    # -- episodes ------------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
         obs = self.sim.reset()
-        poses = obs.poses[0]
-        self.yaw_target = poses[self.agents, 2].copy()
-        self.unwrapped = poses[:, 2].copy()
-        self.diff = FilteredDifferentiator(self.period, self.scenario.fstc.derivative_filter_s)
-        self.rates = self.diff.update(np.column_stack([poses[:, :2], self.unwrapped]))
+        self.t = member_times(obs)
+        poses = obs.poses
+        self.yaw_target = poses[:, self.agents, 2].copy()
+        self.unwrapped = poses[:, :, 2].copy()
+        self.diff = FilteredDifferentiator(self.period, self.scenarios[0].fstc.derivative_filter_s)
+        self.rates = self.diff.update(np.concatenate([poses[..., :2], self.unwrapped[..., None]], axis=-1)).copy()
         self.poses = poses
         return self.observe()
 
-    def command(self, actions: np.ndarray) -> PackageCommands:
-        """(n_agents, 3) actions in [-1, 1] (clipped) -> PackageCommands for every package."""
-        a = np.clip(np.asarray(actions, dtype=float).reshape(len(self.agents), 3), -1.0, 1.0)
-        u = np.zeros((self.n_all, 3))
-        u[self.agents, :2] = self.v_cap * from_frame(a[:, :2], self.heading(self.time_s()))
-        u[self.agents, 2] = self.v_cap * a[:, 2] / self.arm[self.agents]
-        return PackageCommands(u[None])
+    def reset_member(self, b: int, scenario: Scenario, record: Path | None = None) -> None:
+        """Member b's next episode (scenario), started now; the others run on. Its previous
+        episode's recording is finished."""
+        if scenario.fstc.derivative_filter_s != self.scenarios[0].fstc.derivative_filter_s:
+            raise ValueError(f"{scenario.name}: the members' fstc.derivative_filter_s differ")
+        trajectories = self._trajectories(scenario)
+        self._close_recording(b)
+        self.recordings[b] = self._recording(scenario, record)
+        self.sim.reset_member(b, scenario, self._recorders(b))
+        self.scenarios[b] = scenario
+        self._member_constants(b, scenario)
+        self.curves.set(self._rows(b).start, trajectories)
+        run = self.sim.runs[b]
+        pose = run.measured
+        self.t[b] = 0.0
+        self.poses = self.poses.copy()
+        self.poses[b] = pose
+        self.yaw_target[b] = pose[self.agents, 2]
+        self.unwrapped[b] = pose[:, 2]
+        # the differentiator's first sample for this member: no history, derivative 0
+        assert self.diff.previous is not None and self.diff.derivative is not None
+        self.diff.previous[b] = np.column_stack([pose[:, :2], self.unwrapped[b]])
+        self.diff.derivative[b] = 0.0
+        self.rates[b] = 0.0
 
-    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
-        """Advance one control period: (observation, effort |a|^2 per agent, the run's end)."""
-        a = np.clip(np.asarray(actions, dtype=float).reshape(len(self.agents), 3), -1.0, 1.0)
+    def command(self, actions: np.ndarray) -> PackageCommands:
+        """(B, A, 3) actions in [-1, 1] (clipped) -> PackageCommands for every package of every member."""
+        a = np.clip(np.asarray(actions, dtype=float).reshape(self.members, len(self.agents), 3), -1.0, 1.0)
+        u = np.zeros((self.members, self.n_all, 3))
+        cap = self.v_cap[:, None]
+        u[:, self.agents, :2] = cap[..., None] * from_frame(a[..., :2].reshape(-1, 2), self.heading().reshape(-1)).reshape(a[..., :2].shape)
+        u[:, self.agents, 2] = cap * a[..., 2] / self.arm[self.agents]
+        return PackageCommands(u)
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Advance one control period: (observations (B, A, 14), effort |a|^2 (B, A), each member's
+        run ended (B,)). Members whose run has ended ignore their actions."""
+        a = np.clip(np.asarray(actions, dtype=float).reshape(self.members, len(self.agents), 3), -1.0, 1.0)
         obs = self.sim.step(self.command(a))
-        poses = obs.poses[0]
-        self.unwrapped = self.unwrapped + wrap(poses[:, 2] - self.poses[:, 2])
+        self.t = member_times(obs)
+        poses = obs.poses
+        self.unwrapped = self.unwrapped + wrap(poses[..., 2] - self.poses[..., 2])
         self.poses = poses
-        self.rates = self.diff.update(np.column_stack([poses[:, :2], self.unwrapped]))
-        return self.observe(), np.sum(a**2, axis=1), bool(obs.done[0])
+        self.rates = self.diff.update(np.concatenate([poses[..., :2], self.unwrapped[..., None]], axis=-1)).copy()
+        return self.observe(), np.sum(a**2, axis=-1), obs.done.copy()
 
     def observe(self) -> np.ndarray:
-        """(n_agents, len(OBS_NAMES)) float64 from the measured poses (module docstring)."""
-        t = self.time_s()
-        heading = self.heading(t)
-        measured = self.poses[self.agents]
-        ref = np.array([tr.position(t) for tr in self.trajs])
-        ref_v = np.array([tr.velocity(t) for tr in self.trajs])
-        preview = np.array([tr.velocity(t + PREVIEW_S) for tr in self.trajs])
-        k = len(self.agents)
+        """(B, A, len(OBS_NAMES)) float64 from the measured poses (module docstring)."""
+        t = self._agent_times()
+        heading = self.curves.heading(t)
+        measured = self.poses[:, self.agents].reshape(-1, 3)
+        rates = self.rates[:, self.agents].reshape(-1, 3)
+        ref = self.curves.position(t)
+        ref_v = self.curves.velocity(t)
+        preview = self.curves.velocity(t + PREVIEW_S)
+        per_agent = np.ones(len(self.agents))
         obs = np.column_stack(
             [
                 to_frame(ref - measured[:, :2], heading),
-                wrap(self.yaw_target - measured[:, 2]),
+                wrap(self.yaw_target.reshape(-1) - measured[:, 2]),
                 to_frame(ref_v, heading),
                 to_frame(preview, heading),
-                to_frame(self.rates[self.agents, :2], heading),
-                self.rates[self.agents, 2],
-                np.maximum(self.curve_s - t, 0.0),
-                np.full(k, max(self.scenario.duration_s - t, 0.0)),
-                np.full(k, self.traction),
-                np.full(k, self.speed_limit),
+                to_frame(rates[:, :2], heading),
+                rates[:, 2],
+                np.maximum(self.curves.duration - t, 0.0),
+                np.maximum(np.repeat(self.duration, len(self.agents)) - t, 0.0),
+                np.outer(self.traction, per_agent).reshape(-1),
+                np.outer(self.speed_limit, per_agent).reshape(-1),
             ]
         )
-        return np.clip(obs, -OBS_BOUND, OBS_BOUND)
+        return np.clip(obs, -OBS_BOUND, OBS_BOUND).reshape(self.members, len(self.agents), -1)
 
     # -- ground truth: reward and episode ends -------------------------------------------------
     def true_poses(self) -> np.ndarray:
-        return self.sim.true_poses()[0]  # the plant's poses this step (the env's ground truth)
+        return self.sim.true_poses()  # (B, n, 3) the plant's poses this step (the env's ground truth)
 
     def tracking_cost(self, effort: np.ndarray) -> np.ndarray:
-        """(n_agents,) cost rate [1/s]: capped scaled squared errors of the true pose, and effort."""
-        t, true = self.time_s(), self.true_poses()[self.agents]
-        ref = np.array([tr.position(t) for tr in self.trajs])
+        """(B, A) cost rate [1/s]: capped scaled squared errors of the true pose, and effort."""
+        true = self.true_poses()[:, self.agents].reshape(-1, 3)
+        ref = self.curves.position(self._agent_times())
         e = np.hypot(*(ref - true[:, :2]).T) / ERROR_SCALE_M
-        y = wrap(self.yaw_target - true[:, 2]) / YAW_SCALE_RAD
-        return np.minimum(e**2, TERM_CAP) + np.minimum(y**2, TERM_CAP) + EFFORT_WEIGHT * effort
+        y = wrap(self.yaw_target.reshape(-1) - true[:, 2]) / YAW_SCALE_RAD
+        cost = np.minimum(e**2, TERM_CAP) + np.minimum(y**2, TERM_CAP)
+        return cost.reshape(self.members, -1) + EFFORT_WEIGHT * effort
 
     def delivered(self) -> np.ndarray:
-        """Past its curve's end, within DELIVERY_TOLERANCE_M of the end point, and stopped."""
-        true = self.true_poses()[self.agents, :2]
-        speed = np.hypot(*self.sim.true_velocities()[0][self.agents].T)
-        near = np.hypot(*(true - self.end_xy).T) <= DELIVERY_TOLERANCE_M
-        return (self.time_s() >= self.curve_s) & near & (speed <= STOPPED_M_S)
+        """(B, A) past its curve's end, within DELIVERY_TOLERANCE_M of the end point, and stopped."""
+        true = self.true_poses()[:, self.agents].reshape(-1, 3)
+        speed = np.hypot(*self.sim.true_velocities()[:, self.agents].reshape(-1, 2).T)
+        near = np.hypot(*(true[:, :2] - self.curves.end).T) <= DELIVERY_TOLERANCE_M
+        return ((self._agent_times() >= self.curves.duration) & near & (speed <= STOPPED_M_S)).reshape(self.members, -1)
 
     def off_floor(self) -> np.ndarray:
-        """The true centre beyond the tiled floor (its margin included), or the run stopped as diverged."""
-        f = self.scenario.floor
-        x, y = self.true_poses()[self.agents, :2].T
+        """(B, A) the true centre beyond the tiled floor (its margin included), or the run stopped as diverged."""
+        f = self.scenarios[0].floor
+        x, y = np.moveaxis(self.true_poses()[:, self.agents, :2], -1, 0)
         m = f.margin_m
         off = (x < -m) | (x > f.width_m + m) | (y < -m) | (y > f.height_m + m)
-        aborted = self.sim.runs[0].aborted
-        return off | (aborted is not None and aborted.startswith("diverged"))
+        aborted = np.array([run.aborted is not None and run.aborted.startswith("diverged") for run in self.sim.runs])
+        return off | aborted[:, None]
 
     def contacts(self) -> np.ndarray:
-        """(n_agents,) true where an agent's box overlaps any other box (true poses)."""
+        """(B, A) true where an agent's box overlaps any other box (true poses)."""
         true = self.true_poses()
-        corners = [rectangle_corners(true[i : i + 1], self.sizes[i])[0] for i in range(self.n_all)]
-        hit = np.zeros(self.n_all, dtype=bool)
-        for i in range(self.n_all):
-            for j in range(i + 1, self.n_all):
-                if rectangle_clearance(corners[i][None], corners[j][None])[0] <= 0.0:
-                    hit[i] = hit[j] = True
-        return hit[self.agents]
+        hit = np.zeros((self.members, self.n_all), dtype=bool)
+        for b in range(self.members):
+            corners = [rectangle_corners(true[b, i : i + 1], self.sizes[i])[0] for i in range(self.n_all)]
+            for i in range(self.n_all):
+                for j in range(i + 1, self.n_all):
+                    if rectangle_clearance(corners[i][None], corners[j][None])[0] <= 0.0:
+                        hit[b, i] = hit[b, j] = True
+        return hit[:, self.agents]
 
-    def metrics(self) -> dict:
-        """The run's metrics so far, as ``omnitwin run`` writes metrics.json (the run ends here)."""
-        return self.sim.metrics()[0]
+    def metrics(self, b: int = 0) -> dict:
+        """Member b's metrics so far, as ``omnitwin run`` writes metrics.json (its run ends here)."""
+        if self.sim.runs[b].recorded == 0:
+            raise RuntimeError("metrics() needs at least one step() after reset()")
+        return self.sim.end_member(b).metrics
 
-    def log(self, actions: np.ndarray, rewards: np.ndarray) -> None:
-        """The last step's actions and rewards into the episode's recording (if any)."""
-        if self.recording is not None:
-            k = self.sim.k - 1
-            self.recording.log(k, k * self.period, np.clip(actions, -1.0, 1.0), rewards)
+    def log(self, b: int, actions: np.ndarray, rewards: np.ndarray) -> None:
+        """Member b's last step's actions (A, 3) and rewards (A,) into its episode's recording (if any)."""
+        recording = self.recordings[b]
+        if recording is not None:
+            k = self.sim.k - self.sim.runs[b].k0 - 1
+            recording.log(k, k * self.period, np.clip(actions, -1.0, 1.0), rewards)
+
+    def _close_recording(self, b: int) -> None:
+        """Finish member b's recording: its run's summary first (a run of no step has none)."""
+        recording = self.recordings[b]
+        if recording is None:
+            return
+        try:
+            if self.sim.runs and self.sim.runs[b].recorded > 0:
+                self.sim.end_member(b)
+        finally:
+            recording.close()
+            self.recordings[b] = None
 
     def close(self) -> None:
         try:
-            if self.recording is not None and self.sim.runs and self.sim.runs[0].recorded > 0:
-                self.sim.run_results()  # the run's recorder ends: its summary (a run of no step has none)
+            for b in range(self.members):
+                self._close_recording(b)
         finally:
             self.sim.close()
-            if self.recording is not None:
-                self.recording.close()
+            for recording in self.recordings:
+                if recording is not None:
+                    recording.close()

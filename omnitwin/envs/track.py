@@ -122,52 +122,68 @@ class TrackEnv(gym.Env):
         self.observation_space = gym.spaces.Box(-OBS_BOUND, OBS_BOUND, (len(OBS_NAMES),), np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
-        member = int((options or {}).get("member", 0))
-        if member < 0:
-            raise ValueError(f"member must be >= 0, got {member}")
         super().reset(seed=seed)
         if self.tracker is not None:
             self.tracker.close()
-        task = member_scenario(self._offset(self.tasks.task(self.np_random, options)), member)
-        self.tracker = Tracker(task, self.engine, episode_path(self.record, self.episodes) if self.record is not None else None)
+        task = draw_task(self.tasks, self.np_random, options, self.start_offset_m)
+        self.tracker = Tracker([task], self.engine, [episode_path(self.record, self.episodes) if self.record is not None else None])
         self.episodes += 1
         obs = self.tracker.reset()
-        return obs[0].astype(np.float32), {"task": task.name}
-
-    def _offset(self, task: Scenario) -> Scenario:
-        """The task with its start moved by start_offset_m's draw (Starting State); unchanged at 0."""
-        if self.start_offset_m == 0.0:
-            return task
-        distance = self.np_random.uniform(0.0, self.start_offset_m)
-        angle = self.np_random.uniform(-np.pi, np.pi)
-        spec = task.packages[0]
-        x, y, yaw = spec.body.start_xyyaw
-        x = float(np.clip(x + distance * np.cos(angle), 0.0, task.floor.width_m))
-        y = float(np.clip(y + distance * np.sin(angle), 0.0, task.floor.height_m))
-        body = replace(spec.body, start_xyyaw=(x, y, yaw))
-        return replace(task, packages=(replace(spec, body=body), *task.packages[1:]))
+        return obs[0, 0].astype(np.float32), {"task": task.name}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         if self.tracker is None:
             raise RuntimeError("call reset() before step()")
         tr = self.tracker
-        obs, effort, ended = tr.step(action)
-        off, delivered = bool(tr.off_floor()[0]), bool(tr.delivered()[0])
-        reward = -tr.period * float(tr.tracking_cost(effort)[0]) - (OFF_FLOOR_PENALTY if off else 0.0)
-        tr.log(action, np.array([reward]))
-        terminated = off or delivered
-        truncated = ended and not terminated
-        error = float(np.hypot(*obs[0, :2]))
-        return obs[0].astype(np.float32), reward, terminated, truncated, {"measured_error_m": error, "delivered": delivered, "off_floor": off}
+        obs, rewards, terminated, truncated, info = track_step(tr, np.asarray(action)[None])
+        return obs[0].astype(np.float32), float(rewards[0]), bool(terminated[0]), bool(truncated[0]), {k: v[0].item() for k, v in info.items()}
 
     def episode_metrics(self) -> dict:
         """This episode's metrics, as ``omnitwin run`` writes metrics.json (delivered, rms error,
         yaw error, contact loss); it ends the episode: call reset() next."""
         if self.tracker is None:
             raise RuntimeError("call reset() first")
-        return self.tracker.metrics()
+        return self.tracker.metrics(0)
 
     def close(self) -> None:
         if self.tracker is not None:
             self.tracker.close()
             self.tracker = None
+
+
+def draw_task(tasks: TaskSource, rng: np.random.Generator, options: dict[str, Any] | None, start_offset_m: float) -> Scenario:
+    """The next episode's task (Starting State): the scenario file's or a generated one, its start
+    moved by start_offset_m's draw, as member ``options["member"]`` (default 0)."""
+    member = int((options or {}).get("member", 0))
+    if member < 0:
+        raise ValueError(f"member must be >= 0, got {member}")
+    task = tasks.task(rng, options)
+    if start_offset_m != 0.0:
+        distance = rng.uniform(0.0, start_offset_m)
+        angle = rng.uniform(-np.pi, np.pi)
+        spec = task.packages[0]
+        x, y, yaw = spec.body.start_xyyaw
+        x = float(np.clip(x + distance * np.cos(angle), 0.0, task.floor.width_m))
+        y = float(np.clip(y + distance * np.sin(angle), 0.0, task.floor.height_m))
+        body = replace(spec.body, start_xyyaw=(x, y, yaw))
+        task = replace(task, packages=(replace(spec, body=body), *task.packages[1:]))
+    return member_scenario(task, member)
+
+
+StepArrays = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]
+
+
+def track_step(tr: Tracker, actions: np.ndarray, stepped: np.ndarray | None = None) -> StepArrays:
+    """One Track-v0 step of every member of tr: (B, 14) observations, (B,) rewards, terminated,
+    truncated, and the info arrays (Rewards, Episode End). The actions and reward of each member
+    that stepped (``stepped``, default all; a held member ignores its action) go into its recording."""
+    a = np.asarray(actions, dtype=float).reshape(tr.members, 1, 3)
+    obs, effort, ended = tr.step(a)
+    off, delivered = tr.off_floor()[:, 0], tr.delivered()[:, 0]
+    rewards = -tr.period * tr.tracking_cost(effort)[:, 0] - np.where(off, OFF_FLOOR_PENALTY, 0.0)
+    for b in np.flatnonzero(stepped if stepped is not None else np.ones(tr.members, dtype=bool)):
+        tr.log(int(b), a[b], rewards[b : b + 1])
+    terminated = off | delivered
+    truncated = ended & ~terminated
+    error = np.hypot(obs[:, 0, 0], obs[:, 0, 1])
+    return obs[:, 0], rewards, terminated, truncated, {"measured_error_m": error, "delivered": delivered, "off_floor": off}

@@ -1,20 +1,26 @@
 """Track-v0 as a native Gymnasium VectorEnv: ``gymnasium.make_vec("omnitwin/Track-v0", num_envs=N,
 vectorization_mode="vector_entry_point", engine=...)``.
 
-Each of the N envs is its own one-member Simulation with its own task and clock: a Simulation's
-members share one control clock and reset together, while a VectorEnv resets each env when its
-episode ends (autoreset). On the twin the N envs step in ``threads`` threads (``mj_step``
-releases the GIL); on the ideal engine one after another.
+The N envs are the N members of one :class:`omnitwin.sim.runner.Simulation` (one Tracker): on the
+ideal engine one IdealPlant steps them in one vectorised call per physics step; on the twin the N
+MjData step in ``threads`` threads (``mj_step`` releases the GIL). Each env has its own task, seed
+and clock: when env i's episode ends, the next step restarts member i alone
+(``Simulation.reset_member``) while the others step on.
 
-Autoreset: ``AutoresetMode.NEXT_STEP`` (Gymnasium 1.x's default): the step after an env's episode
-ended resets it and returns its first observation with reward 0, not terminated, not truncated.
+Autoreset (``autoreset_mode=``, declared in ``metadata["autoreset_mode"]``):
+``AutoresetMode.NEXT_STEP`` (the default, as Gymnasium 1.x's): the step after an env's episode
+ended resets it and returns its first observation with reward 0, not terminated, not truncated;
+``AutoresetMode.SAME_STEP`` (what stable-baselines3 and most PPO loops expect): the step that ends
+an episode resets the env at once and returns the new episode's first observation, with the last
+one and its info in ``infos["final_obs"]`` and ``infos["final_info"]``, as ``SyncVectorEnv`` does.
 Seeding: ``reset(seed=s)`` seeds env i with s + i (a list seeds each env), as
-``SyncVectorEnv`` does, so one vector step equals the N single envs' steps bit for bit.
+``SyncVectorEnv`` does, so one vector step equals the N single envs' steps bit for bit (each
+member's numbers do not depend on the others: the IdealPlant's reductions run per member in a
+fixed order, and every other operation is elementwise along the member axis).
 """
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -23,34 +29,57 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from omnitwin.envs.track import TrackEnv
+from omnitwin.envs.core import Tracker
+from omnitwin.envs.record import episode_path
+from omnitwin.envs.track import TrackEnv, draw_task, track_step
+
+STEP_INFO = ("measured_error_m", "delivered", "off_floor")
 
 
 class TrackVectorEnv(VectorEnv):
     """N Track-v0 envs (the module docstring); keyword arguments as :class:`TrackEnv`'s (with
     ``record=PATH``, env i writes NAME.envI.epE.rrd), plus ``threads`` (default 2 on the twin, 1 on
-    the ideal engine)."""
+    the ideal engine) and ``autoreset_mode`` (NEXT_STEP or SAME_STEP, or their values "NextStep",
+    "SameStep")."""
 
     metadata: ClassVar[dict] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}  # type: ignore[misc]  # Gymnasium reads metadata from the class
 
-    def __init__(self, num_envs: int = 1, engine: str = "ideal", threads: int | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 1,
+        engine: str = "ideal",
+        threads: int | None = None,
+        render_mode: str | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        **kwargs: Any,
+    ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
+        mode = next((m for m in modes if autoreset_mode in (m, m.value)), None)
+        if mode is None:
+            raise ValueError(f"autoreset_mode must be one of {', '.join(m.value for m in modes)}, got {autoreset_mode!r}")
+        self.autoreset_mode = mode
+        self.metadata = {**type(self).metadata, "autoreset_mode": mode}  # type: ignore[misc]  # this instance's mode: Gymnasium reads env.metadata
         self.num_envs = num_envs
         record = kwargs.pop("record", None)  # env i records as NAME.envI.epE.rrd
-        paths = [None if record is None else Path(record).with_name(f"{Path(record).stem}.env{i}{Path(record).suffix}") for i in range(num_envs)]
-        self.envs = [TrackEnv(engine=engine, render_mode=render_mode, record=paths[i], **kwargs) for i in range(num_envs)]
+        self.records = [None if record is None else Path(record).with_name(f"{Path(record).stem}.env{i}{Path(record).suffix}") for i in range(num_envs)]
+        self.spec_env = TrackEnv(engine=engine, render_mode=render_mode, **kwargs)  # checks the arguments; its spaces and tasks
+        self.engine, self.tasks, self.start_offset_m = engine, self.spec_env.tasks, self.spec_env.start_offset_m
         self.threads = max(1, threads if threads is not None else (2 if engine == "mujoco" else 1))
-        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 and num_envs > 1 else None
-        self.single_action_space = self.envs[0].action_space
-        self.single_observation_space = self.envs[0].observation_space
+        self.single_action_space = self.spec_env.action_space
+        self.single_observation_space = self.spec_env.observation_space
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.render_mode = None
+        self.tracker: Tracker | None = None
+        self.rngs: list[np.random.Generator] = []
+        self.episodes = np.zeros(num_envs, dtype=np.int64)
         self._ended = np.zeros(num_envs, dtype=bool)
 
-    def _map(self, fn, items):
-        return list(self._pool.map(fn, items)) if self._pool is not None else [fn(x) for x in items]
+    def _record(self, i: int) -> Path | None:
+        path = self.records[i]
+        return None if path is None else episode_path(path, int(self.episodes[i]))
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
         if seed is None or isinstance(seed, int):
@@ -61,35 +90,66 @@ class TrackVectorEnv(VectorEnv):
                 raise ValueError(f"{len(seeds)} seeds for {self.num_envs} envs")
         if seed is not None:
             self._np_random, self._np_random_seed = gym.utils.seeding.np_random(seeds[0])
-        results = self._map(lambda i: self.envs[i].reset(seed=seeds[i], options=options), range(self.num_envs))
+        if not self.rngs or seed is not None:  # as Env.reset: a seed reseeds, None keeps each env's stream
+            self.rngs = [self.rngs[i] if self.rngs and s is None else gym.utils.seeding.np_random(s)[0] for i, s in enumerate(seeds)]
+        if self.tracker is not None:
+            self.tracker.close()
+            self.tracker = None
+        tasks = [draw_task(self.tasks, self.rngs[i], options, self.start_offset_m) for i in range(self.num_envs)]
+        self.tracker = Tracker(tasks, self.engine, [self._record(i) for i in range(self.num_envs)], threads=self.threads)
+        self.episodes += 1
+        obs = self.tracker.reset()
         self._ended[:] = False
-        infos: dict = {}
-        for i, (_, info) in enumerate(results):
-            infos = self._add_info(infos, info, i)
-        return np.stack([obs for obs, _ in results]), infos
-
-    def _step_one(self, i: int, action: np.ndarray) -> tuple:
-        env = self.envs[i]
-        if self._ended[i]:
-            obs, info = env.reset()
-            return obs, 0.0, False, False, info
-        return env.step(action)
+        return obs[:, 0].astype(np.float32), {"task": np.array([t.name for t in tasks], dtype=object), "_task": np.ones(self.num_envs, dtype=bool)}
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        actions = np.asarray(actions)
-        results = self._map(lambda i: self._step_one(i, actions[i]), range(self.num_envs))
-        obs = np.stack([r[0] for r in results])
-        rewards = np.array([r[1] for r in results], dtype=np.float64)
-        terminated = np.array([r[2] for r in results], dtype=bool)
-        truncated = np.array([r[3] for r in results], dtype=bool)
+        tr = self.tracker
+        if tr is None:
+            raise RuntimeError("call reset() before step()")
+        restart = np.flatnonzero(self._ended)
+        for i in restart:  # their episodes ended last step: they sit this step out, then restart
+            if tr.recordings[i] is not None:
+                tr.sim.end_member(int(i))  # the recording's summary, on the episode's last state
+            tr.sim.hold_member(int(i))
+        stepped = ~self._ended
+        obs, rewards, terminated, truncated, info = track_step(tr, np.asarray(actions, dtype=float).reshape(self.num_envs, 3), stepped)
         infos: dict = {}
-        for i, r in enumerate(results):
-            infos = self._add_info(infos, r[4], i)
-        self._ended = terminated | truncated
-        return obs, rewards, terminated, truncated, infos
+        for key in STEP_INFO:
+            infos[key], infos["_" + key] = info[key], stepped.copy()
+        if self.autoreset_mode == AutoresetMode.SAME_STEP:  # the episodes that end now restart now
+            restart = np.flatnonzero(terminated | truncated)
+            for i in restart:
+                if tr.recordings[i] is not None:
+                    tr.sim.end_member(int(i))
+                tr.sim.hold_member(int(i))
+            if restart.size:  # as SyncVectorEnv: the last observations, and the last infos batched
+                ended = np.isin(np.arange(self.num_envs), restart)
+                infos["final_obs"] = np.full(self.num_envs, None, dtype=object)
+                for i in restart:
+                    infos["final_obs"][i] = obs[i].astype(np.float32)
+                infos["final_info"] = {k: v for key in STEP_INFO for k, v in ((key, info[key]), ("_" + key, ended.copy()))}
+                infos["_final_obs"], infos["_final_info"] = ended, ended.copy()
+                for key in STEP_INFO:  # the env's info is now its reset's
+                    infos["_" + key] &= ~ended
+        if restart.size:
+            names = np.full(self.num_envs, None, dtype=object)
+            for i in restart:
+                task = draw_task(self.tasks, self.rngs[i], None, self.start_offset_m)
+                tr.reset_member(int(i), task, self._record(int(i)))
+                self.episodes[i] += 1
+                names[i] = task.name
+            obs[restart] = tr.observe()[restart, 0]
+            if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+                rewards[restart], terminated[restart], truncated[restart] = 0.0, False, False
+            infos["task"], infos["_task"] = names, np.isin(np.arange(self.num_envs), restart)
+        for key in STEP_INFO:  # a key no env reports this step is absent, as in SyncVectorEnv
+            if not infos["_" + key].any():
+                del infos[key], infos["_" + key]
+        self._ended = (terminated | truncated) if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros(self.num_envs, dtype=bool)
+        return obs.astype(np.float32), rewards, terminated, truncated, infos
 
     def close_extras(self, **kwargs: Any) -> None:
-        for env in self.envs:
-            env.close()
-        if self._pool is not None:
-            self._pool.shutdown()
+        if self.tracker is not None:
+            self.tracker.close()
+            self.tracker = None
+        self.spec_env.close()

@@ -30,7 +30,7 @@ class FootprintIndex:
     """Padded wheel sets of P footprints on one floor (packages of at most ``max_half_diagonal_m``)."""
 
     def __init__(self, floor: Floor, max_half_diagonal_m: float) -> None:
-        self.n_wheels = floor.n_wheels
+        self.n_wheels, self.max_half_diagonal_m = floor.n_wheels, max_half_diagonal_m
         self.wheel_xy = np.concatenate([floor.wheel_xy, [[FAR_M, FAR_M]]])
         cell = max(2.0 * max_half_diagonal_m + 1e-6, MIN_CELL_M)  # >= one footprint circle across
         origin = floor.wheel_xy.min(axis=0) - cell  # one empty cell on every side

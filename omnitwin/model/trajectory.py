@@ -73,6 +73,75 @@ class BezierTrajectory:
         return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
 
 
+class Curves:
+    """R reference curves evaluated together: B(t) and B'(t) at one time per curve, row by row
+    (every operation elementwise along the rows, so a row's numbers do not depend on R). Rows of
+    one order are one stacked evaluation; ``set(start, curves)`` replaces rows from start on."""
+
+    def __init__(self, curves: list[BezierTrajectory]) -> None:
+        self.curves = list(curves)
+        self._stack()
+
+    def set(self, start: int, curves: list[BezierTrajectory]) -> None:
+        rows = range(start, start + len(curves))
+        same_order = all(c.order == self.curves[r].order for r, c in zip(rows, curves, strict=True))
+        for r, c in zip(rows, curves, strict=True):
+            self.curves[r] = c
+        if not same_order:
+            self._stack()
+            return
+        for r, c in zip(rows, curves, strict=True):  # in place: the row keeps its group
+            self.duration[r] = c.duration_s
+            self.end[r] = c.control_points_xy[-1]
+            self.chord[r] = np.subtract(c.control_points_xy[-1], c.control_points_xy[0])
+            for _, group_rows, points, deriv in self.groups:
+                at = np.flatnonzero(group_rows == r)
+                if at.size:
+                    points[at[0]] = c.control_points_xy
+                    deriv[at[0]] = c.order * (points[at[0], 1:] - points[at[0], :-1])
+
+    def _stack(self) -> None:
+        self.duration = np.array([c.duration_s for c in self.curves], dtype=float)
+        self.groups = []
+        for order in sorted({c.order for c in self.curves}):
+            rows = np.array([r for r, c in enumerate(self.curves) if c.order == order], dtype=np.int64)
+            points = np.array([c.control_points_xy for c in (self.curves[r] for r in rows)], dtype=float)
+            self.groups.append((order, rows, points, order * (points[:, 1:] - points[:, :-1])))
+        self.end = np.array([c.control_points_xy[-1] for c in self.curves], dtype=float).reshape(-1, 2)
+        self.chord = self.end - np.array([c.control_points_xy[0] for c in self.curves], dtype=float).reshape(-1, 2)
+
+    @staticmethod
+    def _combine(order: int, s: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """sum_k C(n,k) (1-s)^(n-k) s^k P_k per row, summed in k order."""
+        out = np.zeros((len(s), 2))
+        for k in range(order + 1):
+            out += (comb(order, k) * (1.0 - s) ** (order - k) * s**k)[:, None] * points[:, k]
+        return out
+
+    def position(self, t: np.ndarray) -> np.ndarray:
+        """(R, 2) B(t) [m] at (R,) times; held at the end point after the duration."""
+        out = np.zeros((len(self.curves), 2))
+        s = np.clip(t / self.duration, 0.0, 1.0)
+        for order, rows, points, _ in self.groups:
+            out[rows] = self._combine(order, s[rows], points)
+        return out
+
+    def velocity(self, t: np.ndarray) -> np.ndarray:
+        """(R, 2) dB/dt [m/s]; zero after the duration."""
+        out = np.zeros((len(self.curves), 2))
+        s = np.clip(t / self.duration, 0.0, 1.0)
+        for order, rows, _, deriv in self.groups:
+            out[rows] = self._combine(order - 1, s[rows], deriv) / self.duration[rows, None]
+        return np.where((t > self.duration)[:, None], 0.0, out)
+
+    def heading(self, t: np.ndarray) -> np.ndarray:
+        """(R,) the reference frame's heading: B'(t) (the end's tangent past the curve; the chord
+        where that is zero)."""
+        v = self.velocity(np.minimum(t, self.duration))
+        v = np.where((np.hypot(v[:, 0], v[:, 1]) < 1e-9)[:, None], self.chord, v)
+        return np.arctan2(v[:, 1], v[:, 0])
+
+
 def distance_to_polyline(points_xy: np.ndarray, polyline_xy: np.ndarray) -> np.ndarray:
     """Shortest distance [m] from each of (n, 2) points to a (k, 2) polyline (cross-track error).
 

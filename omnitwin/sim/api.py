@@ -32,7 +32,7 @@ from omnitwin.model.params import ConveyorParams, DriveLimits
 class Observation:
     """One control step, as the controllers see it. Arrays carry the member axis B first.
 
-    time_s: the control time [s], the same for every member.
+    time_s: the control time [s] since :meth:`Simulation.reset`, the same for every member.
     poses: (B, n, 3) measured x [m], y [m], yaw [rad] (the camera's, with its noise and latency).
     reference_xy, reference_velocity_xy: (B, n, 2) the reference B(t) [m] and B'(t) [m/s] of each
         package (a package without a trajectory: its measured position and 0).
@@ -41,6 +41,9 @@ class Observation:
     floor: the floor's geometry: ``wheel_xy`` (n_motors, 2) [m], ``wheel_drive_xy`` (n_motors, 2)
         unit drive directions, and ``wheels_under(poses (n, 3), sizes (n, 2))`` -> the wheel indices
         under each footprint.
+    member_time_s: (B,) each member's own run time [s]: time_s, except for a member that
+        :meth:`Simulation.reset_member` started afresh later (an environment's new episode),
+        whose clock, reference and duration count from its restart.
     """
 
     time_s: float
@@ -50,6 +53,7 @@ class Observation:
     package_names: tuple[str, ...]
     done: np.ndarray
     floor: Floor
+    member_time_s: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,6 @@ poses. ``run_scenario`` is one member driven by the scenario's own controllers.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
@@ -16,189 +15,20 @@ from typing import Self
 
 import numpy as np
 
-from controllers.conveyor import ControlOutput, reference_key
-from omnitwin.engines.faults import WheelFaults
+from controllers.conveyor import ControlOutput
 from omnitwin.engines.ideal import IdealPlant
-from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
 from omnitwin.model.params import ConveyorParams, parameter_set
+from omnitwin.model.trajectory import Curves
 from omnitwin.scenario.limits import check_run_size
-from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Action, Allocation, Controller, ControllerInfo, Observation, PackageCommands, allocate
-from omnitwin.sim.drive import Drive, combine_limits
+from omnitwin.sim.api import Action, Controller, ControllerInfo, Observation, PackageCommands, allocate
+from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.faults import wheel_faults
-from omnitwin.sim.feed import FeedState
 from omnitwin.sim.laws import ScenarioControllers
+from omnitwin.sim.member import MemberRun, control_output, ideal_plant, make_plant
 from omnitwin.sim.plugins import make_controller
-from omnitwin.sim.run_log import (  # noqa: F401  (re-exported: the run's types live in run_log)
-    MAX_SPEED_M_S,
-    MAX_VOLTAGE_V,
-    OFF_FLOOR_MARGIN_M,
-    Recorder,
-    RunAborted,
-    RunContext,
-    RunLog,
-    RunResult,
-    StageClock,
-    StepFrame,
-    assemble_result,
-    compute_metrics,
-    divergence,
-    resident_memory_mb,
-    voltage_divergence,
-    wheel_slots_per_package,
-)
-from omnitwin.sim.sensing import make_camera
-
-
-def make_plant(scenario: Scenario, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> MujocoPlant:
-    """The twin's plant for one member. options: layout, use_cache (benchmark levers). The ideal
-    engine's members share one IdealPlant, which :class:`Simulation` builds."""
-    faults = wheel_faults(scenario) if faults is None else faults
-    bodies = [p.body for p in scenario.packages]
-    return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
-
-
-def ideal_plant(scenarios: Sequence[Scenario], params: Sequence[ConveyorParams]) -> IdealPlant:
-    """One IdealPlant for B members of one floor and ideal step."""
-    bodies = [[p.body for p in s.packages] for s in scenarios]
-    return IdealPlant(scenarios[0].floor, list(params), bodies, scenarios[0].ideal_step_s, [wheel_faults(s) for s in scenarios])
-
-
-def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xyyaw: np.ndarray) -> ControlOutput:
-    """The log's view of an action from a controller of your own: no sliding surface, no FICA."""
-    n = len(reference_xy)
-    command = allocation.command_xy
-    return ControlOutput(
-        allocation.wheel_voltages_v,
-        allocation.wheel_owner,
-        reference_xy,
-        reference_xy - measured_xyyaw[:, :2],
-        np.zeros((n, 2)),
-        command,
-        command,
-        np.ones(n),
-        np.zeros(n),
-        allocation.wheel_sets,
-    )
-
-
-class MemberRun:
-    """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
-
-    def __init__(self, scenario: Scenario, engine: str, params: ConveyorParams, recorders: tuple[Recorder, ...], clock: StageClock, plant: Plant):
-        self.scenario, self.clock, self.recorders = scenario, clock, recorders
-        self.context = RunContext(scenario, engine, params, scenario.seed)
-        self.wall_start = time.perf_counter()
-        faults = wheel_faults(scenario)
-        self.plant = plant
-        self.period = scenario.control_period_s
-        self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member), plant)
-        self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
-        n = len(scenario.packages)
-        self.n_steps = round(scenario.duration_s / self.period)
-        self.log = RunLog(self.n_steps + 1, n, wheel_slots_per_package(scenario))
-        self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
-        self.memory_mb: list[float] = []
-        self.steps_per_minute = round(60.0 / self.period)
-        self.recorded = 0
-        self.aborted: str | None = None
-        self.done = False
-        self.true = self.measured = np.zeros((n, 3))
-        self.velocity = np.zeros((n, 2))
-        self.applied_v = np.zeros(scenario.floor.n_wheels)
-        self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
-        self.trajectories = [p.trajectory for p in scenario.packages]
-
-    def begin(self) -> None:
-        for r in self.recorders:
-            r.begin(self.context)
-
-    def stop(self, reason: str | None) -> None:
-        self.aborted, self.done = reason, True
-
-    def sense(self, k: int, feed_controller) -> None:
-        """Step k's true and measured poses; stops the member if the state is not physical."""
-        t = k * self.period
-        self.clock.start()
-        if self.feed is not None:
-            self.feed.update(t, self.plant.package_poses(), self.plant, feed_controller)
-        self.true = self.plant.package_poses()
-        self.velocity = np.asarray(self.plant.package_velocities(), dtype=float).reshape(-1, 2)  # the same sensed state
-        cause = divergence(self.plant, self.true, None, self.scenario)
-        if cause is not None:  # before the controllers see it
-            self.stop(f"diverged at t = {t:.3f} s: {cause}")
-            return
-        self.measured = self.camera.measure(t, self.true)
-        self.clock.lap("sensing")
-
-    def reference(self, t_s: float, cache: dict[object, tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
-        """(n, 2) B(t) [m] and B'(t) [m/s]; a package without a trajectory: its measured position, 0.
-        cache: this step's values by trajectory, shared by the members (equal curves are evaluated once)."""
-        xy, v = self.measured[:, :2].copy(), np.zeros((len(self.measured), 2))
-        for i, tr in enumerate(self.trajectories):
-            if tr is not None:
-                key = reference_key(tr)
-                found = cache.get(key)
-                if found is None:
-                    found = cache[key] = (tr.position(t_s), tr.velocity(t_s))
-                xy[i], v[i] = found
-        return xy, v
-
-    def act(self, k: int, control: ControlOutput, stop_requested: bool) -> None:
-        """Drive, log and record step k's control; then stop at the end, on request or on a bad voltage."""
-        t = k * self.period
-        self.applied_v = self.drive.apply(control.wheel_voltages_v)
-        self.clock.lap("controllers")
-        plant = self.plant
-        currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
-        frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, plant.diagnostics(), self.camera.frame_taken)
-        self.log.record(k, t, self.true, self.measured, control, self.applied_v, plant.package_velocities(), frame.diagnostics)
-        self.recorded = k + 1
-        self.clock.lap("logging")
-        for r in self.recorders:
-            r.log_step(frame)
-        self.clock.lap("recording")
-        if self.feed is not None and k % self.steps_per_minute == 0:
-            self.memory_mb.append(resident_memory_mb())
-        # the state and the plant's warnings passed at sensing and have not changed since: the voltages remain
-        cause = voltage_divergence(self.applied_v)
-        if cause is not None:
-            self.stop(f"diverged at t = {t:.3f} s: {cause}")
-        elif k == self.n_steps:
-            self.stop(None)
-        elif stop_requested:
-            self.stop(f"interrupted at t = {t:.3f} s")
-
-    def advance(self, k: int) -> None:
-        try:
-            self.plant.step(self.applied_v, self.period)
-        except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
-            self.stop(f"diverged at t = {k * self.period:.3f} s: {exc}")
-        self.clock.lap("physics")
-
-    def result(self) -> RunResult:
-        if self.feed is not None:
-            self.memory_mb.append(resident_memory_mb())
-        result = assemble_result(self.context, self.log, self.recorded, self.aborted, self.wall_start, self.plant.warning_count())
-        if (camera := self.camera.metrics()) is not None:
-            result.metrics["camera"] = camera
-        if self.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
-            result.metrics["feed"] = self.feed.metrics(float(result.t_s[-1]))
-            after_first_minute = self.memory_mb[1:] if len(self.memory_mb) > 2 else self.memory_mb[-1:]
-            result.metrics["memory_mb"] = {"samples_per_minute": self.memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
-        for r in self.recorders:
-            r.end(result)
-        return result
-
-    def close(self) -> None:
-        self.plant.close()
-        self.camera.close()
-        for r in self.recorders:  # a crash still leaves a valid partial recording
-            close = getattr(r, "close", None)
-            if close is not None:
-                close()
+from omnitwin.sim.run_log import Recorder, RunContext, RunResult, StageClock, StepFrame  # noqa: F401  (RunContext, StepFrame: re-exported)
 
 
 class Simulation:
@@ -214,7 +44,9 @@ class Simulation:
     On the ideal engine the B members are one IdealPlant, stepped in one vectorised call per control
     period; on the twin, B > 1 members step in ``threads`` threads (``mj_step`` releases the GIL).
     Members stop on their own (the duration, a non-physical state); a stopped member ignores
-    further actions and ``obs.done[b]`` is true.
+    further actions and ``obs.done[b]`` is true. ``end_member(b)`` stops one member now and
+    ``reset_member(b, scenario)`` starts it afresh with its own clock while the others run on (an
+    environment's autoreset); ``obs.member_time_s`` holds each member's own time.
     """
 
     def __init__(
@@ -237,10 +69,7 @@ class Simulation:
         self.params = [p if p.contact == s.twin_contact else replace(p, contact=s.twin_contact) for s, p in zip(self.scenarios, params, strict=True)]
         first = self.scenarios[0]
         for s in self.scenarios[1:]:
-            if (s.floor, s.control_period_s, len(s.packages)) != (first.floor, first.control_period_s, len(first.packages)):
-                raise ValueError(f"members must share the floor, control period and packages: {s.name} differs from {first.name}")
-            if engine == "ideal" and s.ideal_step_s != first.ideal_step_s:
-                raise ValueError(f"members on the ideal engine share one physics step: {s.name} has {s.ideal_step_s} s, {first.name} {first.ideal_step_s} s")
+            self._check_member(s)
         self._recorders = recorders or (lambda b: ())
         self.threads, self.stage_times_s, self.plant_options = max(1, threads), stage_times_s, plant_options
         self.runs: list[MemberRun] = []
@@ -252,7 +81,9 @@ class Simulation:
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
-        self._references: tuple[int, list[tuple[np.ndarray, np.ndarray]]] = (-1, [])  # (step, each member's B(t), B'(t)) of the last observation
+        self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
+        self._curves: Curves | None = None  # every member's trajectories, one row per (member, package) that has one
+        self._curve_rows = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
         self.info = ControllerInfo(
@@ -267,9 +98,24 @@ class Simulation:
             p0.rim_speed_per_volt_m_per_s,
         )
 
+    def _check_member(self, s: Scenario) -> None:
+        first = self.scenarios[0]
+        if (s.floor, s.control_period_s, len(s.packages)) != (first.floor, first.control_period_s, len(first.packages)):
+            raise ValueError(f"members must share the floor, control period and packages: {s.name} differs from {first.name}")
+        if self.engine == "ideal" and s.ideal_step_s != first.ideal_step_s:
+            raise ValueError(f"members on the ideal engine share one physics step: {s.name} has {s.ideal_step_s} s, {first.name} {first.ideal_step_s} s")
+
     @property
     def members(self) -> int:
         return len(self.scenarios)
+
+    def _member_t(self, b: int) -> float:
+        """Member b's own time at this step [s]."""
+        return (self.k - self.runs[b].k0) * self.info.control_period_s
+
+    def _times(self) -> np.ndarray:
+        """(B,) each member's own time at this step [s]."""
+        return np.array([self._member_t(b) for b in range(len(self.runs))])
 
     def __enter__(self) -> Self:
         return self
@@ -309,6 +155,7 @@ class Simulation:
         self.k = 0
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
             self._pool = ThreadPoolExecutor(max_workers=self.threads)
+        self._curves_from_runs()
         for b, run in enumerate(self.runs):
             run.begin()
             run.sense(0, self._feed_controller(b))
@@ -323,17 +170,19 @@ class Simulation:
 
     def observation(self) -> Observation:
         t = self.k * self.info.control_period_s
-        cache: dict[object, tuple[np.ndarray, np.ndarray]] = {}
-        refs = [run.reference(t, cache) for run in self.runs]
-        self._references = (self.k, refs)
+        times = self._times()
+        measured = np.stack([run.measured for run in self.runs])
+        xy, v = self._evaluate_references(measured, times)
+        self._references = (self.k, xy, v)
         return Observation(
             t,
-            np.stack([run.measured for run in self.runs]),
-            np.stack([r[0] for r in refs]),
-            np.stack([r[1] for r in refs]),
+            measured,
+            xy,
+            v,
             self.info.package_names,
             np.array([run.done for run in self.runs], dtype=bool),
             self.info.floor,
+            times,
         )
 
     def step(self, action: Action) -> Observation:
@@ -346,32 +195,50 @@ class Simulation:
         measured = np.stack([run.measured for run in self.runs])
         allocations = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m) if self.outputs is None else None
         stop = self.stop_requested is not None and self.stop_requested()
-        t = self.k * self.info.control_period_s
         for b in running:
             run = self.runs[b]
             out = self.outputs[b] if self.outputs is not None else None
             if out is None:
                 assert allocations is not None
-                out = control_output(allocations[b], self._reference(b, t), run.measured)
-            run.act(self.k, out, stop)
+                out = control_output(allocations[b], self._reference(b), run.measured)
+            run.act(self.k - run.k0, out, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
         if self._shared is not None:
             self._advance_ideal(running)
         elif self._pool is not None and len(advancing) > 1:
-            list(self._pool.map(lambda run: run.advance(self.k), advancing))
+            list(self._pool.map(lambda run: run.advance(self.k - run.k0), advancing))
         else:
             for run in advancing:
-                run.advance(self.k)
+                run.advance(self.k - run.k0)
         self.k += 1
         for b in running:
-            if not self.runs[b].done:
-                self.runs[b].sense(self.k, self._feed_controller(b))
+            run = self.runs[b]
+            if not run.done:
+                run.sense(self.k - run.k0, self._feed_controller(b))
         return self.observation()
 
-    def _reference(self, b: int, t: float) -> np.ndarray:
+    def _curves_from_runs(self) -> None:
+        """One Curves over every member's trajectories (rows: (member, package) with one)."""
+        rows = [(b, i) for b, run in enumerate(self.runs) for i, tr in enumerate(run.trajectories) if tr is not None]
+        self._curve_rows = (np.array([r[0] for r in rows], dtype=np.int64), np.array([r[1] for r in rows], dtype=np.int64))
+        self._curves = Curves([tr for run in self.runs for tr in run.trajectories if tr is not None]) if rows else None
+
+    def _evaluate_references(self, measured: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n, 2) B(t) [m] and B'(t) [m/s] at each member's time; a package without a trajectory:
+        its measured position and 0. One evaluation for all members (rows elementwise)."""
+        xy, v = measured[..., :2].copy(), np.zeros(measured[..., :2].shape)
+        if self._curves is not None:
+            b, i = self._curve_rows
+            t = times[b]
+            xy[b, i], v[b, i] = self._curves.position(t), self._curves.velocity(t)
+        return xy, v
+
+    def _reference(self, b: int) -> np.ndarray:
         """Member b's B(t) at this step: the last observation's, unless the run has moved on since."""
-        k, refs = self._references
-        return refs[b][0] if k == self.k else self.runs[b].reference(t, {})[0]
+        k, xy, _ = self._references
+        if k != self.k:
+            xy = self._evaluate_references(np.stack([run.measured for run in self.runs]), self._times())[0]
+        return xy[b]
 
     def _advance_ideal(self, running: list[int]) -> None:
         """One call steps every member of the shared IdealPlant. A member that stopped (at its end, on
@@ -398,20 +265,88 @@ class Simulation:
         A cut member's last row is the state it was last sensed in (the one the caller's last
         observation, reward or episode end saw), logged with a zero command and its run stopped
         as interrupted: the state after the last step is never dropped."""
-        cut = [b for b, run in enumerate(self.runs) if self.results[b] is None and not run.done and run.recorded == self.k]
+        self._end(list(range(len(self.runs))))
+        return [r for r in self.results if r is not None]
+
+    def _end(self, members: list[int]) -> None:
+        """Cut and stop the given members that have no result yet (run_results' docstring), and store their results."""
+        members = [b for b in members if self.results[b] is None]
+        cut = [b for b in members if not self.runs[b].done and self.runs[b].recorded == self.k - self.runs[b].k0]
         if cut:
             n = len(self.info.package_names)
-            measured = np.stack([run.measured for run in self.runs])
-            hold = allocate(PackageCommands(np.zeros((self.members, n, 2))), self.members, measured, self.info.floor, self.info.package_sizes_m)
-            t = self.k * self.info.control_period_s
-            for b in cut:
-                self.runs[b].act(self.k, control_output(hold[b], self._reference(b, t), self.runs[b].measured), True)
-        for b, run in enumerate(self.runs):
-            if self.results[b] is None:
-                if not run.done:
-                    run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
-                self.results[b] = run.result()
-        return [r for r in self.results if r is not None]
+            measured = np.stack([self.runs[b].measured for b in cut])
+            hold = allocate(PackageCommands(np.zeros((len(cut), n, 2))), len(cut), measured, self.info.floor, self.info.package_sizes_m)
+            for j, b in enumerate(cut):
+                run = self.runs[b]
+                run.act(self.k - run.k0, control_output(hold[j], self._reference(b), run.measured), True)
+        for b in members:
+            run = self.runs[b]
+            if not run.done:
+                run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
+            self.results[b] = run.result()
+
+    def end_member(self, b: int) -> RunResult:
+        """End member b's run at this step, as run_results() cuts it, and return its RunResult;
+        the member then ignores actions (``obs.done[b]``) until :meth:`reset_member`."""
+        if not self.runs:
+            raise RuntimeError("call reset() before end_member()")
+        self._end([b])
+        result = self.results[b]
+        assert result is not None
+        return result
+
+    def hold_member(self, b: int) -> None:
+        """Stop member b at this step without ending its run's log (its result, if wanted, comes
+        from :meth:`end_member` before this): it ignores actions until :meth:`reset_member`."""
+        run = self.runs[b]
+        if not run.done:
+            run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
+
+    def reset_member(self, b: int, scenario: Scenario | None = None, recorders: tuple[Recorder, ...] | None = None) -> None:
+        """Start member b afresh at this step (an environment's next episode) with scenario (default
+        its own) and recorders (default the Simulation's for b), while the other members run on:
+        its engine state, camera, drive, log and clock restart, as :meth:`reset` starts a member,
+        and step 0 is sensed now. Its previous run is ended first (:meth:`end_member`) if it has
+        recorders (their summary) and dropped otherwise. The new scenario must fit the others'
+        (floor, control period, package count and sizes)."""
+        if not self.runs:
+            raise RuntimeError("call reset() before reset_member()")
+        s = self.scenarios[b] if scenario is None else scenario
+        self._check_member(s)
+        sizes = np.array([[p.body.length_m, p.body.width_m] for p in s.packages], dtype=float).reshape(-1, 2)
+        if not np.array_equal(sizes, self.info.package_sizes_m):
+            raise ValueError(f"members must share their package sizes: {s.name} differs from {self.scenarios[0].name}")
+        check_run_size(s)
+        old = self.runs[b]
+        if self.results[b] is None and old.recorders:
+            self._end([b])
+        params = parameter_set(s.parameter_set) if scenario is not None else self.params[b]
+        params = params if params.contact == s.twin_contact else replace(params, contact=s.twin_contact)
+        old.close()
+        plant: Plant
+        if self._shared is not None:
+            self._shared.restart_member(b, params, [p.body for p in s.packages], wheel_faults(s))
+            plant = self._shared.member(b)
+        else:
+            plant = make_plant(s, params, self.plant_options)
+        try:
+            run = MemberRun(s, self.engine, params, self._recorders(b) if recorders is None else recorders, old.clock, plant)
+        except BaseException:
+            plant.close()
+            raise
+        run.k0 = self.k
+        self.runs[b], self.scenarios[b], self.params[b] = run, s, params
+        self._parked[b], self.results[b] = False, None
+        old_rows = [i for i, tr in enumerate(old.trajectories) if tr is not None]
+        new = [tr for tr in run.trajectories if tr is not None]
+        if self._curves is not None and old_rows == [i for i, tr in enumerate(run.trajectories) if tr is not None]:
+            self._curves.set(int(np.searchsorted(self._curve_rows[0], b)), new)
+        else:
+            self._curves_from_runs()
+        run.begin()
+        run.sense(0, self._feed_controller(b))
+        if self._references[0] == self.k:  # the last observation's references, with member b's new run
+            self._references = (self.k, *self._evaluate_references(np.stack([r.measured for r in self.runs]), self._times()))
 
     def metrics(self) -> list[dict]:
         """One metrics dict per member, as metrics.json holds it (after at least one step)."""

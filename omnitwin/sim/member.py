@@ -1,0 +1,174 @@
+"""One member's run of a scenario: its plant, camera, drive, log and recorders
+(:class:`MemberRun`), the plants of both engines, and the log's view of an allocation. The
+:class:`omnitwin.sim.runner.Simulation` steps B of them together."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+
+from controllers.conveyor import ControlOutput
+from omnitwin.engines.faults import WheelFaults
+from omnitwin.engines.ideal import IdealPlant
+from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.plant import Plant
+from omnitwin.model.params import ConveyorParams
+from omnitwin.scenario.members import camera_rng
+from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.api import Allocation
+from omnitwin.sim.drive import Drive, combine_limits
+from omnitwin.sim.faults import wheel_faults
+from omnitwin.sim.feed import FeedState
+from omnitwin.sim.run_log import (
+    Recorder,
+    RunContext,
+    RunLog,
+    RunResult,
+    StageClock,
+    StepFrame,
+    assemble_result,
+    divergence,
+    resident_memory_mb,
+    voltage_divergence,
+    wheel_slots_per_package,
+)
+from omnitwin.sim.sensing import make_camera
+
+
+def make_plant(scenario: Scenario, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> MujocoPlant:
+    """The twin's plant for one member. options: layout, use_cache (benchmark levers). The ideal
+    engine's members share one IdealPlant, which :class:`Simulation` builds."""
+    faults = wheel_faults(scenario) if faults is None else faults
+    bodies = [p.body for p in scenario.packages]
+    return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
+
+
+def ideal_plant(scenarios: Sequence[Scenario], params: Sequence[ConveyorParams]) -> IdealPlant:
+    """One IdealPlant for B members of one floor and ideal step."""
+    bodies = [[p.body for p in s.packages] for s in scenarios]
+    return IdealPlant(scenarios[0].floor, list(params), bodies, scenarios[0].ideal_step_s, [wheel_faults(s) for s in scenarios])
+
+
+def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xyyaw: np.ndarray) -> ControlOutput:
+    """The log's view of an action from a controller of your own: no sliding surface, no FICA."""
+    n = len(reference_xy)
+    command = allocation.command_xy
+    return ControlOutput(
+        allocation.wheel_voltages_v,
+        allocation.wheel_owner,
+        reference_xy,
+        reference_xy - measured_xyyaw[:, :2],
+        np.zeros((n, 2)),
+        command,
+        command,
+        np.ones(n),
+        np.zeros(n),
+        allocation.wheel_sets,
+    )
+
+
+class MemberRun:
+    """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
+
+    def __init__(self, scenario: Scenario, engine: str, params: ConveyorParams, recorders: tuple[Recorder, ...], clock: StageClock, plant: Plant):
+        self.scenario, self.clock, self.recorders = scenario, clock, recorders
+        self.context = RunContext(scenario, engine, params, scenario.seed)
+        self.wall_start = time.perf_counter()
+        faults = wheel_faults(scenario)
+        self.plant = plant
+        self.period = scenario.control_period_s
+        self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member), plant)
+        self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
+        n = len(scenario.packages)
+        self.n_steps = round(scenario.duration_s / self.period)
+        self.log = RunLog(self.n_steps + 1, n, wheel_slots_per_package(scenario))
+        self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
+        self.memory_mb: list[float] = []
+        self.steps_per_minute = round(60.0 / self.period)
+        self.recorded = 0
+        self.k0 = 0  # the Simulation's step at which this run began (Simulation.reset_member)
+        self.aborted: str | None = None
+        self.done = False
+        self.true = self.measured = np.zeros((n, 3))
+        self.velocity = np.zeros((n, 2))
+        self.applied_v = np.zeros(scenario.floor.n_wheels)
+        self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
+        self.trajectories = [p.trajectory for p in scenario.packages]
+
+    def begin(self) -> None:
+        for r in self.recorders:
+            r.begin(self.context)
+
+    def stop(self, reason: str | None) -> None:
+        self.aborted, self.done = reason, True
+
+    def sense(self, k: int, feed_controller) -> None:
+        """Step k's true and measured poses; stops the member if the state is not physical."""
+        t = k * self.period
+        self.clock.start()
+        if self.feed is not None:
+            self.feed.update(t, self.plant.package_poses(), self.plant, feed_controller)
+        self.true = self.plant.package_poses()
+        self.velocity = np.asarray(self.plant.package_velocities(), dtype=float).reshape(-1, 2)  # the same sensed state
+        cause = divergence(self.plant, self.true, None, self.scenario)
+        if cause is not None:  # before the controllers see it
+            self.stop(f"diverged at t = {t:.3f} s: {cause}")
+            return
+        self.measured = self.camera.measure(t, self.true)
+        self.clock.lap("sensing")
+
+    def act(self, k: int, control: ControlOutput, stop_requested: bool) -> None:
+        """Drive, log and record step k's control; then stop at the end, on request or on a bad voltage."""
+        t = k * self.period
+        self.applied_v = self.drive.apply(control.wheel_voltages_v)
+        self.clock.lap("controllers")
+        plant = self.plant
+        currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
+        frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, plant.diagnostics(), self.camera.frame_taken)
+        self.log.record(k, t, self.true, self.measured, control, self.applied_v, plant.package_velocities(), frame.diagnostics)
+        self.recorded = k + 1
+        self.clock.lap("logging")
+        for r in self.recorders:
+            r.log_step(frame)
+        self.clock.lap("recording")
+        if self.feed is not None and k % self.steps_per_minute == 0:
+            self.memory_mb.append(resident_memory_mb())
+        # the state and the plant's warnings passed at sensing and have not changed since: the voltages remain
+        cause = voltage_divergence(self.applied_v)
+        if cause is not None:
+            self.stop(f"diverged at t = {t:.3f} s: {cause}")
+        elif k == self.n_steps:
+            self.stop(None)
+        elif stop_requested:
+            self.stop(f"interrupted at t = {t:.3f} s")
+
+    def advance(self, k: int) -> None:
+        try:
+            self.plant.step(self.applied_v, self.period)
+        except RuntimeError as exc:  # the twin refuses a step it cannot simulate faithfully
+            self.stop(f"diverged at t = {k * self.period:.3f} s: {exc}")
+        self.clock.lap("physics")
+
+    def result(self) -> RunResult:
+        if self.feed is not None:
+            self.memory_mb.append(resident_memory_mb())
+        result = assemble_result(self.context, self.log, self.recorded, self.aborted, self.wall_start, self.plant.warning_count())
+        if (camera := self.camera.metrics()) is not None:
+            result.metrics["camera"] = camera
+        if self.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)
+            result.metrics["feed"] = self.feed.metrics(float(result.t_s[-1]))
+            after_first_minute = self.memory_mb[1:] if len(self.memory_mb) > 2 else self.memory_mb[-1:]
+            result.metrics["memory_mb"] = {"samples_per_minute": self.memory_mb, "growth_after_first_minute": max(after_first_minute) - after_first_minute[0]}
+        for r in self.recorders:
+            r.end(result)
+        return result
+
+    def close(self) -> None:
+        self.plant.close()
+        self.camera.close()
+        for r in self.recorders:  # a crash still leaves a valid partial recording
+            close = getattr(r, "close", None)
+            if close is not None:
+                close()
