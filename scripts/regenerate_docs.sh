@@ -17,7 +17,7 @@
 #              then the side-by-side table (scripts/controller_tables.py).
 #   policy     $OUT/policy/runs/<task>.<engine>.<set>.<controller>.json (scripts/policy_table.py): the
 #              committed Track-v0 policy beside fstc/pid/pose, 4 members, on the paper cases 1-2 and
-#              held-out tasks 0-2; ideal engine, both sets; twin, physical, with policy_noturn.
+#              held-out tasks 0-2; ideal engine, both sets; twin, physical.
 #              Prints the tables of issue 24's entry. (Training is not rerun: examples/train_track.py.)
 #   camera     $OUT/camera/{twin,gauss}/<scenario>.mujoco.<controller>.physical[.camera].json
 #              (scripts/controller_ensembles.py): the twin, physical set, the camera model's default
@@ -96,8 +96,8 @@ policy() {
   local tab=(python scripts/policy_table.py --members 4 --out "$OUT/policy/runs")
   run "${tab[@]}" --engine ideal --params physical --controllers policy,fstc,pid,pose
   run "${tab[@]}" --engine ideal --params paper --controllers policy,fstc,pid,pose
-  run "${tab[@]}" --engine mujoco --params physical --controllers policy,policy_noturn,fstc,pid,pose
-  run "${tab[@]}" --combined --params physical --controllers policy,policy_noturn,fstc,pid,pose
+  run "${tab[@]}" --engine mujoco --params physical --controllers policy,fstc,pid,pose
+  run "${tab[@]}" --combined --params physical --controllers policy,fstc,pid,pose
 }
 
 camera() {

@@ -18,6 +18,7 @@ from omnitwin.scenario.schema import with_controller
 from omnitwin.sim.api import ActionError
 from omnitwin.sim.laws import ScenarioControllers, build_controller
 from omnitwin.sim.plugins import make_controller
+from omnitwin.sim import runner
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -286,3 +287,44 @@ def test_a_reference_whose_hash_raises_is_keyed_by_identity():
     controller = build_controller([replace(scenario, packages=(package,))], [parameter_set("paper")])
     out = controller.update(0.0, np.array([[[1.0, 1.0, 0.0]]]))[0]
     assert np.array_equal(out.reference_xy, [[2.0, 2.0]]) and np.any(out.wheel_voltages_v != 0.0)
+
+
+def _follow(obs: Observation) -> PackageCommands:
+    """A proportional law on the observation's own reference: its commands depend on each member's time."""
+    return PackageCommands(20.0 * (obs.reference_xy - obs.poses[..., :2]))
+
+
+def test_a_member_restarted_mid_run_runs_as_a_fresh_run_of_its_scenario():
+    # reset_member(b, s) at step 15: member b then runs s from its own time 0 (its reference, log
+    # and duration), bit for bit as a one-member Simulation of s, while member 0 runs on undisturbed
+    case1 = load_scenario(CASE1).with_overrides(duration_s=0.5)
+    other = case1.with_overrides(seed=7, duration_s=0.3)
+    alone = runner.Simulation([other], "ideal")
+    obs = alone.reset()
+    while not alone.finished():
+        obs = alone.step(_follow(obs))
+    expected = alone.run_results()[0]
+    reference = runner.Simulation([case1], "ideal")
+    obs = reference.reset()
+    while not reference.finished():
+        obs = reference.step(_follow(obs))
+    untouched = reference.run_results()[0]
+
+    sim = runner.Simulation([case1, case1], "ideal")
+    obs = sim.reset()
+    for _ in range(15):
+        obs = sim.step(_follow(obs))
+    first = sim.end_member(1)
+    assert first.metrics["aborted"].startswith("interrupted") and len(first.t_s) == 16
+    sim.reset_member(1, other)
+    obs = sim.observation()
+    assert obs.member_time_s[1] == 0.0 and obs.member_time_s[0] == pytest.approx(0.15) and obs.time_s == pytest.approx(0.15)
+    while not sim.finished():
+        obs = sim.step(_follow(obs))
+    got = sim.run_results()
+    for mine, theirs in ((got[1], expected), (got[0], untouched)):
+        assert _strip(mine.metrics) == _strip(theirs.metrics)
+        assert np.array_equal(mine.t_s, theirs.t_s) and np.array_equal(mine.true_xyyaw, theirs.true_xyyaw)
+        assert np.array_equal(mine.reference_xy, theirs.reference_xy)
+    with pytest.raises(ValueError, match="members must share"):
+        sim.reset_member(0, load_scenario(TWO))
