@@ -15,10 +15,10 @@ from omnitwin import ControllerInfo, Observation, PackageCommands, RunSpec, Simu
 from omnitwin.cli.main import main
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import with_controller
+from omnitwin.sim import runner
 from omnitwin.sim.api import ActionError
 from omnitwin.sim.laws import ScenarioControllers, build_controller
 from omnitwin.sim.plugins import make_controller
-from omnitwin.sim import runner
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
