@@ -15,7 +15,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-ROWS = (("ideal", 1, 1, 200), ("ideal", 64, 1, 30), ("ideal", 1024, 1, 10), ("mujoco", 2, 1, 30), ("mujoco", 2, 2, 30))
+ROWS = (("ideal", 1, 1, 200), ("ideal", 64, 1, 30), ("ideal", 1024, 1, 10), ("mujoco", 2, 1, 300), ("mujoco", 2, 2, 300))
 CODE = "import json, sys; from omnitwin.envs.bench import measure; print(json.dumps(measure(sys.argv[1], *map(int, sys.argv[2:]))))"
 
 

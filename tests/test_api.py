@@ -289,6 +289,29 @@ def test_a_reference_whose_hash_raises_is_keyed_by_identity():
     assert np.array_equal(out.reference_xy, [[2.0, 2.0]]) and np.any(out.wheel_voltages_v != 0.0)
 
 
+def test_a_reference_of_your_own_reaches_the_observation():
+    # any object with position(t) and velocity(t) is a reference (controllers/conveyor.py Reference),
+    # evaluated on its own beside the Bezier curves, which are evaluated together
+    @dataclasses.dataclass(frozen=True)
+    class Fixed:
+        point: np.ndarray
+
+        def position(self, t_s: float) -> np.ndarray:
+            return self.point + t_s
+
+        def velocity(self, t_s: float) -> np.ndarray:
+            return np.ones(2)
+
+    scenario = load_scenario(TWO).with_overrides(duration_s=0.05)
+    package = replace(scenario.packages[0], trajectory=Fixed(np.array([2.0, 2.0])))
+    sim = runner.Simulation([replace(scenario, packages=(package, scenario.packages[1]))], "ideal")
+    sim.reset()
+    obs = sim.step(PackageCommands(np.zeros((1, 2, 2))))
+    curve = scenario.packages[1].trajectory
+    assert curve is not None and np.array_equal(obs.reference_xy[0, 0], [2.01, 2.01]) and np.array_equal(obs.reference_velocity_xy[0, 0], [1.0, 1.0])
+    assert np.allclose(obs.reference_xy[0, 1], curve.position(0.01), rtol=0, atol=1e-12)
+
+
 def _follow(obs: Observation) -> PackageCommands:
     """A proportional law on the observation's own reference: its commands depend on each member's time."""
     return PackageCommands(20.0 * (obs.reference_xy - obs.poses[..., :2]))

@@ -62,6 +62,17 @@ def test_same_seed_and_actions_give_the_same_observations():
     assert not np.array_equal(a[0], c[0])  # another seed: another task
 
 
+def _same_info(x, y) -> bool:
+    """Batched infos equal key for key, dtype for dtype, value for value (final_obs: per env)."""
+    if isinstance(x, dict):
+        return isinstance(y, dict) and x.keys() == y.keys() and all(_same_info(x[k], y[k]) for k in x)
+    x, y = np.asarray(x), np.asarray(y)
+    if x.dtype == object:
+        pairs = zip(x, y, strict=True)
+        return x.shape == y.shape and all((u is None and v is None) or (u is not None and v is not None and np.array_equal(u, v)) for u, v in pairs)
+    return x.dtype == y.dtype and np.array_equal(x, y)
+
+
 def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = None, mode=gym.vector.AutoresetMode.NEXT_STEP, **kwargs) -> int:
     """Step the native VectorEnv and Gymnasium's SyncVectorEnv of n single envs side by side, in
     autoreset mode `mode`; the number of episodes that ended (so autoreset was exercised)."""
@@ -77,14 +88,7 @@ def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = N
         a, b = native.step(act), sync.step(act)
         for x, y in zip(a[:4], b[:4], strict=True):
             assert np.array_equal(x, y)
-        for key in ("final_obs", "_final_obs", "task", "_task", "delivered", "_delivered"):
-            assert (key in a[4]) == (key in b[4]), key
-        if "final_obs" in b[4]:
-            done = b[4]["_final_obs"]
-            assert np.array_equal(a[4]["_final_obs"], done)
-            assert all(np.array_equal(x, y) for x, y in zip(a[4]["final_obs"][done], b[4]["final_obs"][done], strict=True))
-            fa, fb = a[4]["final_info"], b[4]["final_info"]
-            assert np.array_equal(fa["_delivered"], fb["_delivered"]) and np.array_equal(fa["delivered"][done], fb["delivered"][done])
+        assert _same_info(a[4], b[4]), (a[4], b[4])
         ended += int(np.sum(a[2] | a[3]))
     native.close()
     sync.close()
@@ -104,8 +108,9 @@ def test_same_step_autoreset_equals_sync_vector_env():
 
 
 @pytest.mark.slow
-def test_twin_vector_in_two_threads_equals_n_single_steps():
-    assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, threads=2) >= 2
+@pytest.mark.parametrize("mode", [gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP])
+def test_twin_vector_in_two_threads_equals_n_single_steps(mode):
+    assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, threads=2, mode=mode) >= 2
 
 
 def test_vector_env_records_each_env_apart(tmp_path):

@@ -178,6 +178,7 @@ class Tracker:
         if scenario.fstc.derivative_filter_s != self.scenarios[0].fstc.derivative_filter_s:
             raise ValueError(f"{scenario.name}: the members' fstc.derivative_filter_s differ")
         trajectories = self._trajectories(scenario)
+        self.sim.check_restart(scenario)  # before the old recording is finished and a new one opened
         self._close_recording(b)
         self.recordings[b] = self._recording(scenario, record)
         self.sim.reset_member(b, scenario, self._recorders(b))

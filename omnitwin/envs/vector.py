@@ -36,6 +36,16 @@ from omnitwin.envs.track import TrackEnv, draw_task, track_step
 STEP_INFO = ("measured_error_m", "delivered", "off_floor")
 
 
+def masked(info: dict[str, np.ndarray], mask: np.ndarray) -> dict[str, np.ndarray]:
+    """Batched infos as Gymnasium's vector envs give them: each key's values where ``mask`` (0
+    elsewhere, in a fresh array), and the mask as ``_key``."""
+    out: dict[str, np.ndarray] = {}
+    for key, values in info.items():
+        out[key] = np.where(mask, values, np.zeros((), dtype=np.asarray(values).dtype))
+        out["_" + key] = mask.copy()
+    return out
+
+
 class TrackVectorEnv(VectorEnv):
     """N Track-v0 envs (the module docstring); keyword arguments as :class:`TrackEnv`'s (with
     ``record=PATH``, env i writes NAME.envI.epE.rrd), plus ``threads`` (default 2 on the twin, 1 on
@@ -127,7 +137,7 @@ class TrackVectorEnv(VectorEnv):
                 infos["final_obs"] = np.full(self.num_envs, None, dtype=object)
                 for i in restart:
                     infos["final_obs"][i] = obs[i].astype(np.float32)
-                infos["final_info"] = {k: v for key in STEP_INFO for k, v in ((key, info[key]), ("_" + key, ended.copy()))}
+                infos["final_info"] = masked(info, ended)
                 infos["_final_obs"], infos["_final_info"] = ended, ended.copy()
                 for key in STEP_INFO:  # the env's info is now its reset's
                     infos["_" + key] &= ~ended
@@ -142,9 +152,11 @@ class TrackVectorEnv(VectorEnv):
             if self.autoreset_mode == AutoresetMode.NEXT_STEP:
                 rewards[restart], terminated[restart], truncated[restart] = 0.0, False, False
             infos["task"], infos["_task"] = names, np.isin(np.arange(self.num_envs), restart)
-        for key in STEP_INFO:  # a key no env reports this step is absent, as in SyncVectorEnv
-            if not infos["_" + key].any():
-                del infos[key], infos["_" + key]
+        for key in STEP_INFO:  # as SyncVectorEnv: 0 where an env does not report a key, no key that none reports
+            mask = infos.pop("_" + key)
+            values = infos.pop(key)
+            if mask.any():
+                infos.update(masked({key: values}, mask))
         self._ended = (terminated | truncated) if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros(self.num_envs, dtype=bool)
         return obs.astype(np.float32), rewards, terminated, truncated, infos
 

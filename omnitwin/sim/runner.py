@@ -19,7 +19,7 @@ from controllers.conveyor import ControlOutput
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.plant import Plant
 from omnitwin.model.params import ConveyorParams, parameter_set
-from omnitwin.model.trajectory import Curves
+from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.api import Action, Controller, ControllerInfo, Observation, PackageCommands, allocate
@@ -82,7 +82,8 @@ class Simulation:
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
         self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
-        self._curves: Curves | None = None  # every member's trajectories, one row per (member, package) that has one
+        self._curves: Curves | None = None  # every member's Bezier trajectories, one row per (member, package) that has one
+        self._other_refs: list[tuple[int, int]] = []  # (member, package) of any other reference
         self._curve_rows = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         self.inspect_plant: Callable[[Plant], None] | None = None  # sees each plant once, before it is closed (benchmarks)
         p0 = self.params[0]
@@ -218,10 +219,13 @@ class Simulation:
         return self.observation()
 
     def _curves_from_runs(self) -> None:
-        """One Curves over every member's trajectories (rows: (member, package) with one)."""
-        rows = [(b, i) for b, run in enumerate(self.runs) for i, tr in enumerate(run.trajectories) if tr is not None]
+        """One Curves over every member's Bezier trajectories (rows: (member, package) with one);
+        any other reference (an object with position(t) and velocity(t)) is evaluated on its own."""
+        rows = [(b, i, tr) for b, run in enumerate(self.runs) for i, tr in enumerate(run.trajectories) if isinstance(tr, BezierTrajectory)]
         self._curve_rows = (np.array([r[0] for r in rows], dtype=np.int64), np.array([r[1] for r in rows], dtype=np.int64))
-        self._curves = Curves([tr for run in self.runs for tr in run.trajectories if tr is not None]) if rows else None
+        self._curves = Curves([r[2] for r in rows]) if rows else None
+        others = [(b, i, tr) for b, run in enumerate(self.runs) for i, tr in enumerate(run.trajectories) if tr is not None]
+        self._other_refs = [(b, i) for b, i, tr in others if not isinstance(tr, BezierTrajectory)]
 
     def _evaluate_references(self, measured: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, n, 2) B(t) [m] and B'(t) [m/s] at each member's time; a package without a trajectory:
@@ -231,6 +235,10 @@ class Simulation:
             b, i = self._curve_rows
             t = times[b]
             xy[b, i], v[b, i] = self._curves.position(t), self._curves.velocity(t)
+        for m, j in self._other_refs:
+            ref = self.runs[m].trajectories[j]
+            assert ref is not None
+            xy[m, j], v[m, j] = ref.position(float(times[m])), ref.velocity(float(times[m]))
         return xy, v
 
     def _reference(self, b: int) -> np.ndarray:
@@ -302,27 +310,40 @@ class Simulation:
         if not run.done:
             run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
 
-    def reset_member(self, b: int, scenario: Scenario | None = None, recorders: tuple[Recorder, ...] | None = None) -> None:
-        """Start member b afresh at this step (an environment's next episode) with scenario (default
-        its own) and recorders (default the Simulation's for b), while the other members run on:
-        its engine state, camera, drive, log and clock restart, as :meth:`reset` starts a member,
-        and step 0 is sensed now. Its previous run is ended first (:meth:`end_member`) if it has
-        recorders (their summary) and dropped otherwise. The new scenario must fit the others'
-        (floor, control period, package count and sizes)."""
+    def check_restart(self, s: Scenario) -> None:
+        """Raise (before anything is changed) if a member cannot restart with scenario s now."""
         if not self.runs:
             raise RuntimeError("call reset() before reset_member()")
-        s = self.scenarios[b] if scenario is None else scenario
+        if self.outputs is not None:
+            raise RuntimeError("the scenario's own controllers have no per-member restart: reset_member needs a controller of your own")
         self._check_member(s)
         sizes = np.array([[p.body.length_m, p.body.width_m] for p in s.packages], dtype=float).reshape(-1, 2)
         if not np.array_equal(sizes, self.info.package_sizes_m):
             raise ValueError(f"members must share their package sizes: {s.name} differs from {self.scenarios[0].name}")
         check_run_size(s)
+
+    def reset_member(
+        self, b: int, scenario: Scenario | None = None, recorders: tuple[Recorder, ...] | None = None, params: ConveyorParams | None = None
+    ) -> None:
+        """Start member b afresh at this step (an environment's next episode) with scenario (default
+        its own), recorders (default the Simulation's for b) and params (default: the member's own
+        while the parameter set's name is unchanged, else the new scenario's set), while the other
+        members run on: its engine state, camera, drive, log and clock restart, as :meth:`reset`
+        starts a member, and step 0 is sensed now. Its previous run is ended first
+        (:meth:`end_member`) if it has recorders (their summary) and dropped otherwise. The new
+        scenario must fit the others' (floor, control period, package count and sizes). A
+        controller that keeps per-member state must restart member b's too (it sees
+        ``obs.member_time_s``); the scenario's own controllers cannot, so a Simulation they drive
+        refuses restarts."""
+        s = self.scenarios[b] if scenario is None else scenario
+        self.check_restart(s)
         old = self.runs[b]
         if self.results[b] is None and old.recorders:
             self._end([b])
-        params = parameter_set(s.parameter_set) if scenario is not None else self.params[b]
+        if params is None:
+            params = self.params[b] if s.parameter_set == self.scenarios[b].parameter_set else parameter_set(s.parameter_set)
         params = params if params.contact == s.twin_contact else replace(params, contact=s.twin_contact)
-        old.close()
+        self.hold_member(b)  # until the new run exists: a failure below leaves member b stopped, not half-built
         plant: Plant
         if self._shared is not None:
             self._shared.restart_member(b, params, [p.body for p in s.packages], wheel_faults(s))
@@ -332,15 +353,21 @@ class Simulation:
         try:
             run = MemberRun(s, self.engine, params, self._recorders(b) if recorders is None else recorders, old.clock, plant)
         except BaseException:
-            plant.close()
+            if self._shared is None:
+                plant.close()
             raise
+        if self.inspect_plant is not None:
+            self.inspect_plant(old.plant)
+        old.close()
         run.k0 = self.k
         self.runs[b], self.scenarios[b], self.params[b] = run, s, params
         self._parked[b], self.results[b] = False, None
-        old_rows = [i for i, tr in enumerate(old.trajectories) if tr is not None]
-        new = [tr for tr in run.trajectories if tr is not None]
-        if self._curves is not None and old_rows == [i for i, tr in enumerate(run.trajectories) if tr is not None]:
-            self._curves.set(int(np.searchsorted(self._curve_rows[0], b)), new)
+
+        def kinds(r: MemberRun) -> list[str]:
+            return ["bezier" if isinstance(tr, BezierTrajectory) else "none" if tr is None else "other" for tr in r.trajectories]
+
+        if self._curves is not None and kinds(old) == kinds(run):  # member b's rows keep their places
+            self._curves.set(int(np.searchsorted(self._curve_rows[0], b)), [tr for tr in run.trajectories if isinstance(tr, BezierTrajectory)])
         else:
             self._curves_from_runs()
         run.begin()
