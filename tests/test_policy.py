@@ -35,10 +35,10 @@ def test_policy_file_is_small_and_numpy():
 def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
     # Rule: facts measured on the committed policy (docs/results.md, 2026-12-17 (late)): on the ideal
     # engine it delivers fstc_case1 in members 0 and 1 by the project's definition (final path error
-    # 0.066 m <= 0.1 m), with an rms error of 0.808-0.809 m (bound 0.85: FSTC's 0.814, pose's 0.778).
-    # An untrained policy fails both (it starts 3.2 m off the path and never converges). It ends
-    # 0.166 m short of the end point, at the 20 s when curve and scenario end, so at_end is not
-    # asserted. Retraining the policy means re-measuring this.
+    # 0.028 and 0.023 m <= 0.1 m), with an rms error of 0.811 m (bound 0.85: FSTC's 0.814, pose's
+    # 0.778). An untrained policy fails both (it starts 3.2 m off the path and never converges:
+    # rms 3.41 m). It ends 0.148-0.155 m short of the end point, at the 20 s when curve and scenario
+    # end, so at_end is not asserted. Retraining the policy means re-measuring this.
     out = tmp_path / "case1.json"
     module = _evaluate_track()
     assert module.main([str(POLICY), "--scenario", str(CASE1), "--engine", "ideal", "--members", "2", "--json", str(out)]) == 0
