@@ -225,8 +225,7 @@ class Tracker:
         heading = self.curves.heading(t)
         measured = self.poses[:, self.agents].reshape(-1, 3)
         rates = self.rates[:, self.agents].reshape(-1, 3)
-        ref = self.curves.position(t)
-        ref_v = self.curves.velocity(t)
+        ref, ref_v = (r[:, self.agents].reshape(-1, 2) for r in self.sim.references())  # the Simulation's B(t), B'(t)
         preview = self.curves.velocity(t + PREVIEW_S)
         per_agent = np.ones(len(self.agents))
         obs = np.column_stack(
@@ -252,7 +251,7 @@ class Tracker:
     def tracking_cost(self, effort: np.ndarray) -> np.ndarray:
         """(B, A) cost rate [1/s]: capped scaled squared errors of the true pose, and effort."""
         true = self.true_poses()[:, self.agents].reshape(-1, 3)
-        ref = self.curves.position(self._agent_times())
+        ref = self.sim.references()[0][:, self.agents].reshape(-1, 2)
         e = np.hypot(*(ref - true[:, :2]).T) / ERROR_SCALE_M
         y = wrap(self.yaw_target.reshape(-1) - true[:, 2]) / YAW_SCALE_RAD
         cost = np.minimum(e**2, TERM_CAP) + np.minimum(y**2, TERM_CAP)

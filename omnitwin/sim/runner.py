@@ -241,12 +241,16 @@ class Simulation:
             xy[m, j], v[m, j] = ref.position(float(times[m])), ref.velocity(float(times[m]))
         return xy, v
 
+    def references(self) -> tuple[np.ndarray, np.ndarray]:
+        """(B, n, 2) B(t) [m] and B'(t) [m/s] at this step: the last observation's, unless the run
+        has moved on since."""
+        if self._references[0] != self.k:
+            self._references = (self.k, *self._evaluate_references(np.stack([run.measured for run in self.runs]), self._times()))
+        return self._references[1], self._references[2]
+
     def _reference(self, b: int) -> np.ndarray:
-        """Member b's B(t) at this step: the last observation's, unless the run has moved on since."""
-        k, xy, _ = self._references
-        if k != self.k:
-            xy = self._evaluate_references(np.stack([run.measured for run in self.runs]), self._times())[0]
-        return xy[b]
+        """Member b's B(t) at this step."""
+        return self.references()[0][b]
 
     def _advance_ideal(self, running: list[int]) -> None:
         """One call steps every member of the shared IdealPlant. A member that stopped (at its end, on
