@@ -117,10 +117,7 @@ class TrackVectorEnv(VectorEnv):
         if tr is None:
             raise RuntimeError("call reset() before step()")
         restart = np.flatnonzero(self._ended)
-        for i in restart:  # their episodes ended last step: they sit this step out, then restart
-            if tr.recordings[i] is not None:
-                tr.sim.end_member(int(i))  # the recording's summary, on the episode's last state
-            tr.sim.hold_member(int(i))
+        self._end_episodes(tr, restart)  # their episodes ended last step: they sit this step out, then restart
         stepped = ~self._ended
         obs, rewards, terminated, truncated, info = track_step(tr, np.asarray(actions, dtype=float).reshape(self.num_envs, 3), stepped)
         infos: dict = {}
@@ -128,10 +125,7 @@ class TrackVectorEnv(VectorEnv):
             infos[key], infos["_" + key] = info[key], stepped.copy()
         if self.autoreset_mode == AutoresetMode.SAME_STEP:  # the episodes that end now restart now
             restart = np.flatnonzero(terminated | truncated)
-            for i in restart:
-                if tr.recordings[i] is not None:
-                    tr.sim.end_member(int(i))
-                tr.sim.hold_member(int(i))
+            self._end_episodes(tr, restart)
             if restart.size:  # as SyncVectorEnv: the last observations, and the last infos batched
                 ended = np.isin(np.arange(self.num_envs), restart)
                 infos["final_obs"] = np.full(self.num_envs, None, dtype=object)
@@ -159,6 +153,15 @@ class TrackVectorEnv(VectorEnv):
                 infos.update(masked({key: values}, mask))
         self._ended = (terminated | truncated) if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros(self.num_envs, dtype=bool)
         return obs.astype(np.float32), rewards, terminated, truncated, infos
+
+    @staticmethod
+    def _end_episodes(tr: Tracker, envs: np.ndarray) -> None:
+        """Stop these envs' members until they restart; a recorded episode first gets its summary,
+        on the episode's last state."""
+        for i in envs:
+            if tr.recordings[i] is not None:
+                tr.sim.end_member(int(i))
+            tr.sim.hold_member(int(i))
 
     def close_extras(self, **kwargs: Any) -> None:
         if self.tracker is not None:
