@@ -476,10 +476,12 @@ def _start_run(tmp_path: Path, duration: str) -> tuple[subprocess.Popen, Path]:
         text=True,
     )
     deadline = time.monotonic() + 60
-    while not (out.exists() and list(out.glob(".hostile.ideal.rrd.pid*.tmp"))):  # the run loop has started
+    while not (out.exists() and list(out.glob(".hostile.ideal.rrd.pid*.tmp"))):  # the recording is open
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.05)
-    time.sleep(0.3)
+    # then the run loop starts polling: within 0.05 s on an idle 2-core machine (a Ctrl-C at once
+    # lands before it, at 0.05 s and later in it, measured 2026-12-17); 1 s leaves room for a loaded one
+    time.sleep(1.0)
     return proc, out
 
 
