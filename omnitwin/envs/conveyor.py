@@ -19,7 +19,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker, to_frame
+from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, Tracker, to_frame
 from omnitwin.envs.record import episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
@@ -109,7 +109,7 @@ class ConveyorParallelEnv(ParallelEnv):
                 a[j] = np.asarray(actions[name], dtype=float)
         own, effort, done = tr.step(a[None])
         off, delivered = tr.off_floor()[0], tr.delivered()[0]
-        reward = -tr.period * tr.tracking_cost(effort)[0] - OFF_FLOOR_PENALTY * off - COLLISION_PENALTY * tr.contacts()[0]
+        reward = tr.reward(effort)[0] - COLLISION_PENALTY * tr.contacts()[0]
         ended = bool(done[0])
         tr.log(0, a, reward)
         obs = self._observations(own[0])

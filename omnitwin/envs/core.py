@@ -257,6 +257,10 @@ class Tracker:
         cost = np.minimum(e**2, TERM_CAP) + np.minimum(y**2, TERM_CAP)
         return cost.reshape(self.members, -1) + EFFORT_WEIGHT * effort
 
+    def reward(self, effort: np.ndarray) -> np.ndarray:
+        """(B, A) Track-v0's reward for the last step: -T_c times the cost rate, less OFF_FLOOR_PENALTY off the floor."""
+        return -self.period * self.tracking_cost(effort) - OFF_FLOOR_PENALTY * self.off_floor()
+
     def delivered(self) -> np.ndarray:
         """(B, A) past its curve's end, within DELIVERY_TOLERANCE_M of the end point, and stopped."""
         true = self.true_poses()[:, self.agents].reshape(-1, 3)

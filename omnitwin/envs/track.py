@@ -9,7 +9,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
-from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, OFF_FLOOR_PENALTY, Tracker
+from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, Tracker
 from omnitwin.envs.record import episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
@@ -180,7 +180,7 @@ def track_step(tr: Tracker, actions: np.ndarray, stepped: np.ndarray | None = No
     a = np.asarray(actions, dtype=float).reshape(tr.members, 1, 3)
     obs, effort, ended = tr.step(a)
     off, delivered = tr.off_floor()[:, 0], tr.delivered()[:, 0]
-    rewards = -tr.period * tr.tracking_cost(effort)[:, 0] - np.where(off, OFF_FLOOR_PENALTY, 0.0)
+    rewards = tr.reward(effort)[:, 0]
     for b in np.flatnonzero(stepped if stepped is not None else np.ones(tr.members, dtype=bool)):
         tr.log(int(b), a[b], rewards[b : b + 1])
     terminated = off | delivered
