@@ -11,14 +11,30 @@ from __future__ import annotations
 import numpy as np
 
 
-def allocate_wheel_voltages(command_xy: np.ndarray, owner: np.ndarray, wheel_drive_xy: np.ndarray) -> np.ndarray:
+def owned_pairs(owner: np.ndarray, sets: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(member, wheel, package) of every owned wheel: owner (B, n_wheels) as above. With sets (P, K),
+    the wheels under each of the P = B x n footprints padded with n_wheels (from which the owners
+    were drawn: a package owns only wheels under its footprint), they are found among those few
+    instead of the whole floor; the pairs then come in another order, each once."""
+    if sets is None or not sets.size or not len(owner):
+        member, wheel = np.nonzero(owner >= 0)
+        return member, wheel, owner[member, wheel]
+    n = len(sets) // len(owner)
+    row = np.broadcast_to(np.arange(len(sets))[:, None], sets.shape)
+    member = row // n
+    safe = np.minimum(sets, owner.shape[1] - 1)
+    owned = (sets < owner.shape[1]) & (owner[member, safe] == row % n)
+    return member[owned], sets[owned], (row % n)[owned]
+
+
+def allocate_wheel_voltages(command_xy: np.ndarray, owner: np.ndarray, wheel_drive_xy: np.ndarray, sets: np.ndarray | None = None) -> np.ndarray:
     """(B, n_wheels) commanded voltages [V] of B members: row j of D times the owner's u_c, 0 V for unowned wheels.
 
     command_xy (B, n, 2) u_c per package [V]; owner (B, n_wheels) package index (within its
-    member) or -1; wheel_drive_xy (n_wheels, 2) rows of D.
+    member) or -1; wheel_drive_xy (n_wheels, 2) rows of D; sets: the footprints' wheel sets the
+    owners came from, if known (:func:`owned_pairs`).
     """
     voltages = np.zeros(owner.shape)
-    active = owner >= 0
-    member, wheel = np.nonzero(active)
-    voltages[active] = np.sum(wheel_drive_xy[wheel] * command_xy[member, owner[active]], axis=1)
+    member, wheel, package = owned_pairs(owner, sets)
+    voltages[member, wheel] = np.sum(wheel_drive_xy[wheel] * command_xy[member, package], axis=1)
     return voltages

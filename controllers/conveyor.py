@@ -228,7 +228,7 @@ class ConveyorController:
         sets = self.footprints.wheels_under(measured, self.size_xy) if n else np.zeros((0, 0), dtype=np.int64)
         sets = np.where((self.kind != "none")[:, None], sets, w)
         owner = self.footprints.owners(sets, xy, n) if n else np.full((b, w), -1, dtype=np.int64)
-        voltages = allocate_wheel_voltages(adjusted.reshape(b, n, 2), owner, self.wheel_drive_xy)
+        voltages = allocate_wheel_voltages(adjusted.reshape(b, n, 2), owner, self.wheel_drive_xy, sets)
         wheel_sets = [row[row < w] for row in sets]
         out = []
         for m in range(b):

@@ -132,10 +132,15 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(str(exc))
     except ValueError as exc:  # Track-v0's own checks: e.g. not one tracked package (its message names the file)
         ap.error(str(exc) if str(exc).startswith(str(args.scenario)) else f"{args.scenario}: (scenario): {exc}")
+    except OSError as exc:  # the recording's files
+        ap.error(f"--record: cannot write {exc.filename or args.record}: {exc.strerror or exc}")
     summary = {k: v for k, v in result.items() if k != "member_runs"}
     print(json.dumps(summary, indent=1))
     if args.json is not None:
-        args.json.write_text(json.dumps({"policy": str(args.policy), **result}, indent=1, default=float))
+        try:
+            args.json.write_text(json.dumps({"policy": str(args.policy), **result}, indent=1, default=float))
+        except OSError as exc:
+            ap.error(f"--json: cannot write {args.json}: {exc.strerror or exc} (the summary above is the evaluation's)")
     return 0
 
 

@@ -9,6 +9,7 @@ policy's exploration noise, unused here) and ``obs_names`` (Track-v0's OBS_NAMES
 
 from __future__ import annotations
 
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -33,18 +34,44 @@ class NumpyPolicy:
     """An exported MLP policy: ``policy(obs)`` -> the deterministic action in [-1, 1]^3."""
 
     def __init__(self, arrays: dict[str, np.ndarray]) -> None:
-        names = tuple(str(n) for n in arrays["obs_names"])
+        """arrays: obs_names, obs_scale (14,), obs_clip (a number), w0 (h0, 14), b0 (h0,), ... w_out
+        (3, h), b_out (3,), all finite; anything else is a ValueError naming the array."""
+        names = tuple(str(n) for n in np.asarray(arrays["obs_names"]).reshape(-1))
         if names != OBS_NAMES:
-            raise ValueError(f"observation names {names} differ from Track-v0's {OBS_NAMES}")
-        self.obs_scale = np.asarray(arrays["obs_scale"], dtype=np.float64)
-        self.obs_clip = float(arrays["obs_clip"])
+            raise ValueError(f"obs_names: {names} differ from Track-v0's {OBS_NAMES}")
+
+        def real(key: str, shape: tuple[int | None, ...]) -> np.ndarray:
+            a = np.asarray(arrays[key])
+            if a.dtype.kind not in "biuf" or a.ndim != len(shape) or any(want is not None and got != want for got, want in zip(a.shape, shape, strict=True)):
+                expected = ", ".join("*" if n is None else str(n) for n in shape)
+                raise ValueError(f"{key}: {a.dtype} array of shape {a.shape}; expected real numbers of shape ({expected})")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{key}: holds NaN or inf")
+            return a.astype(np.float64)
+
+        self.obs_scale = real("obs_scale", (len(OBS_NAMES),))
+        self.obs_clip = float(real("obs_clip", ()))
         hidden = sorted((k for k in arrays if k.startswith("w") and k[1:].isdigit()), key=lambda k: int(k[1:]))
-        self.hidden = [(np.asarray(arrays[k], dtype=np.float64), np.asarray(arrays["b" + k[1:]], dtype=np.float64)) for k in hidden]
-        self.out = (np.asarray(arrays["w_out"], dtype=np.float64), np.asarray(arrays["b_out"], dtype=np.float64))
+        width: int | None = len(OBS_NAMES)
+        self.hidden = []
+        for k in hidden:
+            w = real(k, (None, width))
+            self.hidden.append((w, real("b" + k[1:], (w.shape[0],))))
+            width = w.shape[0]
+        self.out = (real("w_out", (3, width)), real("b_out", (3,)))
 
     @classmethod
     def load(cls, path: str | Path) -> NumpyPolicy:
-        with np.load(path, allow_pickle=False) as data:
+        """The policy in an .npz file (a ValueError or KeyError saying what is wrong with it)."""
+        try:
+            data = np.load(path, allow_pickle=False)
+        except ValueError:  # numpy's word for a file it cannot parse as an array or archive (it suggests pickle: never)
+            raise ValueError("not an .npz archive of arrays") from None
+        except (zipfile.BadZipFile, EOFError) as exc:
+            raise ValueError(f"not an .npz archive ({exc or type(exc).__name__})") from None
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            raise ValueError("a single .npy array, not an .npz archive of the policy's arrays")
+        with data:
             return cls({k: data[k] for k in data.files})
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:

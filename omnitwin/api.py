@@ -6,11 +6,14 @@ package may move between versions.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from omnitwin.io.recording import RerunRecorder
-from omnitwin.model.params import parameter_set
+from omnitwin.model.params import PARAMETER_SETS, parameter_set
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES, load_scenario
 from omnitwin.scenario.members import member_scenario
@@ -65,11 +68,18 @@ class Simulation(runner.Simulation):
     ) -> None:
         if engine not in ENGINES:
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
-        if members < 1 or first_member < 0:
-            raise ValueError(f"members must be >= 1 and first_member >= 0, got {members} and {first_member}")
+        for name, value, low in (("members", members, 1), ("first_member", first_member, 0), ("threads", 1 if threads is None else threads, 1)):
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        if params is not None and params not in PARAMETER_SETS:
+            raise ValueError(f"unknown parameter set {params!r}; valid: {', '.join(PARAMETER_SETS)}")
         base = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, engine=engine)
         if duration_s is not None:
-            base = base.with_overrides(duration_s=duration_s)
+            period = base.control_period_s
+            number = not isinstance(duration_s, bool) and isinstance(duration_s, int | float | np.floating)
+            if not number or not math.isfinite(duration_s) or duration_s < period:
+                raise ValueError(f"duration_s must be a finite time of at least one control period ({period:g} s), got {duration_s!r}")
+            base = base.with_overrides(duration_s=float(duration_s))
         if params is not None:
             base = replace(base, parameter_set=parameter_set(params).name)
         check_engine_limits(base, engine)

@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -88,8 +89,8 @@ MUTANTS = (
         "allocation_half_wheels",
         "allocation drives only the wheels of even index under a package",
         "controllers/allocation.py",
-        "    active = owner >= 0\n",
-        "    active = (owner >= 0) & (np.arange(owner.shape[-1]) % 2 == 0)\n",
+        "    voltages[member, wheel] = np.sum(",
+        "    member, wheel, package = member[wheel % 2 == 0], wheel[wheel % 2 == 0], package[wheel % 2 == 0]\n    voltages[member, wheel] = np.sum(",
     ),
     Mutant(
         "sensing_one_frame_late",
@@ -182,9 +183,19 @@ def _check_files(copy: Path, files: list[Path], engine: str, workers: int, out: 
     shutil.rmtree(out, ignore_errors=True)
     env = {**os.environ, "PYTHONPATH": str(copy)}
     cmd = [sys.executable, "-m", "omnitwin", "check", *map(str, files), "--engine", engine, "--out", str(out), "--workers", str(workers), "--quiet", *extra]
-    proc = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True)
+    proc = subprocess.Popen(cmd, cwd=copy, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        _, stderr = proc.communicate()
+    except BaseException:  # Ctrl-C or SIGTERM (main): the check stops with us, its temporary copy is removed after
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        raise
     report = json.loads((out / "check.json").read_text()) if (out / "check.json").exists() else {}
-    return proc.returncode, report, (proc.stderr.strip().splitlines() or [""])[-1]
+    return proc.returncode, report, (stderr.strip().splitlines() or [""])[-1]
 
 
 def run_check(copy: Path, engine: str, workers: int, out: Path, subset: str, stop_early: bool = True) -> dict:
@@ -212,7 +223,20 @@ def run_check(copy: Path, engine: str, workers: int, out: Path, subset: str, sto
     }
 
 
+def _stop(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def main() -> int:
+    signal.signal(signal.SIGTERM, _stop)  # as Ctrl-C: the running check is stopped and the temporary copy removed
+    try:
+        return _main()
+    except KeyboardInterrupt:
+        print("mutants.py: interrupted; the running check was stopped and the temporary copy removed", file=sys.stderr)
+        return 130
+
+
+def _main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--engine", choices=("ideal", "mujoco"), default="ideal")
     parser.add_argument("--json", help="write the results here")

@@ -191,6 +191,132 @@ def test_a_controller_that_cannot_be_loaded_is_exit_2_and_one_line(ref, says, tm
     assert not (tmp_path / "out").exists()
 
 
+BAD_CONTROLLERS = """
+import sys
+import numpy as np
+from omnitwin import PackageCommands, WheelVoltages
+
+
+class Base:
+    def reset(self, info):
+        self.b, self.n, self.w = info.members, len(info.package_names), info.floor.n_wheels
+
+    def __call__(self, obs):
+        return self.act(obs)
+
+
+class WrongShape(Base):
+    def act(self, obs):
+        return WheelVoltages(np.zeros((self.b, self.w + 1)))
+
+
+class NotAnAction(Base):
+    def act(self, obs):
+        return None
+
+
+class Words(Base):
+    def act(self, obs):
+        return WheelVoltages("abc")
+
+
+class Complex(Base):
+    def act(self, obs):
+        return WheelVoltages(np.zeros((self.b, self.w)) + 1j)
+
+
+class Raises(Base):
+    def act(self, obs):
+        raise RuntimeError("boom in call")
+
+
+class Exits(Base):
+    def act(self, obs):
+        sys.exit(7)
+
+
+class ResetRaises(Base):
+    def reset(self, info):
+        raise ValueError("bad reset")
+
+
+class InfYaw(Base):
+    def act(self, obs):
+        return PackageCommands(np.full((self.b, self.n, 3), np.inf))
+"""
+
+
+@pytest.mark.parametrize(
+    "name, says",
+    [
+        ("WrongShape", "its action at t = 0.000 s: WheelVoltages.v has shape (1, "),
+        ("NotAnAction", "its action at t = 0.000 s: a controller returned NoneType"),
+        ("Words", "WheelVoltages.v holds <U3 values, not real numbers"),
+        ("Complex", "WheelVoltages.v holds complex128 values, not real numbers"),
+        ("Raises", "__call__(obs) at t = 0.000 s raised RuntimeError: boom in call"),
+        ("Exits", "__call__(obs) at t = 0.000 s raised SystemExit: 7"),
+        ("ResetRaises", "reset(info) raised ValueError: bad reset"),
+    ],
+)
+def test_a_controller_that_fails_while_it_runs_is_exit_2_and_one_line_naming_it(name, says, tmp_path, capsys):
+    """It was exit 1 (an action error) or an exit with your code and no word (SystemExit), and the reference was never named."""
+    (tmp_path / "bad.py").write_text(BAD_CONTROLLERS)
+    ref = f"{tmp_path / 'bad.py'}:{name}"
+    assert main(["run", str(CASE1), "--engine", "ideal", "--controller", ref, "--out", str(tmp_path / "out"), "--duration", "0.5", "--no-record"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"omnitwin: error: --controller: {ref}: ") and says in err, err
+    assert not list(tmp_path.glob("__pycache__")) and not list((tmp_path / "out").glob("*.json"))
+
+
+def test_an_infinite_yaw_command_stops_the_run_as_diverged_without_warnings(tmp_path, capsys):
+    (tmp_path / "bad.py").write_text(BAD_CONTROLLERS)
+    assert main(["run", str(CASE1), "--engine", "ideal", "--controller", f"{tmp_path / 'bad.py'}:InfYaw", "--out", str(tmp_path), "--no-record"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "NaN or inf in the wheel voltages" in err[0], err
+
+
+def test_a_module_reference_is_found_in_the_current_folder(tmp_path, monkeypatch, capsys):
+    """As ``python -m omnitwin`` finds it; the console script did not (its path holds no current folder)."""
+    (tmp_path / "my_law.py").write_text((ROOT / "examples" / "follow_reference.py").read_text())
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "path", [p for p in sys.path if p not in ("", str(tmp_path))])
+    assert main(["run", str(CASE1), "--engine", "ideal", "--controller", "my_law:FollowReference", "--out", "o", "--duration", "0.5", "--no-record"]) == 0
+    assert str(tmp_path) not in sys.path and not (tmp_path / "__pycache__").exists()
+
+
+def test_the_observation_is_read_only_and_member_indices_are_checked():
+    """A controller that wrote obs.reference_xy changed the logged reference, and its own rms error (to 0)."""
+    with Simulation(CASE1, engine="ideal", members=2, duration_s=0.5) as sim:
+        obs = sim.reset()
+        for a in (obs.poses, obs.reference_xy, obs.reference_velocity_xy, obs.done, obs.member_time_s):
+            with pytest.raises(ValueError, match="read-only"):
+                a[...] = 0
+        for b in (-1, 2, 1.0, True):
+            for call in (sim.reset_member, sim.end_member, sim.hold_member):
+                with pytest.raises(IndexError, match=r"is not one of 0\.\.1"):
+                    call(b)
+        obs = sim.step(PackageCommands(np.zeros((2, 1, 2))))
+        assert not obs.done.any() and len(sim.metrics()) == 2
+
+
+@pytest.mark.parametrize(
+    "kwargs, says",
+    [
+        ({"duration_s": -1.0}, "duration_s must be"),
+        ({"duration_s": float("nan")}, "duration_s must be"),
+        ({"duration_s": 1e-9}, "at least one control period"),
+        ({"members": 2.5}, "members must be an integer >= 1"),
+        ({"members": "2"}, "members must be an integer >= 1"),
+        ({"first_member": -1}, "first_member must be an integer >= 0"),
+        ({"threads": 0}, "threads must be an integer >= 1"),
+        ({"params": "x"}, "unknown parameter set 'x'"),
+    ],
+)
+def test_simulation_refuses_bad_arguments_with_one_line(kwargs, says):
+    with pytest.raises(ValueError, match=says):
+        Simulation(CASE1, engine="ideal", **kwargs)
+
+
 def test_pid_gains_are_each_packages_own():
     scenario = with_controller(load_scenario(TWO), "pid")
     light, other = scenario.packages

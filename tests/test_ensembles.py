@@ -253,8 +253,8 @@ def test_a_rounding_level_change_still_passes(fitted):
 TWIN_PORTABLE = ROOT / "scenarios/paper/fstc_case2.toml"  # the cheapest twin scenario (seconds per member)
 
 
-def _reversed_sum_allocation(command_xy, owner, wheel_drive_xy):
-    """allocate_wheel_voltages with the two products of each row summed in the other order."""
+def _reversed_sum_allocation(command_xy, owner, wheel_drive_xy, sets=None):
+    """allocate_wheel_voltages with the two products of each row summed in the other order (sets: the same owned wheels)."""
     voltages = np.zeros(owner.shape)
     active = owner >= 0
     member, wheel = np.nonzero(active)

@@ -23,7 +23,7 @@ from .test_recording import read, series, verify
 
 CASE1 = ROOT / "scenarios" / "paper" / "fstc_case1.toml"
 TWO = ROOT / "scenarios" / "paper" / "two_packages.toml"
-SHORT = 0.2  # 21 control steps: episodes end (truncated) within a test
+SHORT = 0.2  # 20 control steps: episodes end (truncated) within a test
 
 
 def _rollout(env: gym.Env, seed: int, actions: np.ndarray) -> list[np.ndarray]:
@@ -205,13 +205,101 @@ def test_bad_input_is_refused_with_one_line():
         TrackEnv(engine="bullet")
 
 
+def test_arguments_options_and_record_paths_are_checked_when_given(tmp_path):
+    """They were coerced (member 1.7 ran member 1, an unknown option was ignored), failed only at
+    reset() with a raw error, or wrote beside an existing folder (record=FOLDER wrote FOLDER.ep0)."""
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "file").write_text("")
+    for record, says in (
+        (tmp_path / "folder", "is a folder"),
+        (tmp_path / "t.txt", "must end in .rrd"),
+        (tmp_path / "file" / "x.rrd", "is a file, not a folder"),
+    ):
+        for make in (lambda r: TrackEnv(engine="ideal", record=r), lambda r: TrackVectorEnv(num_envs=2, engine="ideal", record=r)):
+            with pytest.raises(ValueError, match=f"record: .*{says}"):
+                make(record)
+        with pytest.raises(ValueError, match="record: "):
+            conveyor_parallel_env(scenario=TWO, engine="ideal", record=record)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "folder"]
+    with pytest.raises(ValueError, match="start_offset_m"):
+        TrackEnv(engine="ideal", start_offset_m=float("inf"))
+    env = TrackEnv(engine="ideal", scenario=CASE1)
+    for options, says in (
+        ([1], "must be a dict"),
+        ({"membr": 3}, "unknown membr"),
+        ({"member": 1.7}, "member must be an integer"),
+        ({"member": True}, "member"),
+        ({"member": -1}, "member"),
+        ({"task_seed": "2"}, "task_seed"),
+    ):
+        with pytest.raises(ValueError, match=says):
+            env.reset(seed=0, options=options)
+    vec = TrackVectorEnv(num_envs=2, engine="ideal", scenario=CASE1)
+    with pytest.raises(ValueError, match="seed must be an int, a list of 2 ints"):
+        vec.reset(seed="x")
+    with pytest.raises(ValueError, match="neighbours must be an integer >= 0"):
+        conveyor_parallel_env(scenario=TWO, engine="ideal", neighbours=1.5)
+    par = conveyor_parallel_env(scenario=TWO, engine="ideal", duration_s=SHORT)
+    par.reset(seed=0)
+    with pytest.raises(ValueError, match="unknown agents ghost"):
+        par.step({"ghost": np.zeros(3)})
+
+
+def test_the_parallel_env_continues_its_seed_stream_without_a_seed():
+    """reset() without a seed went back to the file's seed: every unseeded episode had the same noise."""
+    noisy = ROOT / "scenarios/paper/two_packages_noise.toml"
+
+    def first_obs(env, seed=None):
+        return env.reset(seed=seed)[0]["P1"]
+
+    a, b = conveyor_parallel_env(scenario=noisy, engine="ideal", duration_s=SHORT), conveyor_parallel_env(scenario=noisy, engine="ideal", duration_s=SHORT)
+    plain = first_obs(a)  # the file as written
+    assert np.array_equal(plain, first_obs(b))
+    later = [first_obs(a) for _ in range(2)]
+    assert not np.array_equal(later[0], plain) and not np.array_equal(later[0], later[1])
+    assert np.array_equal(later[0], first_obs(b))  # the stream is deterministic
+    seeded = first_obs(a, 5), first_obs(a)
+    assert np.array_equal(seeded[0], first_obs(b, 5)) and np.array_equal(seeded[1], first_obs(b)) and not np.array_equal(seeded[0], seeded[1])
+
+
+def test_an_episode_is_truncated_at_its_duration_not_a_step_after():
+    """0.5 s was 51 steps: the 51st left the box where it was (the run had ended) and still cost its action."""
+    env = TrackEnv(engine="ideal", scenario=CASE1, duration_s=0.5)
+    env.reset(seed=0)
+    flags = [env.step(np.ones(3, np.float32))[3] for _ in range(50)]
+    assert flags == [False] * 49 + [True]
+    metrics = env.episode_metrics()
+    assert metrics["aborted"] is None and metrics["sim_time_s"] == pytest.approx(0.5)
+
+
+def test_a_bad_action_is_refused_not_reshaped_and_nan_is_no_reward():
+    """A NaN action gave a NaN reward and a false "off the floor"; (3, 1) or (9,) actions were reshaped."""
+    env = TrackEnv(engine="ideal", scenario=CASE1)
+    env.reset(seed=1)
+    bad = (([np.nan, 0.0, 0.0], "holds NaN"), (np.zeros((1, 3)), r"shape \(1, 3\)"), (np.zeros((3, 1)), "shape"), (["a", "b", "c"], "not real numbers"))
+    for action, says in bad:
+        with pytest.raises(ValueError, match=says):
+            env.step(action)
+    _, reward, terminated, _, info = env.step(np.array([np.inf, 0.0, 0.0]))  # beyond [-1, 1]: clipped
+    assert np.isfinite(reward) and not terminated and not info["off_floor"]
+    vec = TrackVectorEnv(num_envs=3, engine="ideal", scenario=CASE1)
+    vec.reset(seed=0)
+    for actions in (np.zeros(9), np.zeros((1, 9)), np.zeros((9, 1)), np.full((3, 3), np.nan)):
+        with pytest.raises(ValueError, match="actions"):
+            vec.step(actions)
+    par = conveyor_parallel_env(scenario=TWO, engine="ideal", duration_s=SHORT)
+    par.reset(seed=0)
+    with pytest.raises(ValueError, match="the action of P1 holds NaN"):
+        par.step({"P1": np.full(3, np.nan), "P2": np.zeros(3)})
+
+
 def test_parallel_api_and_agents_leave_when_done():
     env = conveyor_parallel_env(scenario=TWO, engine="ideal", duration_s=SHORT)
     parallel_api_test(env, num_cycles=30)
     obs, _ = env.reset(seed=0)
     assert set(obs) == {"P1", "P2"} and obs["P1"].shape == env.observation_space("P1").shape
     assert obs["P1"][-5 * 2 + 4] == 1.0  # the other package is the nearest neighbour, present
-    for _ in range(21):
+    for _ in range(20):  # truncated at the duration: 0.2 s is 20 steps, not 21 (the 21st only logged the last state)
         obs, rewards, terms, truncs, _ = env.step({a: np.zeros(3, np.float32) for a in env.agents})
     assert env.agents == [] and all(truncs.values()) and not any(terms.values()) and set(rewards) == {"P1", "P2"}
 
@@ -247,8 +335,9 @@ def test_record_writes_one_rrd_per_episode_with_actions_and_rewards(tmp_path):
     verify(tmp_path / "track.ep1.rrd")
     chunks = read(tmp_path / "track.ep1.rrd")
     step, _, logged = series(chunks, "/env/P1/reward")
-    assert list(step) == list(range(11)) and np.array_equal(logged[:, 0], rewards[11:])
-    assert np.array_equal(series(chunks, "/env/P1/action/across")[2][:, 0], np.full(11, -0.25))
+    assert len(rewards) == 20  # 0.1 s is 10 steps per episode
+    assert list(step) == list(range(10)) and np.array_equal(logged[:, 0], rewards[10:])
+    assert np.array_equal(series(chunks, "/env/P1/action/across")[2][:, 0], np.full(10, -0.25))
 
 
 @pytest.mark.slow
@@ -268,3 +357,7 @@ def test_bench_envs_writes_its_rows(tmp_path):
     expected = [("ideal", 1, 1), ("ideal", 64, 1), ("ideal", 1024, 1), ("mujoco", 2, 1), ("mujoco", 2, 2)]
     assert [(r["engine"], r["num_envs"], r["threads"]) for r in rows] == expected
     assert all(r["steps_per_s"] > 0 for r in rows)
+    one_thread = rows[3]  # the twin's mj_step share is measured (inside the wall time), and bounds 2 threads
+    assert 0.0 < one_thread["mj_step_fraction"] < 1.0
+    assert one_thread["two_thread_bound"] == pytest.approx(1.0 / (1.0 - one_thread["mj_step_fraction"] / 2.0))
+    assert 0.0 < rows[4]["mj_step_fraction"] < 2.0 and "two_thread_bound" not in rows[4]

@@ -612,6 +612,52 @@ def test_a_signal_during_the_model_build_stops_it(tmp_path, sig):
     assert not (tmp_path / "m").exists() or not [p for p in (tmp_path / "m").rglob("*") if p.is_file()]
 
 
+def _workers(pid: int) -> list[int]:
+    """The live pool workers (multiprocessing's spawned processes) whose parent is pid (Linux /proc)."""
+    found = []
+    for proc_dir in Path("/proc").glob("[0-9]*"):
+        try:
+            state, parent = (proc_dir / "stat").read_text().rsplit(")", 1)[1].split()[:2]
+            cmdline = (proc_dir / "cmdline").read_bytes()
+        except OSError:
+            continue
+        if int(parent) == pid and state != "Z" and b"spawn_main" in cmdline:
+            found.append(int(proc_dir.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return (Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]) != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.slow
+def test_sigterm_to_a_check_on_worker_processes_ends_its_runs_now(tmp_path):
+    """A check's process pool waited for its runs in flight before it exited on SIGTERM (6.4 s
+    measured on an ideal paper case; a whole twin run here, 30 s and more): its workers are now
+    ended at once."""
+    scenario = ROOT / "scenarios" / "paper" / "four_packages.toml"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "OMNITWIN_CACHE_DIR": str(tmp_path / "cache")}
+    argv = [sys.executable, "-m", "omnitwin", "check", str(scenario), "--engine", "mujoco", "--members", "2", "--workers", "2", "--quiet", "--out", "o"]
+    proc = subprocess.Popen(argv, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while len(_workers(proc.pid)) < 2:
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.1)
+    time.sleep(10.0)  # the workers have built the twin's model and their runs are under way
+    workers = _workers(proc.pid)
+    assert proc.poll() is None and len(workers) == 2, proc.communicate()
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    took = time.monotonic() - sent
+    assert proc.returncode == 130 and err == "omnitwin: interrupted\n", err
+    assert took < 10.0, took
+    assert not [w for w in workers if _alive(w)]
+
+
 def test_sigterm_to_a_sweep_exits_130_with_one_line_and_keeps_its_rows(tmp_path):
     """Row 11: exit 134 and a 7-line Ray crash dump before."""
     sweep = _sweep_file(tmp_path, "seeds = { first = 0, count = 200 }\n")

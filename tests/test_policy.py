@@ -69,3 +69,35 @@ def test_bad_input_exits_2_on_one_line(args, needle, capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and "\n" not in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("change", "needle"),
+    [
+        ({"obs_clip": np.zeros(3)}, "obs_clip: float64 array of shape (3,); expected real numbers of shape ()"),
+        ({"w0": np.zeros((64, 7))}, "w0: float64 array of shape (64, 7); expected real numbers of shape (*, 14)"),
+        ({"w_out": np.zeros((5, 64))}, "w_out: float64 array of shape (5, 64)"),
+        ({"b0": np.full(64, np.nan)}, "b0: holds NaN or inf"),
+    ],
+)
+def test_a_damaged_policy_is_named_not_the_scenario(change, needle, tmp_path, capsys):
+    """A policy of the wrong shapes was blamed on the scenario file (exit 2, the wrong file), or crashed with a traceback."""
+    with np.load(POLICY, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, **{**arrays, **change})
+    with pytest.raises(SystemExit) as exc:
+        _evaluate_track().main([str(bad), "--scenario", str(CASE1)])
+    err = capsys.readouterr().err.strip()
+    assert exc.value.code == 2 and err.startswith(f"omnitwin: error: {bad}: (file): ") and needle in err and "\n" not in err
+
+
+def test_a_file_that_is_no_policy_archive_exits_2(tmp_path, capsys):
+    np.save(tmp_path / "one.npy", np.zeros(3))
+    (tmp_path / "one.npy").rename(tmp_path / "one.npz")  # a single array under the archive's suffix
+    (tmp_path / "noise.npz").write_bytes(bytes(range(256)) * 12)
+    for path in (tmp_path / "one.npz", tmp_path / "noise.npz"):
+        with pytest.raises(SystemExit) as exc:
+            _evaluate_track().main([str(path), "--scenario", str(CASE1)])
+        err = capsys.readouterr().err.strip()
+        assert exc.value.code == 2 and "not an .npz archive" in err and "pickle" not in err and "\n" not in err, err

@@ -128,10 +128,13 @@ FAIL_MARKER = "OMNITWIN_TEST_FLAKY_MARKER"
 
 
 def flaky_task(spec: RunSpec):
-    """seed 1 raises, seed 2 kills its worker, seed 3 fails once only; the others run."""
+    """seed 1 raises, seed 2 kills its worker, seed 3 fails once only; the others run. The killer
+    waits 1 s first: seed 3, beside it, has failed by then (else its failure could be lost with the
+    broken pool, and its retry would count as its first attempt: a race the loaded machine lost)."""
     if spec.seed == 1:
         raise RuntimeError("boom")
     if spec.seed == 2:
+        time.sleep(1.0)
         os._exit(3)
     marker = Path(os.environ[FAIL_MARKER])
     if spec.seed == 3 and not marker.exists():

@@ -30,21 +30,36 @@ def cpu_model() -> str:
 
 
 def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0) -> dict:
-    """One row: {engine, num_envs, threads, steps_per_s} and the wall time it took."""
+    """One row: {engine, num_envs, threads, steps_per_s} and the wall time it took. A twin row also
+    has mj_step_fraction, the share of the wall time its members spent inside mj_step (summed
+    over members), and, at 1 thread, two_thread_bound: Amdahl's bound on 2 threads' speed-up,
+    1 / ((1 - f) + f / 2), as only mj_step releases the GIL."""
     env = TrackVectorEnv(num_envs=num_envs, engine=engine, threads=threads)
     rng = np.random.default_rng(seed)
+    closed: list[float] = []  # mj_step time of the plants that autoresets replaced [s]
     try:
         env.reset(seed=seed)
+        assert env.tracker is not None
+        sim = env.tracker.sim
+        sim.inspect_plant = lambda plant: closed.append(getattr(plant, "mj_step_wall_s", 0.0))
         for _ in range(WARMUP_STEPS):
             env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+        before = sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs)
         start = time.perf_counter()
         for _ in range(vector_steps):
             env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
         wall = time.perf_counter() - start
+        stepped = sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs) - before
     finally:
         env.close()
     rate = num_envs * vector_steps / wall
-    return {"engine": engine, "num_envs": num_envs, "threads": threads, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+    row: dict[str, object] = {"engine": engine, "num_envs": num_envs, "threads": threads, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+    if engine == "mujoco":
+        fraction = stepped / wall
+        row["mj_step_fraction"] = fraction
+        if threads == 1:
+            row["two_thread_bound"] = 1.0 / ((1.0 - fraction) + fraction / 2.0)
+    return row
 
 
 def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int], ...] = DEFAULT_ROWS) -> dict:
@@ -64,5 +79,10 @@ def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int], ...] = 
 def format_rows(report: dict) -> str:
     envs = report["envs"]
     lines = [f"env throughput ({envs['date_utc']}, {envs['cpu']}, load average {envs['load_average_after'][0]:.1f})"]
-    lines += [f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  {r['steps_per_s']:>10.0f} env steps/s" for r in envs["rows"]]
+    for r in envs["rows"]:
+        line = f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  {r['steps_per_s']:>10.0f} env steps/s"
+        if "mj_step_fraction" in r:
+            line += f"  (in mj_step {100 * r['mj_step_fraction']:.0f} %"
+            line += f"; 2 threads can give at most {r['two_thread_bound']:.2f}x)" if "two_thread_bound" in r else ")"
+        lines.append(line)
     return "\n".join(lines)

@@ -19,8 +19,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, Tracker, to_frame
-from omnitwin.envs.record import episode_path
+from omnitwin.envs.core import COLLISION_PENALTY, OBS_BOUND, OBS_NAMES, Tracker, checked_actions, to_frame
+from omnitwin.envs.record import checked_record, episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES
@@ -47,6 +47,8 @@ class ConveyorParallelEnv(ParallelEnv):
     ) -> None:
         if engine not in ENGINES:
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
+        if isinstance(neighbours, bool) or not isinstance(neighbours, int | np.integer) or neighbours < 0:
+            raise ValueError(f"neighbours must be an integer >= 0, got {neighbours!r}")
         self.engine, self.neighbours = engine, int(neighbours)
         self.task = TaskSource(scenario, "train", scenario_keys, params, duration_s).fixed
         assert self.task is not None
@@ -55,7 +57,8 @@ class ConveyorParallelEnv(ParallelEnv):
         if not self.possible_agents:
             raise ValueError(f"{scenario}: no package has a trajectory to track")
         self.agents: list[str] = []
-        self.record = record
+        self.record = checked_record(record)
+        self._seeds: np.random.Generator | None = None  # the task seeds of resets without a seed
         self.episodes = 0
         self.tracker: Tracker | None = None
         size = len(OBS_NAMES) + NEIGHBOUR_FIELDS * self.neighbours
@@ -73,7 +76,17 @@ class ConveyorParallelEnv(ParallelEnv):
         if self.tracker is not None:
             self.tracker.close()
         assert self.task is not None  # set in __init__
-        task = self.task if seed is None else self.task.with_overrides(seed=seed)
+        # the task's seed (its noise): reset(seed=s) takes s; a reset without one continues the
+        # stream of the last seeded reset, or of the file's own seed (the first reset is the file's)
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
+            raise ValueError(f"seed must be an integer >= 0 or None, got {seed!r}")
+        if seed is not None:
+            self._seeds, task_seed = np.random.default_rng(seed), int(seed)
+        elif self._seeds is None:
+            self._seeds, task_seed = np.random.default_rng(self.task.seed), self.task.seed
+        else:
+            task_seed = int(self._seeds.integers(0, 2**31 - 1))
+        task = self.task.with_overrides(seed=task_seed)
         self.tracker = Tracker([task], self.engine, [episode_path(self.record, self.episodes) if self.record is not None else None])
         self.episodes += 1
         self.agents = list(self.possible_agents)
@@ -103,10 +116,13 @@ class ConveyorParallelEnv(ParallelEnv):
         tr = self.tracker
         if tr is None or not self.agents:
             raise RuntimeError("call reset() before step(), and not after every agent has left")
+        unknown = sorted(str(name) for name in actions if name not in self.possible_agents)
+        if unknown:
+            raise ValueError(f"actions for unknown agents {', '.join(unknown)}; the agents are {', '.join(self.possible_agents)}")
         a = np.zeros((len(self.possible_agents), 3))
         for j, name in enumerate(self.possible_agents):
             if name in self.agents and name in actions:
-                a[j] = np.asarray(actions[name], dtype=float)
+                a[j] = checked_actions(actions[name], (3,), f"the action of {name}")
         own, effort, done = tr.step(a[None])
         off, delivered = tr.off_floor()[0], tr.delivered()[0]
         reward = tr.reward(effort)[0] - COLLISION_PENALTY * tr.contacts()[0]

@@ -38,7 +38,7 @@ from omnitwin.model.params import parameter_set
 from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Observation, PackageCommands
+from omnitwin.sim.api import Observation, PackageCommands, real_array
 from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.runner import Simulation
 
@@ -95,6 +95,18 @@ def member_times(obs: Observation) -> np.ndarray:
     if obs.member_time_s is None:
         raise ValueError("an Observation without member_time_s")
     return np.array(obs.member_time_s, dtype=float)
+
+
+def checked_actions(actions, shape: tuple[int, ...], what: str = "action") -> np.ndarray:
+    """actions as a float array of exactly shape, or a ValueError (one line) for another shape,
+    values that are not real numbers, or NaN: an env never guesses what a wrong action meant.
+    Values beyond [-1, 1], inf included, are clipped where they are used."""
+    a = real_array(actions, what)
+    if a.shape != shape:
+        raise ValueError(f"{what} has shape {a.shape}; expected {shape}")
+    if np.isnan(a).any():
+        raise ValueError(f"{what} holds NaN")
+    return a
 
 
 class Tracker:
@@ -209,7 +221,8 @@ class Tracker:
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance one control period: (observations (B, A, 14), effort |a|^2 (B, A), each member's
-        run ended (B,)). Members whose run has ended ignore their actions."""
+        run at its end (B,): stopped, or at its duration, Simulation.at_end). Members whose run
+        has ended ignore their actions."""
         a = np.clip(np.asarray(actions, dtype=float).reshape(self.members, len(self.agents), 3), -1.0, 1.0)
         obs = self.sim.step(self.command(a))
         self.t = member_times(obs)
@@ -217,7 +230,7 @@ class Tracker:
         self.unwrapped = self.unwrapped + wrap(poses[..., 2] - self.poses[..., 2])
         self.poses = poses
         self.rates = self.diff.update(np.concatenate([poses[..., :2], self.unwrapped[..., None]], axis=-1)).copy()
-        return self.observe(), np.sum(a**2, axis=-1), obs.done.copy()
+        return self.observe(), np.sum(a**2, axis=-1), self.sim.at_end()
 
     def observe(self) -> np.ndarray:
         """(B, A, len(OBS_NAMES)) float64 from the measured poses (module docstring)."""

@@ -19,6 +19,24 @@ RECORD_HZ = 50.0  # the run's fast signals, as `omnitwin run` records them; the 
 ACTION_AXES = ("along", "across", "turn")
 
 
+def checked_record(record: str | Path | None) -> Path | None:
+    """An environment's record=PATH, checked when the env is made (a ValueError, one line): a
+    ``.rrd`` file name whose folder is, or can be made, a folder (its episodes are written beside it)."""
+    if record is None:
+        return None
+    path = Path(record)
+    if path.is_dir():
+        raise ValueError(f"record: {record} is a folder; give a file name NAME.rrd (episodes are written as NAME.epE.rrd)")
+    if path.suffix != ".rrd":
+        raise ValueError(f"record: must end in .rrd, got {str(record)!r}")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(f"record: {parent} is a file, not a folder")
+            break
+    return path
+
+
 def episode_path(record: str | Path, episode: int) -> Path:
     path = Path(record)
     return path.with_name(f"{path.stem}.ep{episode}{path.suffix}")

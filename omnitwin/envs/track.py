@@ -9,8 +9,8 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
-from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, Tracker
-from omnitwin.envs.record import episode_path
+from omnitwin.envs.core import OBS_BOUND, OBS_NAMES, Tracker, checked_actions
+from omnitwin.envs.record import checked_record, episode_path
 from omnitwin.envs.tasks import TaskSource
 from omnitwin.scenario.limits import check_engine_limits
 from omnitwin.scenario.load import ENGINES
@@ -57,7 +57,11 @@ class TrackEnv(gym.Env):
     ``info`` carries ``measured_error_m`` (from the observation), ``delivered`` and ``off_floor``.
 
     ## Starting State
-    From ``scenario=PATH`` (a single-package scenario file: the same task at every reset), or
+    From ``scenario=PATH`` (a single-package scenario file: the same task at every reset, as
+    ensemble member ``options={"member": k}`` of the file, default 0, the file as written: its
+    start perturbation and its sensing noise are the member's, as ``omnitwin run --member k``
+    has them, so that an env's episode and a controller's run of one member compare; the reset's
+    seed draws only the start offset, ``start_offset_m``: vary ``member`` for varied noise), or
     from the seeded generator (omnitwin/envs/tasks.py): each reset draws a task seed from the
     env's ``np_random`` (or takes ``options={"task_seed": s}``) and builds the task's scenario:
     a start at rest inside the 10 x 10 m floor, a curve 2 to 6 m long at 0.3 to 0.8 m/s. Split
@@ -106,10 +110,11 @@ class TrackEnv(gym.Env):
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
         if render_mode is not None:
             raise ValueError("Track-v0 does not render; record=PATH writes a Rerun recording")
-        if not start_offset_m >= 0:
-            raise ValueError(f"start_offset_m must be >= 0, got {start_offset_m!r}")
+        if isinstance(start_offset_m, bool) or not isinstance(start_offset_m, int | float | np.floating) or not 0 <= start_offset_m < np.inf:
+            raise ValueError(f"start_offset_m must be a finite distance >= 0 [m], got {start_offset_m!r}")
         self.engine, self.start_offset_m = engine, float(start_offset_m)
         self.tasks = TaskSource(scenario, split, scenario_keys, params, duration_s)
+        record = checked_record(record)
         if self.tasks.fixed is not None:
             tracked = [p for p in self.tasks.fixed.packages if p.trajectory is not None]
             if len(self.tasks.fixed.packages) != 1 or len(tracked) != 1:
@@ -135,7 +140,7 @@ class TrackEnv(gym.Env):
         if self.tracker is None:
             raise RuntimeError("call reset() before step()")
         tr = self.tracker
-        obs, rewards, terminated, truncated, info = track_step(tr, np.asarray(action)[None])
+        obs, rewards, terminated, truncated, info = track_step(tr, checked_actions(action, (3,))[None])
         return obs[0].astype(np.float32), float(rewards[0]), bool(terminated[0]), bool(truncated[0]), {k: v[0].item() for k, v in info.items()}
 
     def episode_metrics(self) -> dict:
@@ -151,12 +156,32 @@ class TrackEnv(gym.Env):
             self.tracker = None
 
 
+OPTIONS = ("member", "task_seed")  # reset(options=...): the ensemble member, and the generator's task seed
+MAX_TASK_SEED = 2**31 - 2
+
+
+def checked_options(options: Any) -> dict[str, int]:
+    """reset()'s options, checked (a ValueError, one line): a dict of OPTIONS, each an integer >= 0."""
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise ValueError(f"options must be a dict of {', '.join(OPTIONS)}, got {type(options).__name__}")
+    unknown = sorted(str(k) for k in options if k not in OPTIONS)
+    if unknown:
+        raise ValueError(f"options: unknown {', '.join(unknown)}; valid: {', '.join(OPTIONS)}")
+    out = {}
+    for key, value in options.items():
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or not 0 <= value <= MAX_TASK_SEED:
+            raise ValueError(f"options: {key} must be an integer in 0..{MAX_TASK_SEED}, got {value!r}")
+        out[key] = int(value)
+    return out
+
+
 def draw_task(tasks: TaskSource, rng: np.random.Generator, options: dict[str, Any] | None, start_offset_m: float) -> Scenario:
     """The next episode's task (Starting State): the scenario file's or a generated one, its start
     moved by start_offset_m's draw, as member ``options["member"]`` (default 0)."""
-    member = int((options or {}).get("member", 0))
-    if member < 0:
-        raise ValueError(f"member must be >= 0, got {member}")
+    options = checked_options(options)
+    member = options.get("member", 0)
     task = tasks.task(rng, options)
     if start_offset_m != 0.0:
         distance = rng.uniform(0.0, start_offset_m)

@@ -29,8 +29,8 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from omnitwin.envs.core import Tracker
-from omnitwin.envs.record import episode_path
+from omnitwin.envs.core import Tracker, checked_actions
+from omnitwin.envs.record import checked_record, episode_path
 from omnitwin.envs.track import TrackEnv, draw_task, track_step
 
 STEP_INFO = ("measured_error_m", "delivered", "off_floor")
@@ -72,7 +72,7 @@ class TrackVectorEnv(VectorEnv):
         self.autoreset_mode = mode
         self.metadata = {**type(self).metadata, "autoreset_mode": mode}  # type: ignore[misc]  # this instance's mode: Gymnasium reads env.metadata
         self.num_envs = num_envs
-        record = kwargs.pop("record", None)  # env i records as NAME.envI.epE.rrd
+        record = checked_record(kwargs.pop("record", None))  # env i records as NAME.envI.epE.rrd
         self.records = [None if record is None else Path(record).with_name(f"{Path(record).stem}.env{i}{Path(record).suffix}") for i in range(num_envs)]
         self.spec_env = TrackEnv(engine=engine, render_mode=render_mode, **kwargs)  # checks the arguments; its spaces and tasks
         self.engine, self.tasks, self.start_offset_m = engine, self.spec_env.tasks, self.spec_env.start_offset_m
@@ -92,12 +92,14 @@ class TrackVectorEnv(VectorEnv):
         return None if path is None else episode_path(path, int(self.episodes[i]))
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
-        if seed is None or isinstance(seed, int):
-            seeds = [None if seed is None else seed + i for i in range(self.num_envs)]
-        else:
+        if seed is None or (isinstance(seed, int | np.integer) and not isinstance(seed, bool)):
+            seeds = [None if seed is None else int(seed) + i for i in range(self.num_envs)]
+        elif isinstance(seed, list | tuple):
             seeds = list(seed)
             if len(seeds) != self.num_envs:
                 raise ValueError(f"{len(seeds)} seeds for {self.num_envs} envs")
+        else:
+            raise ValueError(f"seed must be an int, a list of {self.num_envs} ints (or None) or None, got {type(seed).__name__}")
         if seed is not None:
             self._np_random, self._np_random_seed = gym.utils.seeding.np_random(seeds[0])
         if not self.rngs or seed is not None:  # as Env.reset: a seed reseeds, None keeps each env's stream
@@ -119,7 +121,7 @@ class TrackVectorEnv(VectorEnv):
         restart = np.flatnonzero(self._ended)
         self._end_episodes(tr, restart)  # their episodes ended last step: they sit this step out, then restart
         stepped = ~self._ended
-        obs, rewards, terminated, truncated, info = track_step(tr, np.asarray(actions, dtype=float).reshape(self.num_envs, 3), stepped)
+        obs, rewards, terminated, truncated, info = track_step(tr, checked_actions(actions, (self.num_envs, 3), "actions"), stepped)
         infos: dict = {}
         for key in STEP_INFO:
             infos[key], infos["_" + key] = info[key], stepped.copy()

@@ -23,7 +23,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from controllers.allocation import allocate_wheel_voltages
+from controllers.allocation import allocate_wheel_voltages, owned_pairs
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams, DriveLimits
 
@@ -108,9 +108,22 @@ class ActionError(ValueError):
     """An action of the wrong kind, shape or values."""
 
 
+def real_array(value: Any, what: str) -> np.ndarray:
+    """value as a float array, or an ActionError saying why it is not one (not numbers, complex)."""
+    try:
+        raw = np.asarray(value)
+        if raw.dtype.kind not in "biuf":
+            raise ActionError(f"{what} holds {raw.dtype} values, not real numbers")
+        return np.asarray(raw, dtype=float)
+    except (TypeError, ValueError) as exc:
+        if isinstance(exc, ActionError):
+            raise
+        raise ActionError(f"{what} is not an array of real numbers: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
+
+
 def member_rows(value: Any, members: int, shape: tuple[int, ...], what: str) -> np.ndarray:
     """value as a float array (members, *shape); a missing leading axis is allowed when members = 1."""
-    a = np.asarray(value, dtype=float)
+    a = real_array(value, what)
     if members == 1 and a.shape == shape:
         a = a[None]
     if a.shape != (members, *shape):
@@ -142,18 +155,18 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
         sets, owner = np.zeros((0, 0), dtype=np.int64), np.full((members, w), -1, dtype=np.int64)
     wheel_sets = [row[row < w] for row in sets]
     if isinstance(action, PackageCommands):
-        u = np.asarray(action.u, dtype=float)
+        u = real_array(action.u, "PackageCommands.u")
         cols = u.shape[-1] if u.ndim else 0
         if cols not in (2, 3):
             raise ActionError(f"PackageCommands.u has shape {u.shape}; its last axis must be 2 (u_c) or 3 (u_c and yaw)")
         u = member_rows(u, members, (n, cols), "PackageCommands.u")
-        volts = allocate_wheel_voltages(u[..., :2], owner, floor.wheel_drive_xy)
-        if cols == 3:  # the yaw term: V_j += u_yaw (r_j x d_j), r_j from the owner's measured centre
-            member, wheel = np.nonzero(owner >= 0)
-            package = owner[member, wheel]
-            r = floor.wheel_xy[wheel] - measured_xyyaw[member, package, :2]
-            d = floor.wheel_drive_xy[wheel]
-            volts[member, wheel] += u[member, package, 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
+        with np.errstate(invalid="ignore", over="ignore"):  # a non-finite command: the run stops on its voltages (divergence), without warnings
+            volts = allocate_wheel_voltages(u[..., :2], owner, floor.wheel_drive_xy, sets)
+            if cols == 3:  # the yaw term: V_j += u_yaw (r_j x d_j), r_j from the owner's measured centre
+                member, wheel, package = owned_pairs(owner, sets)
+                r = floor.wheel_xy[wheel] - measured_xyyaw[member, package, :2]
+                d = floor.wheel_drive_xy[wheel]
+                volts[member, wheel] += u[member, package, 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
         commands = u[..., :2].copy()
     elif isinstance(action, WheelVoltages):
         volts = member_rows(action.v, members, (w,), "WheelVoltages.v").copy()

@@ -341,27 +341,48 @@ def _run_on_processes(specs: list[Any], workers: int, task: Task, finish: Callab
 def _pool_round(specs: list[Any], queue: list[int], workers: int, task: Task, context, settle: Finish, alone: bool = False) -> list[int]:
     """Run queue (popped from its end) on one pool of workers until it is empty or the pool breaks;
     the runs in flight when it broke (none if it did not). alone: a suspect's run in its own pool,
-    so a break is its own: a failed outcome."""
+    so a break is its own: a failed outcome. Ctrl-C or SIGTERM (KeyboardInterrupt, signals.py)
+    ends the workers at once: a pool's own exit would wait for the runs in flight."""
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        pending: dict[Any, int] = {}
-        while queue or pending:
-            while queue and len(pending) < workers:
-                try:
-                    future = pool.submit(_call, task, specs[queue[-1]])
-                except BrokenProcessPool:  # a worker died since the last result: the runs in flight are the suspects
-                    return list(pending.values())
-                pending[future] = queue.pop()
-            future = next(as_completed(pending))
-            i = pending.pop(future)
+        try:
+            return _drain(specs, queue, workers, task, pool, settle, alone)
+        except BaseException:
+            _end_workers(pool)
+            raise
+
+
+def _end_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate a pool's workers now and cancel what waits (Python 3.14's terminate_workers)."""
+    end = getattr(pool, "terminate_workers", None)
+    if end is not None:
+        end()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):  # before 3.14: the pool's own record of its workers
+        process.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _drain(specs: list[Any], queue: list[int], workers: int, task: Task, pool: ProcessPoolExecutor, settle: Finish, alone: bool) -> list[int]:
+    """_pool_round's loop on an open pool."""
+    pending: dict[Any, int] = {}
+    while queue or pending:
+        while queue and len(pending) < workers:
             try:
-                outcome = future.result()
-            except BrokenProcessPool as exc:
-                if not alone:
-                    return [i, *pending.values()]
-                outcome = RunOutcome(specs[i], "failed", f"worker died: {type(exc).__name__}: {exc}")
-            except Exception as exc:  # the task raised outside its own guard
-                outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {exc}")
-            settle(i, outcome)
-            if alone:
-                return []
+                future = pool.submit(_call, task, specs[queue[-1]])
+            except BrokenProcessPool:  # a worker died since the last result: the runs in flight are the suspects
+                return list(pending.values())
+            pending[future] = queue.pop()
+        future = next(as_completed(pending))
+        i = pending.pop(future)
+        try:
+            outcome = future.result()
+        except BrokenProcessPool as exc:
+            if not alone:
+                return [i, *pending.values()]
+            outcome = RunOutcome(specs[i], "failed", f"worker died: {type(exc).__name__}: {exc}")
+        except Exception as exc:  # the task raised outside its own guard
+            outcome = RunOutcome(specs[i], "failed", f"{type(exc).__name__}: {exc}")
+        settle(i, outcome)
+        if alone:
+            return []
     return []

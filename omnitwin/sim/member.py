@@ -29,7 +29,6 @@ from omnitwin.sim.run_log import (
     StageClock,
     StepFrame,
     assemble_result,
-    divergence,
     resident_memory_mb,
     voltage_divergence,
     wheel_slots_per_package,
@@ -104,20 +103,20 @@ class MemberRun:
     def stop(self, reason: str | None) -> None:
         self.aborted, self.done = reason, True
 
-    def sense(self, k: int, feed_controller) -> None:
-        """Step k's true and measured poses; stops the member if the state is not physical."""
-        t = k * self.period
-        self.clock.start()
+    def read_state(self, k: int, feed_controller) -> None:
+        """Step k's true state (after the feed has placed its packages): the first half of sensing."""
         if self.feed is not None:
-            self.feed.update(t, self.plant.package_poses(), self.plant, feed_controller)
+            self.feed.update(k * self.period, self.plant.package_poses(), self.plant, feed_controller)
         self.true = self.plant.package_poses()
         self.velocity = np.asarray(self.plant.package_velocities(), dtype=float).reshape(-1, 2)  # the same sensed state
-        cause = divergence(self.plant, self.true, None, self.scenario)
-        if cause is not None:  # before the controllers see it
-            self.stop(f"diverged at t = {t:.3f} s: {cause}")
+
+    def measure(self, k: int, cause: str | None) -> None:
+        """Step k's measured poses, or a stop if the state read is not physical (cause, from
+        :func:`divergence`): the controllers never see such a state."""
+        if cause is not None:
+            self.stop(f"diverged at t = {k * self.period:.3f} s: {cause}")
             return
-        self.measured = self.camera.measure(t, self.true)
-        self.clock.lap("sensing")
+        self.measured = self.camera.measure(k * self.period, self.true)
 
     def act(self, k: int, control: ControlOutput, stop_requested: bool) -> None:
         """Drive, log and record step k's control; then stop at the end, on request or on a bad voltage."""
@@ -125,13 +124,15 @@ class MemberRun:
         self.applied_v = self.drive.apply(control.wheel_voltages_v)
         self.clock.lap("controllers")
         plant = self.plant
-        currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
-        frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, plant.diagnostics(), self.camera.frame_taken)
-        self.log.record(k, t, self.true, self.measured, control, self.applied_v, plant.package_velocities(), frame.diagnostics)
+        diagnostics = plant.diagnostics()
+        self.log.record(k, t, self.true, self.measured, control, self.applied_v, self.velocity, diagnostics)
         self.recorded = k + 1
         self.clock.lap("logging")
-        for r in self.recorders:
-            r.log_step(frame)
+        if self.recorders:
+            currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
+            frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, diagnostics, self.camera.frame_taken)
+            for r in self.recorders:
+                r.log_step(frame)
         self.clock.lap("recording")
         if self.feed is not None and k % self.steps_per_minute == 0:
             self.memory_mb.append(resident_memory_mb())

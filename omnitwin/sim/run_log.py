@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -138,6 +139,19 @@ def wheel_slots_per_package(scenario: Scenario) -> int:
     return max(1, min(bound, scenario.floor.n_wheels))
 
 
+def owned_wheels(owner: np.ndarray, wheel_sets: Sequence[np.ndarray], n: int) -> list[np.ndarray]:
+    """Per package i of n: the wheels it owns (``owner == i``), ascending. A package owns only
+    wheels under its footprint, so they are looked for in its sorted wheel set (a few dozen
+    wheels, not the floor's thousands); if the sets do not account for every owned wheel (an
+    output that keeps no such sets), the whole owner array is searched."""
+    if len(wheel_sets) == n:
+        by_sets = [w[owner[w] == i] for i, w in enumerate(wheel_sets)]
+        if sum(len(w) for w in by_sets) == np.count_nonzero(owner >= 0):
+            return by_sets
+    any_owned = np.flatnonzero(owner >= 0)  # ascending: each package's slice stays ascending
+    return [any_owned[owner[any_owned] == i] for i in range(n)]
+
+
 class RunLog:
     """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
 
@@ -169,9 +183,9 @@ class RunLog:
         a = self.a
         slots = a["wheel_ids"].shape[2]
         owner = control.wheel_owner
-        any_owned = np.flatnonzero(owner >= 0)  # ascending: each package's slice below stays ascending
-        for i in range(a["wheel_ids"].shape[1]):
-            owned = any_owned[owner[any_owned] == i][:slots]
+        owned_by = owned_wheels(owner, control.wheel_sets, a["wheel_ids"].shape[1])
+        for i, owned in enumerate(owned_by):
+            owned = owned[:slots]
             a["wheel_ids"][k, i, : len(owned)] = owned
             a["commanded_v"][k, i, : len(owned)] = control.wheel_voltages_v[owned]
             a["applied_v"][k, i, : len(owned)] = applied_v[owned]
@@ -215,50 +229,52 @@ MAX_SPEED_M_S = 50.0  # no conveyor moves a box this fast: a faster one is a num
 MAX_VOLTAGE_V = 1e4
 
 
-class PlantMotion(Protocol):
-    """What divergence asks of a plant: a Plant, or one member's view of a batch (sim/batch.py)."""
+def divergence(true: np.ndarray, velocity: np.ndarray, scenarios: Sequence[Scenario], warnings: Sequence[str | None]) -> list[str | None]:
+    """Per member of B: None, or why its state is not physical: NaN or inf, a package far off the
+    floor (feed slots parked at their parking pose are exempt), a speed beyond physical bounds, or
+    its plant's warning (``warnings[b]``: a MuJoCo warning). true (B, n, 3) poses, velocity (B, n, 2)
+    [m/s]. One screen over all members; only a member it flags is looked at alone."""
+    causes = list(warnings)
+    if not len(true):
+        return causes
+    floor = scenarios[0].floor  # members share the floor (Simulation checks)
+    edge = floor.margin_m + OFF_FLOOR_MARGIN_M
+    x, y = true[..., 0], true[..., 1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        speed = np.hypot(velocity[..., 0], velocity[..., 1])
+        off = (x < -edge) | (x > floor.width_m + edge) | (y < -edge) | (y > floor.height_m + edge)
+    finite = np.isfinite(true).all(axis=2)
+    suspects = np.flatnonzero(~finite.all(axis=1) | off.any(axis=1) | ~(speed <= MAX_SPEED_M_S).all(axis=1))  # also NaN speeds
+    for b in map(int, suspects):
+        causes[b] = _member_divergence(true[b], speed[b], finite[b], off[b], scenarios[b]) or warnings[b]
+    return causes
 
-    def package_velocities(self) -> np.ndarray: ...
-    def warning_message(self) -> str | None: ...
 
-
-def divergence(plant: PlantMotion, true: np.ndarray, applied_v: np.ndarray | None, scenario: Scenario) -> str | None:
-    """None, or why the state is not physical: NaN or inf, a package far off the floor (feed
-    slots parked at their parking pose are exempt), a speed or a voltage beyond physical bounds,
-    or a MuJoCo warning."""
-    if not np.all(np.isfinite(true)):
-        bad = int(np.flatnonzero(~np.all(np.isfinite(true), axis=1))[0])
-        return f"NaN or inf in the state of package {bad}"
-    floor, edge = scenario.floor, scenario.floor.margin_m + OFF_FLOOR_MARGIN_M
+def _member_divergence(true: np.ndarray, speed: np.ndarray, finite: np.ndarray, off: np.ndarray, scenario: Scenario) -> str | None:
+    """One flagged member's cause (divergence), its checks in order."""
+    if not np.all(finite):
+        return f"NaN or inf in the state of package {int(np.flatnonzero(~finite)[0])}"
     x, y = true[:, 0], true[:, 1]
-    off = (x < -edge) | (x > floor.width_m + edge) | (y < -edge) | (y > floor.height_m + edge)
     if np.any(off):
-        index = np.arange(len(true))
-        park_x = PARK_ORIGIN_XY[0] - PARK_SPACING_M * index
+        park_x = PARK_ORIGIN_XY[0] - PARK_SPACING_M * np.arange(len(true))
         fed = np.array([p.fed for p in scenario.packages], dtype=bool)
-        off &= ~(fed & (np.hypot(x - park_x, y - PARK_ORIGIN_XY[1]) < 1.0))
+        off = off & ~(fed & (np.hypot(x - park_x, y - PARK_ORIGIN_XY[1]) < 1.0))
         if np.any(off):
             i = int(np.flatnonzero(off)[0])
             return f"package {scenario.packages[i].body.name} at ({x[i]:.3g}, {y[i]:.3g}) m is more than {OFF_FLOOR_MARGIN_M:g} m off the floor"
-    with np.errstate(over="ignore", invalid="ignore"):
-        speed = np.hypot(*np.asarray(plant.package_velocities(), dtype=float).reshape(-1, 2).T)
-    if not np.all(speed <= MAX_SPEED_M_S):  # also NaN
+    if not np.all(speed <= MAX_SPEED_M_S):
         i = int(np.flatnonzero(~(speed <= MAX_SPEED_M_S))[0])
         return f"package {scenario.packages[i].body.name} speed {speed[i]:.3g} m/s beyond {MAX_SPEED_M_S:g} m/s"
-    if applied_v is not None:
-        cause = voltage_divergence(applied_v)
-        if cause is not None:
-            return cause
-    return plant.warning_message()
+    return None
 
 
 def voltage_divergence(volts: np.ndarray) -> str | None:
     """None, or why the applied wheel voltages [V] are not physical (NaN, inf, beyond MAX_VOLTAGE_V)."""
+    if not volts.size or (volts.max() <= MAX_VOLTAGE_V and volts.min() >= -MAX_VOLTAGE_V):  # two reductions screen it (NaN fails both)
+        return None
     if not np.all(np.isfinite(volts)):
         return "NaN or inf in the wheel voltages"
-    if volts.size and np.max(np.abs(volts)) > MAX_VOLTAGE_V:
-        return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
-    return None
+    return f"wheel voltage {np.max(np.abs(volts)):.3g} V beyond {MAX_VOLTAGE_V:g} V"
 
 
 def compute_metrics(result: RunResult, overlap: np.ndarray, plant_warnings: int) -> dict:

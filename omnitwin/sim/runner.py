@@ -22,13 +22,13 @@ from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Action, Controller, ControllerInfo, Observation, PackageCommands, allocate
+from omnitwin.sim.api import Action, ActionError, Controller, ControllerInfo, Observation, PackageCommands, allocate
 from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.laws import ScenarioControllers
 from omnitwin.sim.member import MemberRun, control_output, ideal_plant, make_plant
-from omnitwin.sim.plugins import make_controller
-from omnitwin.sim.run_log import Recorder, RunContext, RunResult, StageClock, StepFrame  # noqa: F401  (RunContext, StepFrame: re-exported)
+from omnitwin.sim.plugins import NamedController, make_controller
+from omnitwin.sim.run_log import Recorder, RunContext, RunResult, StageClock, StepFrame, divergence  # noqa: F401  (RunContext, StepFrame: re-exported)
 
 
 class Simulation:
@@ -157,10 +157,25 @@ class Simulation:
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
             self._pool = ThreadPoolExecutor(max_workers=self.threads)
         self._curves_from_runs()
-        for b, run in enumerate(self.runs):
+        for run in self.runs:
             run.begin()
-            run.sense(0, self._feed_controller(b))
+        self._sense(list(range(self.members)))
         return self.observation()
+
+    def _sense(self, members: list[int]) -> None:
+        """The given members' state at this step, one divergence screen for all of them (a member
+        whose state is not physical stops before any controller sees it), then their cameras."""
+        runs = [self.runs[b] for b in members]
+        if not runs:
+            return
+        runs[0].clock.start()
+        for b, run in zip(members, runs, strict=True):
+            run.read_state(self.k - run.k0, self._feed_controller(b))
+        true, velocity = np.stack([r.true for r in runs]), np.stack([r.velocity for r in runs])
+        causes = divergence(true, velocity, [r.scenario for r in runs], [r.plant.warning_message() for r in runs])
+        for run, cause in zip(runs, causes, strict=True):
+            run.measure(self.k - run.k0, cause)
+        runs[0].clock.lap("sensing")
 
     def _feed_controller(self, b: int):
         if self.runs[b].feed is None:
@@ -175,16 +190,10 @@ class Simulation:
         measured = np.stack([run.measured for run in self.runs])
         xy, v = self._evaluate_references(measured, times)
         self._references = (self.k, xy, v)
-        return Observation(
-            t,
-            measured,
-            xy,
-            v,
-            self.info.package_names,
-            np.array([run.done for run in self.runs], dtype=bool),
-            self.info.floor,
-            times,
-        )
+        done = np.array([run.done for run in self.runs], dtype=bool)
+        for a in (measured, xy, v, done, times):  # a controller reads them: writing to one (the logged reference) would change its own score
+            a.flags.writeable = False
+        return Observation(t, measured, xy, v, self.info.package_names, done, self.info.floor, times)
 
     def step(self, action: Action) -> Observation:
         """Apply action to every running member, integrate one control period, sense the next step."""
@@ -212,10 +221,7 @@ class Simulation:
             for run in advancing:
                 run.advance(self.k - run.k0)
         self.k += 1
-        for b in running:
-            run = self.runs[b]
-            if not run.done:
-                run.sense(self.k - run.k0, self._feed_controller(b))
+        self._sense([b for b in running if not self.runs[b].done])
         return self.observation()
 
     def _curves_from_runs(self) -> None:
@@ -269,6 +275,11 @@ class Simulation:
             plant.step(volts, self.info.control_period_s)
         self.runs[running[0]].clock.lap("physics")
 
+    def at_end(self) -> np.ndarray:
+        """(B,) true where a member's run is over: stopped, or at its duration (this step's state is
+        its last; a further step would only log it). An environment's episode ends here."""
+        return np.array([run.done or self.k - run.k0 >= run.n_steps for run in self.runs], dtype=bool)
+
     def finished(self) -> bool:
         return bool(self.runs) and all(run.done for run in self.runs)
 
@@ -297,11 +308,18 @@ class Simulation:
                 run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
             self.results[b] = run.result()
 
+    def _member_index(self, b: int, what: str) -> int:
+        """b as a member index, checked (before anything is changed)."""
+        if not self.runs:
+            raise RuntimeError(f"call reset() before {what}()")
+        if isinstance(b, bool) or not isinstance(b, int | np.integer) or not 0 <= b < len(self.runs):
+            raise IndexError(f"{what}: member {b!r} is not one of 0..{len(self.runs) - 1}")
+        return int(b)
+
     def end_member(self, b: int) -> RunResult:
         """End member b's run at this step, as run_results() cuts it, and return its RunResult;
         the member then ignores actions (``obs.done[b]``) until :meth:`reset_member`."""
-        if not self.runs:
-            raise RuntimeError("call reset() before end_member()")
+        b = self._member_index(b, "end_member")
         self._end([b])
         result = self.results[b]
         assert result is not None
@@ -310,7 +328,7 @@ class Simulation:
     def hold_member(self, b: int) -> None:
         """Stop member b at this step without ending its run's log (its result, if wanted, comes
         from :meth:`end_member` before this): it ignores actions until :meth:`reset_member`."""
-        run = self.runs[b]
+        run = self.runs[self._member_index(b, "hold_member")]
         if not run.done:
             run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
 
@@ -339,6 +357,7 @@ class Simulation:
         controller that keeps per-member state must restart member b's too (it sees
         ``obs.member_time_s``); the scenario's own controllers cannot, so a Simulation they drive
         refuses restarts."""
+        b = self._member_index(b, "reset_member")
         s = self.scenarios[b] if scenario is None else scenario
         self.check_restart(s)
         old = self.runs[b]
@@ -375,7 +394,7 @@ class Simulation:
         else:
             self._curves_from_runs()
         run.begin()
-        run.sense(0, self._feed_controller(b))
+        self._sense([b])
         if self._references[0] == self.k:  # the last observation's references, with member b's new run
             self._references = (self.k, *self._evaluate_references(np.stack([r.measured for r in self.runs]), self._times()))
 
@@ -418,7 +437,13 @@ class Simulation:
         try:
             obs = self.reset()
             while not self.finished():
-                obs = self.step(controller(obs))
+                action = controller(obs)
+                try:
+                    obs = self.step(action)
+                except ActionError as exc:  # a controller loaded by reference is named in the error
+                    if isinstance(controller, NamedController):
+                        raise controller.failed_action(obs, exc) from exc
+                    raise
                 if progress is not None:
                     progress(obs.time_s, self.scenarios[0].duration_s)
             return self.run_results()

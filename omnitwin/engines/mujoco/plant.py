@@ -45,6 +45,7 @@ Physics that is not plain MuJoCo:
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 
 import mujoco
@@ -144,6 +145,7 @@ class MujocoPlant:
         for dof in self.index.pkg_dof:
             m.dof_damping[dof : dof + 2] = mu  # eq. 1 mu on world x, y (see module docstring)
         _, self._voltage_scale = parts.motor_constants(params)
+        self.mj_step_wall_s = 0.0  # wall time inside mj_step [s], which releases the GIL (omnitwin bench --envs: the threads' bound)
         self.data = mujoco.MjData(m)
         self._wheels = WheelState.zeros(floor.n_wheels)  # authoritative for wheels without a slot
         self._free_wheels = FreeWheels(params)
@@ -219,7 +221,9 @@ class MujocoPlant:
         ctrl = self.data.ctrl
         ctrl[idx.motor.reshape(-1)] = 0.0
         ctrl[idx.motor[active].reshape(-1)] = self._voltage_scale * v[wheels.reshape(-1)]
+        start = time.perf_counter()
         mujoco.mj_step(self.model, self.data, nstep=n)
+        self.mj_step_wall_s += time.perf_counter() - start
         if self.layout == "window":
             free = np.ones(self.n_wheels, dtype=bool)
             free[wheels.reshape(-1)] = False
