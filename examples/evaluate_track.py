@@ -37,7 +37,7 @@ from omnitwin.envs.tasks import HELD_OUT_SEEDS
 from omnitwin.scenario.schema import ScenarioError
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from track_policy import NumpyPolicy, package_summary, run_episode
+from track_policy import NumpyPolicy, PolicyError, package_summary, run_episode
 
 # each member's figures kept in the JSON (of its metrics' package entry)
 MEMBER_KEYS = (
@@ -130,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         )
     except ScenarioError as exc:
         ap.error(str(exc))
+    except PolicyError as exc:
+        ap.error(f"{args.policy}: (policy): {exc}")
     except ValueError as exc:  # Track-v0's own checks: e.g. not one tracked package (its message names the file)
         ap.error(str(exc) if str(exc).startswith(str(args.scenario)) else f"{args.scenario}: (scenario): {exc}")
     except OSError as exc:  # the recording's files

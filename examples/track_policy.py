@@ -30,6 +30,10 @@ def scale_obs(obs: np.ndarray, scale: np.ndarray = OBS_SCALE, clip: float = OBS_
     return np.clip(np.asarray(obs, dtype=np.float64) / scale, -clip, clip)
 
 
+class PolicyError(ValueError):
+    """The policy, not the task, failed (evaluate_track.py names the policy file)."""
+
+
 class NumpyPolicy:
     """An exported MLP policy: ``policy(obs)`` -> the deterministic action in [-1, 1]^3."""
 
@@ -88,7 +92,10 @@ def run_episode(env, policy: NumpyPolicy, options: dict | None = None, seed: int
     obs, _ = env.reset(seed=seed, options=options)
     total, done = 0.0, False
     while not done:
-        obs, reward, terminated, truncated, _ = env.step(policy(obs).astype(np.float32))
+        action = policy(obs)
+        if not np.all(np.isfinite(action)):
+            raise PolicyError(f"its action holds NaN or inf at observation {obs.tolist()}")
+        obs, reward, terminated, truncated, _ = env.step(action.astype(np.float32))
         total += float(reward)
         done = terminated or truncated
     return env.unwrapped.episode_metrics(), total

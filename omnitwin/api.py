@@ -71,12 +71,12 @@ class Simulation(runner.Simulation):
         for name, value, low in (("members", members, 1), ("first_member", first_member, 0), ("threads", 1 if threads is None else threads, 1)):
             if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-        if params is not None and params not in PARAMETER_SETS:
+        if params is not None and (not isinstance(params, str) or params not in PARAMETER_SETS):
             raise ValueError(f"unknown parameter set {params!r}; valid: {', '.join(PARAMETER_SETS)}")
         base = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, engine=engine)
         if duration_s is not None:
             period = base.control_period_s
-            number = not isinstance(duration_s, bool) and isinstance(duration_s, int | float | np.floating)
+            number = not isinstance(duration_s, bool) and isinstance(duration_s, int | float | np.integer | np.floating)
             if not number or not math.isfinite(duration_s) or duration_s < period:
                 raise ValueError(f"duration_s must be a finite time of at least one control period ({period:g} s), got {duration_s!r}")
             base = base.with_overrides(duration_s=float(duration_s))

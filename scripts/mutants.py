@@ -189,10 +189,10 @@ def _check_files(copy: Path, files: list[Path], engine: str, workers: int, out: 
     except BaseException:  # Ctrl-C or SIGTERM (main): the check stops with us, its temporary copy is removed after
         proc.terminate()
         try:
-            proc.wait(timeout=30)
+            proc.communicate(timeout=30)  # reads its pipe: a child blocked on a full pipe still exits
         except subprocess.TimeoutExpired:
             proc.kill()
-            proc.wait()
+            proc.communicate()
         raise
     report = json.loads((out / "check.json").read_text()) if (out / "check.json").exists() else {}
     return proc.returncode, report, (stderr.strip().splitlines() or [""])[-1]

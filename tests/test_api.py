@@ -1,8 +1,10 @@
 """The public API: omnitwin.__all__, Simulation with a member axis, your own controller from
 Python and from the command line, and the errors a bad controller or action gets."""
 
+import copy
 import dataclasses
 import json
+import pickle
 import subprocess
 import sys
 from dataclasses import replace
@@ -282,6 +284,14 @@ def test_a_module_reference_is_found_in_the_current_folder(tmp_path, monkeypatch
     monkeypatch.setattr(sys, "path", [p for p in sys.path if p not in ("", str(tmp_path))])
     assert main(["run", str(CASE1), "--engine", "ideal", "--controller", "my_law:FollowReference", "--out", "o", "--duration", "0.5", "--no-record"]) == 0
     assert str(tmp_path) not in sys.path and not (tmp_path / "__pycache__").exists()
+
+
+def test_a_controller_loaded_by_reference_copies_and_keeps_its_attributes():
+    law = make_controller(EXAMPLE)
+    assert type(law.controller).__name__ == "FollowReference" and copy.copy(law).ref == law.ref == EXAMPLE
+    assert pickle.loads(pickle.dumps(law)).ref == EXAMPLE
+    with pytest.raises(AttributeError):
+        _ = law.no_such_attribute
 
 
 def test_the_observation_is_read_only_and_member_indices_are_checked():

@@ -245,6 +245,19 @@ def test_arguments_options_and_record_paths_are_checked_when_given(tmp_path):
         par.step({"ghost": np.zeros(3)})
 
 
+def test_an_env_that_sits_a_step_out_ignores_its_action_even_nan():
+    """NEXT_STEP: the step after an episode's end ignores that env's action (Gymnasium), so it is not refused."""
+    vec = TrackVectorEnv(num_envs=2, engine="ideal", scenario=CASE1, duration_s=0.05)
+    vec.reset(seed=0)
+    for _ in range(5):
+        _, _, _, truncated, _ = vec.step(np.zeros((2, 3)))
+    assert truncated.all()
+    _, rewards, _, _, _ = vec.step(np.full((2, 3), np.nan))  # both sit out and restart
+    assert np.array_equal(rewards, [0.0, 0.0])
+    with pytest.raises(ValueError, match="actions holds NaN"):
+        vec.step(np.full((2, 3), np.nan))
+
+
 def test_the_parallel_env_continues_its_seed_stream_without_a_seed():
     """reset() without a seed went back to the file's seed: every unseeded episode had the same noise."""
     noisy = ROOT / "scenarios/paper/two_packages_noise.toml"

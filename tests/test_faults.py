@@ -612,6 +612,28 @@ def test_a_signal_during_the_model_build_stops_it(tmp_path, sig):
     assert not (tmp_path / "m").exists() or not [p for p in (tmp_path / "m").rglob("*") if p.is_file()]
 
 
+def test_a_signal_that_a_c_extension_turns_into_another_error_is_still_an_interruption(tmp_path, capsys, monkeypatch):
+    """CI, 2026-12-18: SIGTERM during the model build reached the handler while pybind11 converted
+    an argument; pybind11 turned its KeyboardInterrupt into "TypeError: incompatible function
+    arguments" (exit 1 with that line, not 130). Any error after a signal is now the interruption."""
+    from omnitwin.cli import build_model  # noqa: PLC0415
+
+    def converted(args):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)  # nobody polls: the handler raises KeyboardInterrupt here
+            time.sleep(1.0)
+        except KeyboardInterrupt:
+            raise TypeError("(): incompatible function arguments") from None  # what pybind11 makes of it
+        return 0
+
+    monkeypatch.setattr(build_model, "cmd_build_model", converted)
+    assert main(["build-model", "--floor", "2x2", "--out", str(tmp_path / "m")]) == 130
+    assert capsys.readouterr().err == "omnitwin: interrupted\n"
+    monkeypatch.setattr(build_model, "cmd_build_model", lambda args: (_ for _ in ()).throw(TypeError("a real error")))
+    assert main(["build-model", "--floor", "2x2", "--out", str(tmp_path / "m")]) == 1  # no signal: the error is the error
+    assert capsys.readouterr().err == "omnitwin: error: TypeError: a real error\n"
+
+
 def _workers(pid: int) -> list[int]:
     """The live pool workers (multiprocessing's spawned processes) whose parent is pid (Linux /proc)."""
     found = []

@@ -57,20 +57,27 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     debug = bool(getattr(args, "debug", False))
+    StopOnSignal.signalled = False
     try:
         with StopOnSignal():  # SIGTERM as Ctrl-C in every command; run and compare poll their own
             return args.func(args)
     except KeyboardInterrupt:
         print("omnitwin: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except WriteError as exc:  # a full disk or an I/O error: nothing was published (io/atomic.py)
-        _error(str(exc), debug)
-        return EXIT_FAILED
-    except BAD_INPUT as exc:
-        _error(str(exc), debug)
-        return EXIT_BAD_INPUT
-    except Exception as exc:  # the one boundary for the unexpected
-        _error(f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__, debug)
+    except Exception as exc:
+        if StopOnSignal.signalled:
+            # a signal's KeyboardInterrupt raised while a C extension converted an argument comes
+            # out as another error (pybind11: "incompatible function arguments"): after a signal,
+            # a command that fails was interrupted
+            print("omnitwin: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        if isinstance(exc, WriteError):  # a full disk or an I/O error: nothing was published (io/atomic.py)
+            _error(str(exc), debug)
+            return EXIT_FAILED
+        if isinstance(exc, BAD_INPUT):
+            _error(str(exc), debug)
+            return EXIT_BAD_INPUT
+        _error(f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__, debug)  # the one boundary for the unexpected
         return EXIT_FAILED
 
 

@@ -25,6 +25,8 @@ GRACE_S = 1.0
 
 
 class StopOnSignal:
+    signalled = False  # a SIGINT or SIGTERM reached any instance's handler since the CLI's main() began
+
     def __init__(self) -> None:
         self._requested = False
         self._last_poll = -math.inf
@@ -38,6 +40,7 @@ class StopOnSignal:
 
     def __enter__(self) -> StopOnSignal:
         def handler(signum, frame):
+            StopOnSignal.signalled = True
             now = time.monotonic()
             if self._requested:  # a graceful stop is under way: cut it only once it had its grace
                 if now - self._first_signal > GRACE_S:

@@ -97,14 +97,15 @@ def member_times(obs: Observation) -> np.ndarray:
     return np.array(obs.member_time_s, dtype=float)
 
 
-def checked_actions(actions, shape: tuple[int, ...], what: str = "action") -> np.ndarray:
+def checked_actions(actions, shape: tuple[int, ...], what: str = "action", rows: np.ndarray | None = None) -> np.ndarray:
     """actions as a float array of exactly shape, or a ValueError (one line) for another shape,
-    values that are not real numbers, or NaN: an env never guesses what a wrong action meant.
-    Values beyond [-1, 1], inf included, are clipped where they are used."""
+    values that are not real numbers, or NaN (in the given rows only, if any: the others are
+    ignored): an env never guesses what a wrong action meant. Values beyond [-1, 1], inf
+    included, are clipped where they are used."""
     a = real_array(actions, what)
     if a.shape != shape:
         raise ValueError(f"{what} has shape {a.shape}; expected {shape}")
-    if np.isnan(a).any():
+    if np.isnan(a if rows is None else a[rows]).any():
         raise ValueError(f"{what} holds NaN")
     return a
 

@@ -111,15 +111,14 @@ class TaskSource:
     def __init__(self, scenario: str | Path | None, split: str, scenario_keys: dict | None, params: str | None, duration_s: float | None = None) -> None:
         if split not in SPLITS:
             raise ValueError(f"unknown split {split!r}; valid: {', '.join(SPLITS)}")
-        if duration_s is not None and not (isinstance(duration_s, int | float | np.floating) and duration_s > 0):
-            raise ValueError(f"duration_s must be > 0, got {duration_s!r}")
+        number = isinstance(duration_s, int | float | np.integer | np.floating) and not isinstance(duration_s, bool)
+        if duration_s is not None and (not number or not 0 < duration_s < np.inf):
+            raise ValueError(f"duration_s must be a finite time > 0 [s], got {duration_s!r}")
         self.split, self.scenario_keys, self.params, self.duration_s = split, scenario_keys, params, duration_s
         self.path = Path(scenario) if scenario is not None else None
         self.fixed: Scenario | None = None
         if scenario_keys is not None and not isinstance(scenario_keys, dict):
             raise ValueError(f"scenario_keys must be a dict of scenario tables, got {type(scenario_keys).__name__}")
-        if duration_s is not None and (isinstance(duration_s, bool) or not isinstance(duration_s, int | float | np.floating) or not duration_s < np.inf):
-            raise ValueError(f"duration_s must be a finite time [s], got {duration_s!r}")
         if self.path is not None:
             self.fixed = self._length(build_task(read_scenario_file(self.path), self.path, scenario_keys, params))
         else:  # the keys and the parameter set are checked now, on a task of the split, not at the first reset

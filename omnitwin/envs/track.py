@@ -110,7 +110,7 @@ class TrackEnv(gym.Env):
             raise ValueError(f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
         if render_mode is not None:
             raise ValueError("Track-v0 does not render; record=PATH writes a Rerun recording")
-        if isinstance(start_offset_m, bool) or not isinstance(start_offset_m, int | float | np.floating) or not 0 <= start_offset_m < np.inf:
+        if isinstance(start_offset_m, bool) or not isinstance(start_offset_m, int | float | np.integer | np.floating) or not 0 <= start_offset_m < np.inf:
             raise ValueError(f"start_offset_m must be a finite distance >= 0 [m], got {start_offset_m!r}")
         self.engine, self.start_offset_m = engine, float(start_offset_m)
         self.tasks = TaskSource(scenario, split, scenario_keys, params, duration_s)

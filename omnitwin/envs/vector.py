@@ -121,7 +121,9 @@ class TrackVectorEnv(VectorEnv):
         restart = np.flatnonzero(self._ended)
         self._end_episodes(tr, restart)  # their episodes ended last step: they sit this step out, then restart
         stepped = ~self._ended
-        obs, rewards, terminated, truncated, info = track_step(tr, checked_actions(actions, (self.num_envs, 3), "actions"), stepped)
+        # an env that sits this step out ignores its action (Gymnasium's NEXT_STEP): it is not checked for NaN, and runs as 0
+        a = np.where(stepped[:, None], checked_actions(actions, (self.num_envs, 3), "actions", rows=stepped), 0.0)
+        obs, rewards, terminated, truncated, info = track_step(tr, a, stepped)
         infos: dict = {}
         for key in STEP_INFO:
             infos[key], infos["_" + key] = info[key], stepped.copy()

@@ -138,4 +138,8 @@ class NamedController:
         return ControllerError(self.ref, f"its action at t = {obs.time_s:.3f} s: {exc}")
 
     def __getattr__(self, name: str):
-        return getattr(self.__dict__["controller"], name)
+        try:
+            controller = self.__dict__["controller"]
+        except KeyError:  # copy and pickle ask before __init__ ran
+            raise AttributeError(name) from None
+        return getattr(controller, name)

@@ -97,10 +97,12 @@ class StageClock:
         if self.sink is not None:
             self._last = time.perf_counter()
 
-    def lap(self, stage: str) -> None:
+    def lap(self, stage: str, members: int = 1) -> None:
+        """The time since the last lap, as `members` equal laps of one member each (a stage timed
+        for several members at once stays a per-member time, as the stages timed one by one)."""
         if self.sink is not None:
             now = time.perf_counter()
-            self.sink.setdefault(stage, []).append(now - self._last)
+            self.sink.setdefault(stage, []).extend([(now - self._last) / members] * members)
             self._last = now
 
 

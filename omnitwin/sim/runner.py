@@ -175,7 +175,7 @@ class Simulation:
         causes = divergence(true, velocity, [r.scenario for r in runs], [r.plant.warning_message() for r in runs])
         for run, cause in zip(runs, causes, strict=True):
             run.measure(self.k - run.k0, cause)
-        runs[0].clock.lap("sensing")
+        runs[0].clock.lap("sensing", len(runs))
 
     def _feed_controller(self, b: int):
         if self.runs[b].feed is None:
@@ -430,7 +430,8 @@ class Simulation:
 
     def run(self, controller: Controller, progress: Callable[[float, float], None] | None = None) -> list[RunResult]:
         """Reset, drive every member with controller to its end, and return the RunResults."""
-        shipped = controller if isinstance(controller, ScenarioControllers) else None
+        inner = controller.controller if isinstance(controller, NamedController) else controller
+        shipped = inner if isinstance(inner, ScenarioControllers) else None
         controller.reset(self.info)
         if shipped is not None:
             self.feed_controllers, self.outputs = shipped.members, shipped.outputs
