@@ -234,6 +234,8 @@ def test_arguments_options_and_record_paths_are_checked_when_given(tmp_path):
     ):
         with pytest.raises(ValueError, match=says):
             env.reset(seed=0, options=options)
+    with pytest.raises(RuntimeError, match="call reset"):  # no closed episode is left behind (it was an IndexError)
+        env.episode_metrics()
     vec = TrackVectorEnv(num_envs=2, engine="ideal", scenario=CASE1)
     with pytest.raises(ValueError, match="seed must be an int, a list of 2 ints"):
         vec.reset(seed="x")

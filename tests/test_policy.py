@@ -5,6 +5,7 @@ that the committed policy was measured to reach, and bad input."""
 import importlib.util
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -101,3 +102,13 @@ def test_a_file_that_is_no_policy_archive_exits_2(tmp_path, capsys):
             _evaluate_track().main([str(path), "--scenario", str(CASE1)])
         err = capsys.readouterr().err.strip()
         assert exc.value.code == 2 and "not an .npz archive" in err and "pickle" not in err and "\n" not in err, err
+
+
+@pytest.mark.skipif(not Path("/proc/self").exists(), reason="needs Linux /proc: a folder that exists and takes no new files")
+def test_an_unwritable_json_exits_2_with_one_line_after_the_summary(capsys):
+    """It was a traceback after the whole evaluation (FileNotFoundError)."""
+    with pytest.raises(SystemExit) as exc:
+        _evaluate_track().main([str(POLICY), "--heldout-seed", "0", "--json", "/proc/omnitwin_evaluation.json"])
+    captured = capsys.readouterr()
+    assert exc.value.code == 2 and "delivery_rate" in captured.out
+    assert captured.err.strip().startswith("omnitwin: error: --json: cannot write /proc/omnitwin_evaluation.json") and "\n" not in captured.err.strip()

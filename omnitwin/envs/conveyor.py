@@ -75,6 +75,7 @@ class ConveyorParallelEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         if self.tracker is not None:
             self.tracker.close()
+            self.tracker = None  # a reset that fails below leaves no closed episode behind
         assert self.task is not None  # set in __init__
         # the task's seed (its noise): reset(seed=s) takes s; a reset without one continues the
         # stream of the last seeded reset, or of the file's own seed (the first reset is the file's)

@@ -130,6 +130,7 @@ class TrackEnv(gym.Env):
         super().reset(seed=seed)
         if self.tracker is not None:
             self.tracker.close()
+            self.tracker = None  # a reset that fails below leaves no closed episode behind
         task = draw_task(self.tasks, self.np_random, options, self.start_offset_m)
         self.tracker = Tracker([task], self.engine, [episode_path(self.record, self.episodes) if self.record is not None else None])
         self.episodes += 1
