@@ -618,7 +618,7 @@ def test_a_signal_that_a_c_extension_turns_into_another_error_is_still_an_interr
     arguments" (exit 1 with that line, not 130). Any error after a signal is now the interruption."""
     from omnitwin.cli import build_model  # noqa: PLC0415
 
-    def converted(args):
+    def converted(*args):
         try:
             os.kill(os.getpid(), signal.SIGTERM)  # nobody polls: the handler raises KeyboardInterrupt here
             time.sleep(1.0)
@@ -626,10 +626,13 @@ def test_a_signal_that_a_c_extension_turns_into_another_error_is_still_an_interr
             raise TypeError("(): incompatible function arguments") from None  # what pybind11 makes of it
         return 0
 
-    monkeypatch.setattr(build_model, "cmd_build_model", converted)
+    def fails(*args):
+        raise TypeError("a real error")
+
+    monkeypatch.setattr(build_model, "model_bodies", converted)  # the build's first call into the model
     assert main(["build-model", "--floor", "2x2", "--out", str(tmp_path / "m")]) == 130
     assert capsys.readouterr().err == "omnitwin: interrupted\n"
-    monkeypatch.setattr(build_model, "cmd_build_model", lambda args: (_ for _ in ()).throw(TypeError("a real error")))
+    monkeypatch.setattr(build_model, "model_bodies", fails)
     assert main(["build-model", "--floor", "2x2", "--out", str(tmp_path / "m")]) == 1  # no signal: the error is the error
     assert capsys.readouterr().err == "omnitwin: error: TypeError: a real error\n"
 

@@ -26,7 +26,7 @@ def add_build_model_parser(sub) -> None:
     p.add_argument("--layout", choices=("full", "window"), default="full", help="every module (full) or a pool of movable wheel slots (window)")
     p.add_argument("--slots", type=int_in_range("--slots", 1, MAX_SLOTS), help="window layout: number of wheel slots (default 1)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory (created)")
-    p.set_defaults(func=lambda args: cmd_build_model(args))  # looked up when called (tests replace it)
+    p.set_defaults(func=cmd_build_model)
 
 
 def cmd_build_model(args: argparse.Namespace) -> int:
