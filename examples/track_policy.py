@@ -5,6 +5,9 @@ Shared by examples/train_track.py (its learning curve evaluates this very forwar
 examples/evaluate_track.py. The .npz holds ``obs_scale`` (14,), ``obs_clip``, the hidden layers
 ``w0, b0, w1, b1, ...`` (tanh), the action layer ``w_out, b_out``, ``log_std`` (the training
 policy's exploration noise, unused here) and ``obs_names`` (Track-v0's OBS_NAMES, checked on load).
+Optionally ``action_speed_m_s``: the network's two translation outputs are then velocities in units
+of that speed, and become Track-v0's actions divided by the observed speed limit (to_track_action);
+without it they are Track-v0's actions as they are.
 """
 
 from __future__ import annotations
@@ -28,6 +31,22 @@ assert len(OBS_SCALE) == len(OBS_NAMES)
 
 def scale_obs(obs: np.ndarray, scale: np.ndarray = OBS_SCALE, clip: float = OBS_CLIP) -> np.ndarray:
     return np.clip(np.asarray(obs, dtype=np.float64) / scale, -clip, clip)
+
+
+SPEED_LIMIT = OBS_NAMES.index("speed_limit_m_s")
+
+
+def to_track_action(y: np.ndarray, obs: np.ndarray, action_speed_m_s: float | None) -> np.ndarray:
+    """(..., 3) network outputs in [-1, 1] -> Track-v0's actions in [-1, 1]. With an action speed,
+    the translation outputs are velocities in units of it [m/s]: Track-v0 scales an action by the
+    speed limit (obs[..., SPEED_LIMIT]), so they are divided by that (and clipped), and one network
+    output means one velocity on every parameter set. The turn output is passed through."""
+    if action_speed_m_s is None:
+        return y
+    a = np.array(y, dtype=np.float64)
+    limit = np.asarray(obs, dtype=np.float64)[..., SPEED_LIMIT : SPEED_LIMIT + 1]
+    a[..., :2] = np.clip(a[..., :2] * action_speed_m_s / limit, -1.0, 1.0)
+    return a
 
 
 class PolicyError(ValueError):
@@ -63,6 +82,9 @@ class NumpyPolicy:
             self.hidden.append((w, real("b" + k[1:], (w.shape[0],))))
             width = w.shape[0]
         self.out = (real("w_out", (3, width)), real("b_out", (3,)))
+        self.action_speed_m_s = float(real("action_speed_m_s", ())) if "action_speed_m_s" in arrays else None
+        if self.action_speed_m_s is not None and not self.action_speed_m_s > 0:
+            raise ValueError(f"action_speed_m_s: {self.action_speed_m_s}; expected a speed > 0 m/s")
 
     @classmethod
     def load(cls, path: str | Path) -> NumpyPolicy:
@@ -84,7 +106,7 @@ class NumpyPolicy:
         for w, b in self.hidden:
             h = np.tanh(h @ w.T + b)
         w, b = self.out
-        return np.clip(h @ w.T + b, -1.0, 1.0)
+        return to_track_action(np.clip(h @ w.T + b, -1.0, 1.0), obs, self.action_speed_m_s)
 
 
 def run_episode(env, policy: NumpyPolicy, options: dict | None = None, seed: int = 0) -> tuple[dict, float]:

@@ -2,7 +2,7 @@
 
     pip install -e ".[rl]" --extra-index-url https://download.pytorch.org/whl/cpu
     python examples/train_track.py --timesteps 600000 --out examples/policies/track_ppo.npz \
-        --curve docs/figures/track_ppo_curve
+        --curve docs/policy/track_ppo_curve
 
 Writes OUT (the MLP's weights and the observation scaling, read by examples/track_policy.py with
 numpy only), CURVE.json (timesteps vs the held-out mean episode return and delivery rate, and the
@@ -12,8 +12,9 @@ same --seed gives the same policy on one machine.
 Training tasks: the generator's "train" split with each start moved up to --start-offset m away
 from its curve (Track-v0's start_offset_m), so the policy also learns to converge from away, as
 the paper's cases start 3.2 m off their reference; env i uses parameter set i of --params, cycled
-(default paper, physical: the paper's 10 V drive, and the physical set's 1.5 m/s rim speed cap and
-mu_c 0.8, which the observation's speed and traction limits tell apart). The learning curve is evaluated on the
+(default physical, the set the twin is measured on: its 1.5 m/s rim speed cap and mu_c 0.8; with
+"paper,physical" the two sets' speed and traction limits are told apart by the observation, and
+--action-speed makes one network output one velocity on both: docs/envs.md). The learning curve is evaluated on the
 generator's "heldout" split, task seeds CURVE_SEEDS (10..15): disjoint from training, and
 disjoint from the report's held-out tasks (HELD_OUT_SEEDS 0, 1, 2), which nothing here selects on.
 
@@ -43,7 +44,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 import omnitwin.envs
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from track_policy import OBS_CLIP, OBS_SCALE, NumpyPolicy, at_end, run_episode, scale_obs
+from track_policy import OBS_CLIP, OBS_SCALE, NumpyPolicy, at_end, run_episode, scale_obs, to_track_action
 
 CURVE_SEEDS = tuple(range(10, 16))  # held-out split tasks of the learning curve (not the report's 0, 1, 2)
 
@@ -58,7 +59,7 @@ class TrackSB3VecEnv(VecEnv):
     OBS_SCALE (track_policy.py), as the exported policy scales them.
     """
 
-    def __init__(self, num_envs: int, seed: int, params: tuple[str, ...], learn_turn: bool = True, **env_kwargs) -> None:
+    def __init__(self, num_envs: int, seed: int, params: tuple[str, ...], learn_turn: bool = True, action_speed_m_s: float | None = None, **env_kwargs) -> None:
         self.slots = [np.arange(p, num_envs, len(params)) for p in range(min(len(params), num_envs))]
         self.natives = [
             gym.make_vec(
@@ -78,6 +79,8 @@ class TrackSB3VecEnv(VecEnv):
         super().__init__(num_envs, space, actions)
         self.base_seed = seed
         self.actions = np.zeros((num_envs, 3), np.float32)
+        self.action_speed_m_s = action_speed_m_s  # the policy's outputs are velocities in this unit (track_policy.to_track_action)
+        self.raw_obs = np.zeros((num_envs, len(OBS_SCALE)))  # the last observations, unscaled (their speed limits)
         self.returns = np.zeros(num_envs)
         self.lengths = np.zeros(num_envs, dtype=int)
 
@@ -85,6 +88,7 @@ class TrackSB3VecEnv(VecEnv):
         obs = np.zeros((self.num_envs, len(OBS_SCALE)), np.float32)
         for native, slots in zip(self.natives, self.slots, strict=True):
             obs[slots] = native.reset(seed=[self.base_seed + int(i) for i in slots])[0]
+        self.raw_obs = obs.astype(np.float64)
         self._reset_seeds()
         self.returns[:] = 0.0
         self.lengths[:] = 0
@@ -92,7 +96,8 @@ class TrackSB3VecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
-        self.actions = a if self.learn_turn else np.concatenate([a, np.zeros((self.num_envs, 1), np.float32)], axis=1)
+        a = a if self.learn_turn else np.concatenate([a, np.zeros((self.num_envs, 1), np.float32)], axis=1)
+        self.actions = to_track_action(a, self.raw_obs, self.action_speed_m_s).astype(np.float32)
 
     def step_wait(self):
         obs = np.zeros((self.num_envs, len(OBS_SCALE)), np.float32)
@@ -109,6 +114,7 @@ class TrackSB3VecEnv(VecEnv):
                     infos[i] = {"terminal_observation": final, "TimeLimit.truncated": bool(trunc[j] and not term[j])}
                     infos[i]["episode"] = {"r": float(self.returns[i]), "l": int(self.lengths[i])}
                     self.returns[i], self.lengths[i] = 0.0, 0
+                self.raw_obs[i] = o[j]
                 obs[i], rewards[i], dones[i] = scale_obs(o[j]), r[j], bool(term[j] or trunc[j])
         return obs, rewards, dones, infos
 
@@ -133,7 +139,7 @@ class TrackSB3VecEnv(VecEnv):
         return [False for _ in self._get_indices(indices)]
 
 
-def export_policy(model: PPO) -> dict[str, np.ndarray]:
+def export_policy(model: PPO, action_speed_m_s: float | None = None) -> dict[str, np.ndarray]:
     """The PPO MLP's actor as numpy arrays (track_policy.py's layout); a policy of the two
     translation commands gets a turn output of exactly 0 (a zero row, zero bias)."""
     policy = model.policy
@@ -152,6 +158,8 @@ def export_policy(model: PPO) -> dict[str, np.ndarray]:
         out["b_out"], out["log_std"] = np.append(out["b_out"], np.float32(0.0)), np.append(out["log_std"], np.float32(-np.inf))
     out["obs_scale"], out["obs_clip"] = OBS_SCALE.astype(np.float64), np.array(OBS_CLIP)
     out["obs_names"] = np.array(omnitwin.envs.core.OBS_NAMES)
+    if action_speed_m_s is not None:
+        out["action_speed_m_s"] = np.array(action_speed_m_s)
     return out
 
 
@@ -173,14 +181,15 @@ def heldout_curve_point(policy: NumpyPolicy, params: tuple[str, ...]) -> dict:
 class CurveCallback(BaseCallback):
     """Every `every` timesteps: the exported policy on the held-out curve tasks, and training returns."""
 
-    def __init__(self, every: int, params: tuple[str, ...]) -> None:
+    def __init__(self, every: int, params: tuple[str, ...], action_speed_m_s: float | None) -> None:
         super().__init__()
         self.every, self.next, self.points, self.params = every, 0, [], params
+        self.action_speed_m_s = action_speed_m_s
         self.start = time.perf_counter()
 
     def point(self) -> None:
         row = {"timesteps": int(self.num_timesteps), "wall_s": round(time.perf_counter() - self.start, 1)}
-        row.update(heldout_curve_point(NumpyPolicy(export_policy(self.model)), self.params))
+        row.update(heldout_curve_point(NumpyPolicy(export_policy(self.model, self.action_speed_m_s)), self.params))
         eps = [e["r"] for e in self.model.ep_info_buffer]
         row["train_mean_return"] = float(np.mean(eps)) if eps else None
         self.points.append(row)
@@ -212,7 +221,8 @@ def write_curve(points: list[dict], meta: dict, stem: Path) -> None:
     ax2.set_xlabel("env steps")
     ax2.set_ylabel(f"delivered at end ({len(CURVE_SEEDS)} held-out)")
     ax2.set_ylim(-0.05, 1.05)
-    fig.suptitle("PPO on Track-v0, ideal engine (paper and physical sets)", fontsize=9, y=0.99)
+    sets = meta.get("params", [])
+    fig.suptitle(f"PPO on Track-v0, ideal engine ({' and '.join(sets)} set{'s' if len(sets) != 1 else ''})", fontsize=9, y=0.99)
     fig.tight_layout()
     fig.savefig(stem.with_suffix(".png"))
     plt.close(fig)
@@ -225,20 +235,29 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n-steps", type=int, default=256, help="rollout length per env per update")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--start-offset", type=float, default=4.0, help="training starts moved up to this far [m]")
-    ap.add_argument("--params", default="paper,physical", help="parameter sets, cycled over the envs (and the curve's tasks)")
+    ap.add_argument("--params", default="physical", help="parameter sets, cycled over the envs (and the curve's tasks); default physical")
     ap.add_argument("--eval-every", type=int, default=50_000, help="learning-curve period [env steps]")
     ap.add_argument("--out", type=Path, default=Path("examples/policies/track_ppo.npz"))
     ap.add_argument("--curve", type=Path, default=Path("runs/track_ppo_curve"), help="writes CURVE.json and CURVE.png")
     ap.add_argument("--save-zip", action="store_true", help="also save SB3's zip beside OUT")
+    ap.add_argument(
+        "--action-speed",
+        type=float,
+        default=1.5,
+        help="the network outputs velocities in this unit [m/s], divided by the task's speed limit into Track-v0's action (default 1.5; 0: Track-v0's actions)",
+    )
     ap.add_argument("--turn", choices=("zero", "learn"), default="zero", help="zero (default): learn the translation commands, export turn 0; learn: all three")
     args = ap.parse_args(argv)
     if args.timesteps < 1 or args.num_envs < 1 or args.n_steps < 2:
         ap.error("--timesteps, --num-envs must be >= 1 and --n-steps >= 2")
+    if not 0 <= args.action_speed < float("inf"):
+        ap.error(f"--action-speed: {args.action_speed}; expected a finite speed >= 0 m/s")
     params = tuple(args.params.split(","))
     if not set(params) <= {"paper", "physical"}:
         ap.error(f"--params: valid sets are paper and physical, got {args.params!r}")
     torch.set_num_threads(1)
-    envs = TrackSB3VecEnv(args.num_envs, args.seed, params, learn_turn=args.turn == "learn", start_offset_m=args.start_offset)
+    action_speed = args.action_speed if args.action_speed > 0 else None
+    envs = TrackSB3VecEnv(args.num_envs, args.seed, params, learn_turn=args.turn == "learn", action_speed_m_s=action_speed, start_offset_m=args.start_offset)
     venv = VecNormalize(envs, norm_obs=False, norm_reward=True, gamma=0.99)
     model = PPO(
         "MlpPolicy",
@@ -256,18 +275,18 @@ def main(argv: list[str] | None = None) -> int:
         device="cpu",
         verbose=0,
     )
-    curve = CurveCallback(args.eval_every, params)
+    curve = CurveCallback(args.eval_every, params, action_speed)
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.timesteps, callback=curve)
     train_s = time.perf_counter() - t0
     curve.point()
-    arrays = export_policy(model)
+    arrays = export_policy(model, action_speed)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(args.out, **arrays)
     if args.save_zip:
         model.save(args.out.with_suffix(".zip"))
     meta = {"timesteps": int(model.num_timesteps), "train_wall_s": round(train_s, 1), "seed": args.seed, "num_envs": args.num_envs, "n_steps": args.n_steps}
-    meta.update(params=list(params), turn=args.turn)
+    meta.update(params=list(params), turn=args.turn, action_speed_m_s=action_speed)
     meta.update(start_offset_m=args.start_offset, curve_seeds=list(CURVE_SEEDS), torch=torch.__version__, policy=str(args.out))
     write_curve(curve.points, meta, args.curve)
     print(json.dumps(meta))

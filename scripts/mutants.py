@@ -117,8 +117,8 @@ MUTANTS = (
         "drive_cap_80",
         "the drive caps every wheel at 80 % of its voltage limit",
         "omnitwin/sim/drive.py",
-        "self.cap_v = min(caps) if caps else np.inf",
-        "self.cap_v = 0.8 * min(caps) if caps else np.inf",
+        "self.cap_v = voltage_cap_v(limits, k_v)",
+        "self.cap_v = 0.8 * voltage_cap_v(limits, k_v)",
     ),
     Mutant(
         "drive_slew_half",

@@ -12,6 +12,7 @@ import pytest
 
 from omnitwin.analysis.bench import bench, lane_packages_scenario
 from omnitwin.analysis.bench_batch import lane_grid_scenario
+from omnitwin.analysis.bench_twin import SideRun, side_by_side
 from omnitwin.cli.main import main
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import parameter_set
@@ -106,6 +107,16 @@ def test_bench_writes_the_stable_keys() -> None:
     assert [r["packages"] for r in report["scaling"]["packages"]] == [1, 2]
     assert [r["floor_m"] for r in report["scaling"]["area"]] == [[10.0, 10.0]]
     json.dumps(report)
+
+
+def test_side_by_side_runs_the_parameter_set_and_controller_asked_for() -> None:
+    """bench --params/--controller reach the side-by-side rows (the other tree's run as well)."""
+    path = ROOT / "scenarios" / "paper" / "two_packages.toml"
+    assert load_scenario(path).parameter_set == "paper"
+    out = side_by_side(path, 0.05, [SideRun("here", sys.executable)], repeats=1, parameter_set="physical", controller="pose")
+    assert (out["rows"][0]["parameter_set"], out["rows"][0]["controllers"]) == ("physical", ["pose"])
+    plain = side_by_side(path, 0.05, [SideRun("here", sys.executable)], repeats=1)
+    assert (plain["rows"][0]["parameter_set"], plain["rows"][0]["controllers"]) == ("paper", ["fstc"])
 
 
 def test_lane_grid_puts_two_lanes_per_row_when_rows_would_touch() -> None:

@@ -73,11 +73,14 @@ def _same_info(x, y) -> bool:
     return x.dtype == y.dtype and np.array_equal(x, y)
 
 
-def _vector_equals_sync(engine: str, n: int, steps: int, threads: int | None = None, mode=gym.vector.AutoresetMode.NEXT_STEP, **kwargs) -> int:
-    """Step the native VectorEnv and Gymnasium's SyncVectorEnv of n single envs side by side, in
-    autoreset mode `mode`; the number of episodes that ended (so autoreset was exercised)."""
+def _vector_equals_sync(
+    engine: str, n: int, steps: int, threads: int | None = None, mode=gym.vector.AutoresetMode.NEXT_STEP, vectorization: str = "sync", **kwargs
+) -> int:
+    """Step the native VectorEnv and Gymnasium's SyncVectorEnv (or AsyncVectorEnv: vectorization
+    "async", one process per env) of n single envs side by side, in autoreset mode `mode`; the
+    number of episodes that ended (so autoreset was exercised)."""
     native = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="vector_entry_point", engine=engine, threads=threads, autoreset_mode=mode, **kwargs)
-    sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, engine=engine, **kwargs)
+    sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode=vectorization, vector_kwargs={"autoreset_mode": mode}, engine=engine, **kwargs)
     assert native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"] == mode
     rng = np.random.default_rng(0)
     a, b = native.reset(seed=11), sync.reset(seed=11)
@@ -111,6 +114,13 @@ def test_same_step_autoreset_equals_sync_vector_env():
 @pytest.mark.parametrize("mode", [gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP])
 def test_twin_vector_in_two_threads_equals_n_single_steps(mode):
     assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, threads=2, mode=mode) >= 2
+
+
+@pytest.mark.slow
+def test_twin_envs_in_two_processes_equal_the_native_vector_env():
+    """Gymnasium's AsyncVectorEnv over single twin envs (bench's processes row: how the twin's envs
+    use two cores) runs exactly the native VectorEnv's episodes."""
+    assert _vector_equals_sync("mujoco", 2, 25, duration_s=SHORT, vectorization="async") >= 2
 
 
 def test_vector_env_records_each_env_apart(tmp_path):
@@ -369,10 +379,11 @@ def test_bench_envs_writes_its_rows(tmp_path):
     out = tmp_path / "envs.json"
     assert main(["bench", "--envs", "--env-steps", "1", "--json", str(out)]) == 0
     rows = json.loads(out.read_text())["envs"]["rows"]
-    expected = [("ideal", 1, 1), ("ideal", 64, 1), ("ideal", 1024, 1), ("mujoco", 2, 1), ("mujoco", 2, 2)]
-    assert [(r["engine"], r["num_envs"], r["threads"]) for r in rows] == expected
+    expected = [("ideal", 1, 1, 1), ("ideal", 64, 1, 1), ("ideal", 1024, 1, 1), ("mujoco", 2, 1, 1), ("mujoco", 2, 2, 1), ("mujoco", 2, 1, 2)]
+    assert [(r["engine"], r["num_envs"], r["threads"], r["processes"]) for r in rows] == expected
     assert all(r["steps_per_s"] > 0 for r in rows)
     one_thread = rows[3]  # the twin's mj_step share is measured (inside the wall time), and bounds 2 threads
     assert 0.0 < one_thread["mj_step_fraction"] < 1.0
     assert one_thread["two_thread_bound"] == pytest.approx(1.0 / (1.0 - one_thread["mj_step_fraction"] / 2.0))
     assert 0.0 < rows[4]["mj_step_fraction"] < 2.0 and "two_thread_bound" not in rows[4]
+    assert "mj_step_fraction" not in rows[5]  # the worker processes' mj_step is not seen from here

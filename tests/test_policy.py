@@ -34,12 +34,13 @@ def test_policy_file_is_small_and_numpy():
 
 
 def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
-    # Rule: facts measured on the committed policy (docs/results.md, 2026-12-17 (late)): on the ideal
-    # engine it delivers fstc_case1 in members 0 and 1 by the project's definition (final path error
-    # 0.028 and 0.023 m <= 0.1 m), with an rms error of 0.811 m (bound 0.85: FSTC's 0.814, pose's
-    # 0.778). An untrained policy fails both (it starts 3.2 m off the path and never converges:
-    # rms 3.41 m). It ends 0.148-0.155 m short of the end point, at the 20 s when curve and scenario
-    # end, so at_end is not asserted. Retraining the policy means re-measuring this.
+    # Rule: facts measured on the committed policy (docs/results.md, 2026-12-18 (morning)): on the
+    # ideal engine and the scenario's paper set it delivers fstc_case1 in members 0 and 1 by the
+    # project's definition (final path error 0.038 and 0.038 m <= 0.1 m), with an rms error of
+    # 0.759 m (bound 0.85: FSTC's 0.814, pose's 0.778 on the physical set). An untrained policy
+    # fails both (it starts 3.2 m off the path and never converges: rms 3.41 m). It ends 0.118 m
+    # short of the end point, at the 20 s when curve and scenario end, so at_end is not asserted.
+    # Retraining the policy means re-measuring this.
     out = tmp_path / "case1.json"
     module = _evaluate_track()
     assert module.main([str(POLICY), "--scenario", str(CASE1), "--engine", "ideal", "--members", "2", "--json", str(out)]) == 0
@@ -91,6 +92,32 @@ def test_a_damaged_policy_is_named_not_the_scenario(change, needle, tmp_path, ca
         _evaluate_track().main([str(bad), "--scenario", str(CASE1)])
     err = capsys.readouterr().err.strip()
     assert exc.value.code == 2 and err.startswith(f"omnitwin: error: {bad}: (file): ") and needle in err and "\n" not in err
+
+
+def test_a_policy_in_velocity_units_is_divided_by_the_speed_limit():
+    """action_speed_m_s: the network's translation outputs are velocities in its units, so Track-v0's
+    action (scaled by the task's speed limit) is output x action_speed / speed limit, clipped; the
+    turn output is passed through; without it the outputs are the actions."""
+    _evaluate_track()
+    tp = sys.modules["track_policy"]  # examples/track_policy.py, as evaluate_track imports it
+    SPEED_LIMIT, NumpyPolicy, to_track_action = tp.SPEED_LIMIT, tp.NumpyPolicy, tp.to_track_action
+    obs = np.zeros((2, 14))
+    obs[:, SPEED_LIMIT] = [1.5, 6.0]
+    y = np.array([[1.0, -0.5, 0.25], [1.0, -0.5, 0.25]])
+    np.testing.assert_allclose(to_track_action(y, obs, 1.5), [[1.0, -0.5, 0.25], [0.25, -0.125, 0.25]])
+    np.testing.assert_allclose(to_track_action(y, obs, 3.0), [[1.0, -1.0, 0.25], [0.5, -0.25, 0.25]])  # clipped on the 1.5 m/s task
+    assert to_track_action(y, obs, None) is y
+    with np.load(POLICY, allow_pickle=False) as data:
+        arrays = {k: data[k] for k in data.files}
+    policy = NumpyPolicy(arrays)
+    raw = NumpyPolicy({k: v for k, v in arrays.items() if k != "action_speed_m_s"})
+    assert policy.action_speed_m_s == pytest.approx(1.5)  # the committed policy's unit
+    o = np.tile(np.linspace(-0.3, 0.3, 14), (2, 1))
+    o[:, SPEED_LIMIT] = [1.5, 6.0]
+    np.testing.assert_allclose(policy(o), to_track_action(raw(o), o, 1.5))
+    for bad in (0.0, -1.0, np.nan):
+        with pytest.raises(ValueError, match="action_speed_m_s"):
+            NumpyPolicy({**arrays, "action_speed_m_s": np.array(bad)})
 
 
 def test_a_file_that_is_no_policy_archive_exits_2(tmp_path, capsys):

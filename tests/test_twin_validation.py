@@ -18,11 +18,12 @@ from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.mujoco import parts
 from omnitwin.engines.mujoco.cache import compile_cached
 from omnitwin.engines.mujoco.plant import MujocoPlant
-from omnitwin.engines.mujoco.window import window_slots_needed
+from omnitwin.engines.mujoco.window import WINDOW_MARGIN_M, window_margin_m, window_slots_needed
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
-from omnitwin.model.params import PHYSICAL, ConveyorParams
+from omnitwin.model.params import PAPER, PHYSICAL, ConveyorParams, DriveLimits
 from omnitwin.scenario.load import load_scenario
+from omnitwin.sim.member import make_plant
 from omnitwin.sim.runner import run_scenario
 
 from .conftest import ROOT
@@ -135,12 +136,12 @@ def test_speed_kept_crossing_modules(dt):
 
 
 # --- window layout (big floors) ---------------------------------------------------------------
-def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0, mask_parked_slots: bool = True):
+def _drive_across(layout: str, steps: int = 150, yaw: float = 0.0, volts: float = 1.0, **options):
     floor = Floor(3.0, 1.0)
     pkg = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, yaw))
-    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, layout=layout, use_cache=False, mask_parked_slots=mask_parked_slots)
+    plant = MujocoPlant(floor, PHYSICAL, [pkg], [], 1e-3, layout=layout, use_cache=False, **options)
     plant.step(np.zeros(floor.n_wheels), 0.2)
-    voltages = floor.wheel_drive_xy @ np.array([1.0, 0.0])
+    voltages = floor.wheel_drive_xy @ np.array([volts, 0.0])
     wheels = floor.wheels_under(plant.package_poses(), pkg.size_xy[None])[0]
     start_in_steady_state(plant, voltages, noslip_steady_state(PHYSICAL, floor, wheels, voltages))
     used = 0
@@ -189,6 +190,41 @@ def test_window_contacts_come_from_active_slots_through_their_pairs():
         slot, pkg = idx.geom_slot[g].max(), idx.geom_package[g].max()
         assert slot >= 0 and pkg >= 0 and pool.active()[slot]
         assert idx.pkg_geom[pkg] in m.pair_geom1[idx.slot_pairs[slot]]
+
+
+def test_the_pool_is_sized_by_the_drives_top_speed():
+    """The run loop sizes the window's pool for POOL_SPEED_FACTOR x the drive's top rim speed over
+    one control step: the physical set's 1.5 m/s cap gives 3.4 cm contact reach + 1 cm safety +
+    1.9 cm motion, rounded up to 7 cm; without a cap (the paper set, or a cap too fast), the largest
+    margin; a short control period keeps room for SPLIT_SPEED_M_S over a physics step (2 cm at 2 ms)."""
+    assert window_margin_m(PHYSICAL, DriveLimits(), 0.01, 0.002) == pytest.approx(0.07)
+    assert window_margin_m(PHYSICAL, DriveLimits(max_rim_speed_m_per_s=1.0), 0.01, 0.002) == pytest.approx(0.07)  # 2 cm over a 2 ms physics step > 1.25 cm
+    assert window_margin_m(PHYSICAL, DriveLimits(max_rim_speed_m_per_s=0.5), 0.01, 0.001) == pytest.approx(0.06)
+    assert window_margin_m(PAPER, DriveLimits(), 0.01, 0.002) == WINDOW_MARGIN_M
+    assert window_margin_m(PAPER, DriveLimits(max_voltage_v=100.0), 0.01, 0.002) == WINDOW_MARGIN_M
+    assert window_margin_m(PHYSICAL, DriveLimits(), 0.002, 0.002) == pytest.approx(0.07)  # 2 cm at 10 m/s over 2 ms
+    scenario = load_scenario(ROOT / "scenarios/paper/four_packages.toml")
+    boxes = [p.body for p in scenario.packages]
+    plant = make_plant(scenario, PHYSICAL, {"use_cache": False})
+    try:
+        assert plant.n_slots == window_slots_needed(scenario.floor, boxes, 0.07) < window_slots_needed(scenario.floor, boxes)
+    finally:
+        plant.close()
+    for bad in (0.075, 0.04, 0.13, math.nan):
+        with pytest.raises(ValueError, match="window_margin_m"):
+            MujocoPlant(Floor(3.0, 1.0), PHYSICAL, [PACKAGE], [], layout="window", window_margin_m=bad, use_cache=False)
+
+
+def test_a_box_faster_than_its_pool_was_sized_for_still_matches_the_full_floor():
+    """A pool sized for 7 cm of reach (1.5 m/s: one update per 10 ms step up to 2.6 m/s) and a box
+    at about 3 m/s: the window updates several times per control step, and the motion is the full
+    floor's. Tolerance: round-off only, as in test_window_layout_matches_the_full_floor."""
+    full, _ = _drive_across("full", steps=30, volts=5.0)
+    window, used = _drive_across("window", steps=30, volts=5.0, window_margin_m=0.07)
+    assert window.slots.steps_per_update(window.package_velocities(), np.zeros(1), np.array([[0.8, 0.4]]), 0.01, 10) < 10
+    assert used <= window.n_slots == window_slots_needed(Floor(3.0, 1.0), [PACKAGE], 0.07)
+    np.testing.assert_allclose(window.package_poses(), full.package_poses(), atol=1e-6)
+    assert window.warning_count() == 0
 
 
 def test_window_pool_size_covers_a_rotated_package():

@@ -29,12 +29,13 @@ from omnitwin.analysis.bench_batch import ensemble_batching, full_floor_ratio, i
 from omnitwin.analysis.bench_twin import SideRun, limit_ratio, side_by_side
 from omnitwin.analysis.report import machine_info as platform_info
 from omnitwin.engines.mujoco import build
-from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.io.recording import RerunRecorder
 from omnitwin.model.geometry import BoxBody
 from omnitwin.model.params import parameter_set
 from omnitwin.scenario.schema import DEFAULT_BOX_SIZE_M, DEFAULT_MASS_KG, PackageSpec, Scenario
+from omnitwin.sim.batch import can_batch
 from omnitwin.sim.feed import lane_trajectory
+from omnitwin.sim.member import make_plant
 from omnitwin.sim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -67,17 +68,15 @@ def _percentiles(values: list[float]) -> dict:
 
 def build_times(scenario: Scenario, params, plant_options: dict) -> dict:
     """Cold build (fresh cache dir) and cached load of the twin's model, in seconds."""
-
-    bodies = [p.body for p in scenario.packages]
     old = os.environ.get("OMNITWIN_CACHE_DIR")
     with tempfile.TemporaryDirectory() as cache:
         os.environ["OMNITWIN_CACHE_DIR"] = cache
         try:
             t0 = time.perf_counter()
-            MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, **plant_options)
+            make_plant(scenario, params, plant_options).close()  # the run's own model (its window pool sized by the drive)
             cold = time.perf_counter() - t0
             t0 = time.perf_counter()
-            MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, **plant_options)
+            make_plant(scenario, params, plant_options).close()
             cached = time.perf_counter() - t0
         finally:
             if old is None:
@@ -143,16 +142,21 @@ def bench(
     scaling_options: dict | None = None,
     side_runs: Sequence[SideRun] = (),
     scenario_path: str | Path | None = None,
+    controller: str | None = None,
 ) -> dict:
     """Every figure of `omnitwin bench`; short_s [s] is the simulated time of the batch, concurrency,
     full-floor, side-by-side and scaling rows (each against its reference, measured in this run);
-    side_runs: other interpreters / code trees run on scenario_path beside this one (first row)."""
+    side_runs: other interpreters / code trees run on scenario_path beside this one (first row), on
+    the scenario's parameter set and with controller (the tracked packages', if given: it is already
+    applied to scenario)."""
 
     params = parameter_set(scenario.parameter_set)
     options = {"layout": layout}
     report: dict[str, Any] = {
         "machine": machine_info(),
         "scenario": scenario.name,
+        "parameter_set": scenario.parameter_set,
+        "controller": controller,
         "floor_m": [scenario.floor.width_m, scenario.floor.height_m],
         "modules": scenario.floor.n_modules,
         "motors": scenario.floor.n_wheels,
@@ -171,14 +175,17 @@ def bench(
     report["twin"]["limit_ratio"] = report["twin_limit"]["limit_ratio"]
     report["twin_limit_sleeping"] = limit_ratio(scenario, plant_options={"sleep_parked_slots": True})  # the lever, not the default
     short = scenario.with_overrides(duration_s=min(short_s, scenario.duration_s))
-    report["ideal_batch"] = ideal_batch_figures(short, members)
-    report["ensemble_batching"] = ensemble_batching(short, min(members, 32))
+    batched = can_batch(short)  # the ideal batch rows: not for a pose controller (it runs alone), a feed or the camera
+    report["ideal_batch"] = ideal_batch_figures(short, members) if batched else None
+    report["ensemble_batching"] = ensemble_batching(short, min(members, 32)) if batched else None
     report["twin_concurrent"] = twin_concurrent(short)
     report["full_floor_ratio"] = full_floor_ratio(scenario, min(short_s, 1.0, scenario.duration_s))
     report["integrator"] = integrator_before_after(short, params, options)
     if side_runs:
         here = SideRun("this tree, this python", sys.executable)
-        report["side_by_side"] = side_by_side(scenario_path or DEFAULT_SCENARIO, min(short_s, scenario.duration_s), [here, *side_runs])
+        duration = min(short_s, scenario.duration_s)
+        path = scenario_path or DEFAULT_SCENARIO
+        report["side_by_side"] = side_by_side(path, duration, [here, *side_runs], parameter_set=scenario.parameter_set, controller=controller or "")
     if with_scaling:
         report["scaling"] = scaling(scenario, min(short_s, scenario.duration_s), layout=layout, **(scaling_options or {}))
     if levers:
@@ -229,7 +236,8 @@ def format_report(r: dict) -> str:
     lines = [
         f"omnitwin bench  {r['machine']['date']}  {r['machine']['cpu']} ({r['machine']['cores']} cores), mujoco {r['machine']['mujoco']}",
         f"scenario {r['scenario']}: {r['floor_m'][0]:g} x {r['floor_m'][1]:g} m, {r['modules']} modules, {r['motors']} motors, {r['packages']} packages, "
-        f"{r['duration_s']:g} s, recording {'on' if r['recording'] else 'off'}, layout {r['layout']}",
+        f"{r['duration_s']:g} s, recording {'on' if r['recording'] else 'off'}, layout {r['layout']}, {r['parameter_set']} set, "
+        f"controllers {r['controller'] or 'of the scenario'}",
         f"model build: cold {r['build']['cold_s']:.2f} s, cached {r['build']['cached_s']:.3f} s",
         f"mujoco: {m['ms_per_physics_step']['median']:.3f} ms/step median, {m['ms_per_physics_step']['p95']:.3f} p95, "
         f"real-time factor {m['real_time_factor']:.2f} (loop only {m['loop_real_time_factor']:.2f})",
@@ -237,16 +245,18 @@ def format_report(r: dict) -> str:
         "python stages, ms per control step (median): " + ", ".join(f"{k} {v['median']:.3f}" for k, v in m["python_stage_ms_per_control_step"].items()),
         "mujoco stages, ms per physics step (mean): " + ", ".join(f"{k} {v:.3f}" for k, v in r["mujoco_stage_ms_per_step"].items() if v > 0),
     ]
-    b, c, f = r["ideal_batch"], r["twin_concurrent"], r["full_floor_ratio"]
-    lines.append(
-        f"ideal batch: {b['members']} members, aggregate real-time factor {b['aggregate_real_time_factor']:.1f} per core "
-        f"(single run beside it {b['single_real_time_factor']:.1f}: {b['speedup_per_member']:.1f}x per member)"
-    )
-    e = r["ensemble_batching"]
-    lines.append(
-        f"ensemble check, {e['members']} ideal members on one worker: batched {e['speedup']:.1f}x as fast as one at a time "
-        f"({e['batched_s']:.1f} s against {e['one_at_a_time_s']:.1f} s; same metrics: {e['same_metrics']})"
-    )
+    b, c, f, e = r["ideal_batch"], r["twin_concurrent"], r["full_floor_ratio"], r["ensemble_batching"]
+    if b is None or e is None:
+        lines.append("ideal batch and ensemble check: not measured (these controllers, a feed or the camera are not batched)")
+    else:
+        lines.append(
+            f"ideal batch: {b['members']} members, aggregate real-time factor {b['aggregate_real_time_factor']:.1f} per core "
+            f"(single run beside it {b['single_real_time_factor']:.1f}: {b['speedup_per_member']:.1f}x per member)"
+        )
+        lines.append(
+            f"ensemble check, {e['members']} ideal members on one worker: batched {e['speedup']:.1f}x as fast as one at a time "
+            f"({e['batched_s']:.1f} s against {e['one_at_a_time_s']:.1f} s; same metrics: {e['same_metrics']})"
+        )
     lines.append(f"twin members on {c['threads']} threads: {c['speedup']:.2f}x the sequential speed")
     lines.append(f"full floor in MuJoCo: {f['ratio']:.2f}x the window layout's ms per physics step")
     t = r["twin_limit"]

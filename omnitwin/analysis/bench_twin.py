@@ -111,6 +111,12 @@ import mujoco
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
 sc = load_scenario(sys.argv[1]).with_overrides(duration_s=float(sys.argv[2]))
+if sys.argv[3]:  # the parameter set, and the controller, the bench runs (omnitwin bench --params, --controller)
+    import dataclasses
+    sc = dataclasses.replace(sc, parameter_set=sys.argv[3])
+if sys.argv[4]:
+    from omnitwin.scenario.schema import with_controller
+    sc = with_controller(sc, sys.argv[4])
 run_scenario(sc.with_overrides(duration_s=0.1), "mujoco")  # the model into the cache, the code warm
 stages = {}
 t0, c0 = time.perf_counter(), time.process_time()
@@ -120,7 +126,8 @@ loop = sum(sum(v) for v in stages.values())
 steps = round(sc.duration_s / sc.physics_step_s)
 print(json.dumps({"mujoco": mujoco.__version__, "sim_s": float(r.t_s[-1]), "real_time_factor": float(r.t_s[-1]) / wall,
                   "loop_real_time_factor": float(r.t_s[-1]) / loop, "physics_ms_per_step": 1e3 * sum(stages["physics"]) / steps,
-                  "cpu_real_time_factor": float(r.t_s[-1]) / cpu}))
+                  "cpu_real_time_factor": float(r.t_s[-1]) / cpu, "parameter_set": sc.parameter_set,
+                  "controllers": sorted({p.controller for p in sc.packages if p.trajectory is not None})}))
 """
 
 
@@ -133,8 +140,11 @@ class SideRun:
     tree: str | None = None
 
 
-def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[SideRun], repeats: int = 2) -> dict:
-    """Each run's twin speed on the scenario file (duration_s simulated), in subprocesses, rows
+def side_by_side(
+    scenario_path: str | Path, duration_s: float, runs: Sequence[SideRun], repeats: int = 2, parameter_set: str = "", controller: str = ""
+) -> dict:
+    """Each run's twin speed on the scenario file (duration_s simulated; on parameter_set and with
+    every tracked package's controller switched to controller, where given), in subprocesses, rows
     interleaved ``repeats`` times; per row the best of its repeats, and its speed over the first row's,
     by wall time (loop only) and by the process's CPU time (robust on a shared, overloaded machine)."""
     here = str(Path(__file__).resolve().parents[2])
@@ -143,7 +153,11 @@ def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[Si
         for r in runs:
             env = {**os.environ, "PYTHONPATH": r.tree or here}
             out = subprocess.run(
-                [r.python, "-c", SIDE_BY_SIDE_SNIPPET, str(scenario_path), repr(duration_s)], env=env, capture_output=True, text=True, check=True
+                [r.python, "-c", SIDE_BY_SIDE_SNIPPET, str(scenario_path), repr(duration_s), parameter_set, controller],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
             )
             samples[r.label].append(json.loads(out.stdout.strip().splitlines()[-1]))
     rows = []
@@ -153,4 +167,4 @@ def side_by_side(scenario_path: str | Path, duration_s: float, runs: Sequence[Si
     for row in rows:
         row["speed_over_first"] = row["loop_real_time_factor"] / rows[0]["loop_real_time_factor"]
         row["cpu_speed_over_first"] = row["cpu_real_time_factor"] / rows[0]["cpu_real_time_factor"]
-    return {"scenario": str(scenario_path), "duration_s": duration_s, "rows": rows}
+    return {"scenario": str(scenario_path), "duration_s": duration_s, "parameter_set": parameter_set, "controller": controller, "rows": rows}

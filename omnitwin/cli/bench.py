@@ -12,8 +12,10 @@ from omnitwin.analysis.bench_twin import SideRun
 from omnitwin.cli.args import UsageError, floor_size, int_in_range, output_file, positive_float
 from omnitwin.io.atomic import write_json_atomic
 from omnitwin.model.floor import Floor
+from omnitwin.model.params import PARAMETER_SETS
 from omnitwin.scenario.limits import check_engine_limits, check_run_size
 from omnitwin.scenario.load import load_scenario
+from omnitwin.scenario.schema import SWITCHABLE_CONTROLLERS, with_controller
 
 # lanes 0.6 m apart at most on a 10 m floor: more would start overlapping
 _lane_count = int_in_range("--packages", 1, 16)
@@ -28,6 +30,8 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--packages", type=_lane_count, help="N packages on straight lanes instead of the scenario's")
     p.add_argument("--duration", type=positive_float("--duration"))
     p.add_argument("--layout", choices=("auto", "window", "full"), default="auto")
+    p.add_argument("--params", choices=sorted(PARAMETER_SETS), help="the parameter set (default: the scenario's)")
+    p.add_argument("--controller", choices=SWITCHABLE_CONTROLLERS, help="every tracked package's controller (default: the scenario's)")
     p.add_argument("--no-record", action="store_true")
     p.add_argument("--levers", action="store_true", help="also measure each speed lever alone")
     p.add_argument("--members", type=_members_arg, default=64, help="ideal batch size (default 64)")
@@ -79,6 +83,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         scenario = lane_packages_scenario(scenario, args.packages or len(scenario.packages))
     if args.duration is not None:
         scenario = scenario.with_overrides(duration_s=args.duration)
+    if args.params is not None:
+        scenario = replace(scenario, parameter_set=args.params)
+    if args.controller is not None:
+        scenario = with_controller(scenario, args.controller)
     side = [_side_run(text) for text in args.side_by_side]
     check_run_size(scenario)
     check_engine_limits(scenario, "mujoco")
@@ -94,6 +102,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         with_scaling=args.scaling,
         side_runs=side,
         scenario_path=args.scenario,
+        controller=args.controller,
     )
     print(format_report(report))
     if args.json:

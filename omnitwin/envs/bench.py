@@ -1,6 +1,11 @@
 """Throughput of the environments (``omnitwin bench --envs``): env steps per second of the native
 VectorEnv, measured, never asserted. Steps of random actions in [-1, 1]^3 after a reset and a
-few warm-up steps; autoresets count as steps (their cost is part of learning's)."""
+few warm-up steps; autoresets count as steps (their cost is part of learning's).
+
+A row with ``processes`` > 1 is Gymnasium's own ``AsyncVectorEnv`` over single Track-v0 envs, one
+worker process per env (``vectorization_mode="async"``): on the twin, only ``mj_step`` releases the
+GIL, so threads are bounded by its share of the time (``two_thread_bound``), and processes are how
+a twin's envs use more than one core."""
 
 from __future__ import annotations
 
@@ -13,8 +18,9 @@ import numpy as np
 
 from omnitwin.envs.vector import TrackVectorEnv
 
-# (engine, num_envs, threads): the ideal VectorEnv at 1, 64 and 1,024 envs, the twin at 1 and 2 threads
-DEFAULT_ROWS = (("ideal", 1, 1), ("ideal", 64, 1), ("ideal", 1024, 1), ("mujoco", 2, 1), ("mujoco", 2, 2))
+# (engine, num_envs, threads, processes): the ideal VectorEnv at 1, 64 and 1,024 envs, the twin at 1
+# and 2 threads, and the twin's 2 envs in 2 worker processes (Gymnasium's AsyncVectorEnv)
+DEFAULT_ROWS = (("ideal", 1, 1, 1), ("ideal", 64, 1, 1), ("ideal", 1024, 1, 1), ("mujoco", 2, 1, 1), ("mujoco", 2, 2, 1), ("mujoco", 2, 1, 2))
 WARMUP_STEPS = 3
 
 
@@ -29,11 +35,14 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0) -> dict:
-    """One row: {engine, num_envs, threads, steps_per_s} and the wall time it took. A twin row also
-    has mj_step_fraction, the share of the wall time its members spent inside mj_step (summed
-    over members), and, at 1 thread, two_thread_bound: Amdahl's bound on 2 threads' speed-up,
-    1 / ((1 - f) + f / 2), as only mj_step releases the GIL."""
+def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0, processes: int = 1) -> dict:
+    """One row: {engine, num_envs, threads, processes, steps_per_s} and the wall time it took. A
+    native twin row also has mj_step_fraction, the share of the wall time its members spent
+    inside mj_step (summed over members), and, at 1 thread, two_thread_bound: Amdahl's bound on 2
+    threads' speed-up, 1 / ((1 - f) + f / 2), as only mj_step releases the GIL. processes > 1:
+    the module docstring (one process per env; num_envs must equal processes)."""
+    if processes > 1:
+        return _measure_async(engine, num_envs, processes, vector_steps, seed)
     env = TrackVectorEnv(num_envs=num_envs, engine=engine, threads=threads)
     rng = np.random.default_rng(seed)
     closed: list[float] = []  # mj_step time of the plants that autoresets replaced [s]
@@ -53,7 +62,8 @@ def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: i
     finally:
         env.close()
     rate = num_envs * vector_steps / wall
-    row: dict[str, object] = {"engine": engine, "num_envs": num_envs, "threads": threads, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+    row: dict[str, object] = {"engine": engine, "num_envs": num_envs, "threads": threads, "processes": 1}
+    row.update(steps_per_s=rate, vector_steps=vector_steps, wall_s=wall)
     if engine == "mujoco":
         fraction = stepped / wall
         row["mj_step_fraction"] = fraction
@@ -62,9 +72,32 @@ def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: i
     return row
 
 
-def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int], ...] = DEFAULT_ROWS) -> dict:
+def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int, seed: int) -> dict:
+    """A row of Gymnasium's AsyncVectorEnv: one worker process per single Track-v0 env, the same
+    random actions and warm-up as a native row."""
+    import gymnasium as gym  # noqa: PLC0415  (the [envs] extra, as TrackVectorEnv's)
+
+    if num_envs != processes:
+        raise ValueError(f"an AsyncVectorEnv row runs one process per env: num_envs {num_envs}, processes {processes}")
+    env = gym.make_vec("omnitwin/Track-v0", num_envs=num_envs, vectorization_mode="async", engine=engine)
+    rng = np.random.default_rng(seed)
+    try:
+        env.reset(seed=seed)
+        for _ in range(WARMUP_STEPS):
+            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+        start = time.perf_counter()
+        for _ in range(vector_steps):
+            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+        wall = time.perf_counter() - start
+    finally:
+        env.close()
+    rate = num_envs * vector_steps / wall
+    return {"engine": engine, "num_envs": num_envs, "threads": 1, "processes": processes, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+
+
+def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int, int], ...] = DEFAULT_ROWS) -> dict:
     """The rows, with when and where they were measured (the load average: a shared machine shows)."""
-    out = [measure(engine, n, threads, vector_steps) for engine, n, threads in rows]
+    out = [measure(engine, n, threads, vector_steps, processes=processes) for engine, n, threads, processes in rows]
     return {
         "envs": {
             "rows": out,
@@ -80,7 +113,7 @@ def format_rows(report: dict) -> str:
     envs = report["envs"]
     lines = [f"env throughput ({envs['date_utc']}, {envs['cpu']}, load average {envs['load_average_after'][0]:.1f})"]
     for r in envs["rows"]:
-        line = f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  {r['steps_per_s']:>10.0f} env steps/s"
+        line = f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  processes {r['processes']}  {r['steps_per_s']:>10.0f} env steps/s"
         if "mj_step_fraction" in r:
             line += f"  (in mj_step {100 * r['mj_step_fraction']:.0f} %"
             line += f"; 2 threads can give at most {r['two_thread_bound']:.2f}x)" if "two_thread_bound" in r else ")"

@@ -141,6 +141,23 @@ class DriveLimits:
         return self.max_voltage_v > 0 or self.max_rim_speed_m_per_s > 0 or self.max_rim_accel_m_per_s2 > 0
 
 
+def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
+    """The tighter of two limit sets, field by field (0 = no limit)."""
+
+    def tighter(x: float, y: float) -> float:
+        return min(v for v in (x, y) if v > 0) if (x > 0 or y > 0) else 0.0
+
+    return DriveLimits(*(tighter(getattr(a, f), getattr(b, f)) for f in ("max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2")))
+
+
+def voltage_cap_v(limits: DriveLimits, rim_speed_per_volt_m_per_s: float) -> float:
+    """The largest voltage [V] the limits let through: the voltage cap, or the rim-speed cap's no-load
+    voltage, the tighter (inf: neither is set)."""
+    k_v = rim_speed_per_volt_m_per_s
+    caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / k_v if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]
+    return min(caps) if caps else math.inf
+
+
 CONTACT_SETS = ("default", "low_damping")
 
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 from omnitwin.engines.mujoco.cache import model_bodies
 from omnitwin.engines.mujoco.plant import FULL_LAYOUT_MAX_MODULES
-from omnitwin.engines.mujoco.window import window_slots_needed
+from omnitwin.engines.mujoco.window import WINDOW_MARGIN_M, window_margin_m, window_slots_needed
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams, parameter_set
@@ -48,7 +48,9 @@ def check_engine_limits(scenario: Scenario, engine: str) -> None:
     if engine not in ENGINES:
         raise ScenarioError(scenario.path, "(engine)", f"unknown engine {engine!r}; valid: {', '.join(ENGINES)}")
     if engine == "mujoco":
-        bodies = twin_bodies(scenario.floor, parameter_set(scenario.parameter_set), [p.body for p in scenario.packages], len(scenario.obstacles))
+        params = parameter_set(scenario.parameter_set)
+        margin = window_margin_m(params, scenario.limits, scenario.control_period_s, scenario.physics_step_s)  # the run's pool (sim/member.make_plant)
+        bodies = twin_bodies(scenario.floor, params, [p.body for p in scenario.packages], len(scenario.obstacles), margin_m=margin)
         if bodies > MUJOCO_MAX_BODIES:
             key = "floor" if scenario.floor.n_modules <= FULL_LAYOUT_MAX_MODULES else "packages"
             raise ScenarioError(scenario.path, key, f"the twin's model would have {bodies:,} bodies; at most {MUJOCO_MAX_BODIES:,} (smaller boxes or floor)")
@@ -60,9 +62,18 @@ def check_engine_limits(scenario: Scenario, engine: str) -> None:
         )
 
 
-def twin_bodies(floor: Floor, params: ConveyorParams, packages: Sequence[BoxBody], n_obstacles: int, n_slots: int | None = None, layout: str = "auto") -> int:
+def twin_bodies(
+    floor: Floor,
+    params: ConveyorParams,
+    packages: Sequence[BoxBody],
+    n_obstacles: int,
+    n_slots: int | None = None,
+    layout: str = "auto",
+    margin_m: float = WINDOW_MARGIN_M,
+) -> int:
     """Bodies of the twin's model of this floor, in the layout the MuJoCo plant picks ("auto": the
-    full floor up to FULL_LAYOUT_MAX_MODULES modules, else a window as large as the boxes need)."""
+    full floor up to FULL_LAYOUT_MAX_MODULES modules, else a window as large as the boxes need, its
+    pool sized for margin_m)."""
     window = layout == "window" or (layout == "auto" and floor.n_modules > FULL_LAYOUT_MAX_MODULES)
-    slots = (n_slots if n_slots is not None else window_slots_needed(floor, packages)) if window else None
+    slots = (n_slots if n_slots is not None else window_slots_needed(floor, packages, margin_m)) if window else None
     return model_bodies(floor, params, len(packages) + n_obstacles, slots)

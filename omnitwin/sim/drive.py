@@ -19,16 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.model.params import DriveLimits
+from omnitwin.model.params import DriveLimits, combine_limits, voltage_cap_v
 
-
-def combine_limits(a: DriveLimits, b: DriveLimits) -> DriveLimits:
-    """The tighter of two limit sets, field by field (0 = no limit)."""
-
-    def tighter(x: float, y: float) -> float:
-        return min(v for v in (x, y) if v > 0) if (x > 0 or y > 0) else 0.0
-
-    return DriveLimits(*(tighter(getattr(a, f), getattr(b, f)) for f in ("max_voltage_v", "max_rim_speed_m_per_s", "max_rim_accel_m_per_s2")))
+__all__ = ["Drive", "combine_limits", "voltage_cap_v"]  # the limits' arithmetic lives with DriveLimits (model/params.py)
 
 
 class Drive:
@@ -39,8 +32,7 @@ class Drive:
     ) -> None:
         self.limits = limits
         k_v = rim_speed_per_volt_m_per_s
-        caps = [c for c in (limits.max_voltage_v, limits.max_rim_speed_m_per_s / k_v if limits.max_rim_speed_m_per_s > 0 else 0.0) if c > 0]
-        self.cap_v = min(caps) if caps else np.inf
+        self.cap_v = voltage_cap_v(limits, k_v)
         self.max_step_v = limits.max_rim_accel_m_per_s2 / k_v * control_period_s if limits.max_rim_accel_m_per_s2 > 0 else np.inf
         self.previous = np.zeros(n_wheels)
         self.cut = None if faults is None or not faults.any else (faults.dead | faults.seized)

@@ -13,6 +13,7 @@ from controllers.conveyor import ControlOutput
 from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.mujoco.window import window_margin_m
 from omnitwin.engines.plant import Plant
 from omnitwin.model.params import ConveyorParams
 from omnitwin.scenario.members import camera_rng
@@ -37,11 +38,13 @@ from omnitwin.sim.sensing import make_camera
 
 
 def make_plant(scenario: Scenario, params: ConveyorParams, options: dict | None = None, faults: WheelFaults | None = None) -> MujocoPlant:
-    """The twin's plant for one member. options: layout, use_cache (benchmark levers). The ideal
+    """The twin's plant for one member, its window's pool sized by the drive's top rim speed
+    (window_margin_m). options: layout, use_cache, window_margin_m (benchmark levers). The ideal
     engine's members share one IdealPlant, which :class:`Simulation` builds."""
     faults = wheel_faults(scenario) if faults is None else faults
     bodies = [p.body for p in scenario.packages]
-    return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **(options or {}))
+    options = {"window_margin_m": window_margin_m(params, scenario.limits, scenario.control_period_s, scenario.physics_step_s), **(options or {})}
+    return MujocoPlant(scenario.floor, params, bodies, list(scenario.obstacles), scenario.physics_step_s, faults=faults, **options)
 
 
 def ideal_plant(scenarios: Sequence[Scenario], params: Sequence[ConveyorParams]) -> IdealPlant:

@@ -56,7 +56,7 @@ from omnitwin.engines.freewheel import FreeWheels
 from omnitwin.engines.mujoco import build, diagnostics, names, parts
 from omnitwin.engines.mujoco.cache import compile_cached
 from omnitwin.engines.mujoco.unloaded import MatchedFreeWheels, one_step_map
-from omnitwin.engines.mujoco.window import SlotPool, WheelState, contact_reach_m, window_slots_needed
+from omnitwin.engines.mujoco.window import WINDOW_MARGIN_M, SlotPool, WheelState, check_window_margin, contact_reach_m, window_slots_needed
 from omnitwin.engines.plant import BoxBody, whole_steps
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams
@@ -85,7 +85,10 @@ class MujocoPlant:
     poses; obstacles: static boxes; physics_dt_s: MuJoCo time step [s] (1 ms default; validated up to
     ``build.MAX_PHYSICS_STEP_S`` = 2 ms, see ``omnitwin validate``); faults: dead / seized
     wheels; layout: "full", "window" or "auto" (module docstring); n_slots: window pool size
-    (default :func:`omnitwin.engines.mujoco.window.window_slots_needed`); mask_parked_slots: point
+    (default :func:`omnitwin.engines.mujoco.window.window_slots_needed` at window_margin_m);
+    window_margin_m: the reach beyond a footprint the pool is sized for [m] (at most, and by
+    default, ``window.WINDOW_MARGIN_M``; the run loop sizes it by the drive's top speed:
+    ``window.window_margin_m``); mask_parked_slots: point
     parked slots' package-roller pairs at the sink geom; sleep_parked_slots: let parked window
     slots sleep (MuJoCo's sleeping islands; each fall-asleep re-solves the step, which moves the
     window off the full layout by ~0.4 mm in 2.6 s, so it is off; docs/validation.md);
@@ -106,6 +109,7 @@ class MujocoPlant:
         faults: WheelFaults | None = None,
         layout: str = "auto",
         n_slots: int | None = None,
+        window_margin_m: float = WINDOW_MARGIN_M,
         mask_parked_slots: bool = True,
         sleep_parked_slots: bool = False,
         fixed_window: Sequence[np.ndarray] | None = None,
@@ -118,18 +122,15 @@ class MujocoPlant:
             raise ValueError(f"layout must be 'auto', 'full' or 'window', got {layout!r}")
         if layout == "auto":
             layout = "full" if floor.n_modules <= FULL_LAYOUT_MAX_MODULES else "window"
-        self.layout = layout
-        self.floor = floor
-        self.params = params
-        self.packages = list(packages)
-        self.obstacles = list(obstacles)
-        self.physics_dt_s = float(physics_dt_s)
+        self.layout, self.floor, self.params = layout, floor, params
+        self.packages, self.obstacles, self.physics_dt_s = list(packages), list(obstacles), float(physics_dt_s)
         self.faults = faults or WheelFaults.none(floor.n_wheels)
         if self.faults.dead.shape != (floor.n_wheels,) or self.faults.seized.shape != (floor.n_wheels,):
             raise ValueError(f"faults must cover the floor's {floor.n_wheels} wheels")
         window = layout == "window"
+        window_margin_m = check_window_margin(params, window_margin_m)
         if window:
-            n_slots = window_slots_needed(floor, self.packages) if n_slots is None else int(n_slots)
+            n_slots = window_slots_needed(floor, self.packages, window_margin_m) if n_slots is None else int(n_slots)
             prefixes = [names.slot_prefix(p) for p in range(n_slots)]
         else:
             prefixes = [names.module_prefix(k) for k in range(floor.n_modules)]
@@ -168,6 +169,7 @@ class MujocoPlant:
             reach_m=contact_reach_m(params),
             window=window,
             mask_parked=mask_parked_slots,
+            margin_m=window_margin_m,
         )
         self._update_parking()
         if window:

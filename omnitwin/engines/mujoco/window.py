@@ -29,12 +29,23 @@ from omnitwin.engines.mujoco.build import slot_parking_xyz
 from omnitwin.engines.mujoco.names import ModelIndex
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
-from omnitwin.model.params import ConveyorParams, ModuleGeometry
+from omnitwin.model.params import ConveyorParams, DriveLimits, ModuleGeometry, combine_limits, voltage_cap_v
 
-# Window reach beyond a package footprint that the pool is sized for [m]: a roller touches a
-# package up to contact_reach_m (3.4 cm) from its wheel centre, and a package at 7 m/s moves 0.07 m
-# in a 10 ms control step (a faster box gets several window updates in a step: steps_per_update).
+# Window reach beyond a package footprint that the pool is sized for [m], at most (the drive's top
+# speed sets less: window_margin_m): a roller touches a package up to contact_reach_m (3.4 cm) from
+# its wheel centre, and a package at 7 m/s moves 0.07 m in a 10 ms control step (a faster box gets
+# several window updates in a step: steps_per_update).
 WINDOW_MARGIN_M = 0.12
+# The pool is sized for a box moving up to this times the drive's top rim speed: with three drive
+# directions 60 deg apart, one of them has |d_k . v| >= cos 30 deg |v|, so a box the rollers carry
+# without slip translates at most 1.155x the rim speed. The window's reach also counts spin (spin x
+# half-diagonal: up to about 4x the rim speed for a spinning 0.8 x 0.4 m box) and a box pushed by
+# another: such a box is still simulated exactly, the window then updates several times per
+# control step (steps_per_update).
+POOL_SPEED_FACTOR = 1.25
+# The margin also leaves room for a box this fast over one physics step: faster than that, one
+# physics step would carry it beyond the window, and the run stops (step_reach_m).
+SPLIT_SPEED_M_S = 10.0
 # Added to every step's reach [m]: a tilted box's footprint, and round-off at the edge.
 WINDOW_SAFETY_M = 0.01
 # The reach of a step is rounded up to this [m], so the footprint index keeps a few sizes only.
@@ -57,6 +68,32 @@ def contact_reach_m(params: ConveyorParams) -> float:
     drive direction, a row's offset (width / 4) plus the roller radius along the axle."""
     w = params.wheel
     return math.hypot(w.radius_m, 0.25 * w.width_m + w.roller_radius_m)
+
+
+def window_margin_m(params: ConveyorParams, limits: DriveLimits, control_period_s: float, physics_step_s: float) -> float:
+    """The reach beyond a footprint that a pool is sized for [m]: the contact reach, the safety,
+    and the larger of a control step's motion at POOL_SPEED_FACTOR x the drive's top rim speed (the
+    parameter set's drive limits tightened by ``limits``) and a physics step's at SPLIT_SPEED_M_S,
+    rounded up to REACH_QUANTUM_M; at most WINDOW_MARGIN_M, which is also the margin of a drive
+    without a speed cap."""
+    k_v = params.rim_speed_per_volt_m_per_s
+    top_rim_speed = k_v * voltage_cap_v(combine_limits(limits, params.drive), k_v)
+    motion = max(POOL_SPEED_FACTOR * top_rim_speed * control_period_s, SPLIT_SPEED_M_S * physics_step_s)
+    if not math.isfinite(motion):
+        return WINDOW_MARGIN_M
+    reach = contact_reach_m(params) + WINDOW_SAFETY_M + motion
+    return min(WINDOW_MARGIN_M, REACH_QUANTUM_M * math.ceil(reach / REACH_QUANTUM_M - 1e-9))
+
+
+def check_window_margin(params: ConveyorParams, margin_m: float) -> float:
+    """margin_m [m] if a pool can be sized for it: a whole number of REACH_QUANTUM_M (a step's
+    rounded reach then never exceeds it), above the contact reach and safety, at most
+    WINDOW_MARGIN_M; else a ValueError."""
+    smallest = contact_reach_m(params) + WINDOW_SAFETY_M
+    whole = math.isfinite(margin_m) and abs(margin_m / REACH_QUANTUM_M - round(margin_m / REACH_QUANTUM_M)) < 1e-9
+    if not (whole and smallest < margin_m <= WINDOW_MARGIN_M + 1e-12):
+        raise ValueError(f"window_margin_m must be a whole number of {REACH_QUANTUM_M:g} m in ({smallest:.3f}, {WINDOW_MARGIN_M:g}] m, got {margin_m!r}")
+    return float(margin_m)
 
 
 # Above this many wheels under one footprint no window fits the twin's body cap (17 bodies a slot,
@@ -146,6 +183,7 @@ class SlotPool:
         reach_m: float,
         window: bool,
         mask_parked: bool,
+        margin_m: float = WINDOW_MARGIN_M,
     ) -> None:
         self.model, self.data, self.idx, self.floor, self.faults, self.state = model, data, idx, floor, faults, state
         self.voltage_scale = voltage_scale
@@ -157,6 +195,7 @@ class SlotPool:
         self._gear = model.actuator_gear[:, 0].copy()
         self._axle_damping = axle_damping
         self._reach_m = reach_m
+        self._margin_m = margin_m  # the reach the pool was sized for (window_slots_needed)
         self._mask_parked = mask_parked
         if window:
             # a hub's parked pose as compiled; on floor wheel w it is turned by w's axle angle th
@@ -202,11 +241,11 @@ class SlotPool:
 
     def steps_per_update(self, velocities: np.ndarray, spin_rad_s: np.ndarray, size_xy: np.ndarray, duration_s: float, steps: int) -> int:
         """How many of the next ``steps`` physics steps (duration_s [s] in all) one window update may
-        cover: all of them when no package moves more than the margin allows in duration_s (any box
-        slower than about 7.6 m/s in a 10 ms step), else as many as keep every package within it, at
+        cover: all of them when no package moves more than the pool's margin allows in duration_s (at
+        the largest margin, any box slower than about 7.6 m/s in a 10 ms step), else as many as keep every package within it, at
         least 1 (a box faster than that in one physics step stops the run at the update)."""
         motion = self._motion_m(velocities, spin_rad_s, size_xy, duration_s)
-        allowed = WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M
+        allowed = self._margin_m - self._reach_m - WINDOW_SAFETY_M
         if not len(motion) or np.max(motion) <= allowed:
             return steps
         return int(max(1, min(steps, math.floor(allowed / (np.max(motion) / steps)))))
@@ -215,7 +254,7 @@ class SlotPool:
         """(n,) how far beyond its footprint each package can touch a wheel centre during the next
         duration_s [s]: contact reach + motion (speed + spin x half-diagonal) + safety, rounded up."""
         motion = self._motion_m(velocities, spin_rad_s, size_xy, duration_s)
-        if len(motion) and np.max(motion) > WINDOW_MARGIN_M - self._reach_m - WINDOW_SAFETY_M:
+        if len(motion) and np.max(motion) > self._margin_m - self._reach_m - WINDOW_SAFETY_M:
             raise RuntimeError(f"a package moves {np.max(motion):.3f} m in one step: more than the window margin allows")
         reach = self._reach_m + motion + WINDOW_SAFETY_M
         return REACH_QUANTUM_M * np.ceil(reach / REACH_QUANTUM_M - 1e-9)
