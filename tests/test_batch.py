@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from omnitwin.analysis.bench import bench, lane_packages_scenario
+from omnitwin.analysis.bench import bench, format_report, lane_packages_scenario
 from omnitwin.analysis.bench_batch import lane_grid_scenario
 from omnitwin.analysis.bench_twin import SideRun, side_by_side
 from omnitwin.cli.main import main
@@ -117,6 +117,16 @@ def test_side_by_side_runs_the_parameter_set_and_controller_asked_for() -> None:
     assert (out["rows"][0]["parameter_set"], out["rows"][0]["controllers"]) == ("physical", ["pose"])
     plain = side_by_side(path, 0.05, [SideRun("here", sys.executable)], repeats=1)
     assert (plain["rows"][0]["parameter_set"], plain["rows"][0]["controllers"]) == ("paper", ["fstc"])
+
+
+def test_a_report_without_batch_rows_is_printed(capsys) -> None:
+    """A pose controller's bench has no ideal batch rows (it runs alone): the committed main-job run."""
+    report = json.loads((ROOT / "docs" / "bench" / "issue22_main_job_2026-12-18.json").read_text())
+    assert report["ideal_batch"] is None and report["ensemble_batching"] is None
+    text = format_report(report)
+    assert "ideal batch and ensemble check: not measured" in text and "physical set, controllers pose" in text
+    assert main(["bench", "--envs", "--controller", "pose"]) == 2
+    assert "--envs" in capsys.readouterr().err
 
 
 def test_lane_grid_puts_two_lanes_per_row_when_rows_would_touch() -> None:

@@ -81,20 +81,22 @@ def _vector_equals_sync(
     number of episodes that ended (so autoreset was exercised)."""
     native = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode="vector_entry_point", engine=engine, threads=threads, autoreset_mode=mode, **kwargs)
     sync = gym.make_vec(TRACK_ID, num_envs=n, vectorization_mode=vectorization, vector_kwargs={"autoreset_mode": mode}, engine=engine, **kwargs)
-    assert native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"] == mode
-    rng = np.random.default_rng(0)
-    a, b = native.reset(seed=11), sync.reset(seed=11)
-    assert np.array_equal(a[0], b[0])
-    ended = 0
-    for _ in range(steps):
-        act = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
-        a, b = native.step(act), sync.step(act)
-        for x, y in zip(a[:4], b[:4], strict=True):
-            assert np.array_equal(x, y)
-        assert _same_info(a[4], b[4]), (a[4], b[4])
-        ended += int(np.sum(a[2] | a[3]))
-    native.close()
-    sync.close()
+    try:
+        assert native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"] == mode
+        rng = np.random.default_rng(0)
+        a, b = native.reset(seed=11), sync.reset(seed=11)
+        assert np.array_equal(a[0], b[0])
+        ended = 0
+        for _ in range(steps):
+            act = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+            a, b = native.step(act), sync.step(act)
+            for x, y in zip(a[:4], b[:4], strict=True):
+                assert np.array_equal(x, y)
+            assert _same_info(a[4], b[4]), (a[4], b[4])
+            ended += int(np.sum(a[2] | a[3]))
+    finally:  # an async env's workers end even when a check fails
+        native.close()
+        sync.close(**({"terminate": True} if vectorization == "async" else {}))
     return ended
 
 

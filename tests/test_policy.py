@@ -37,7 +37,7 @@ def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
     # Rule: facts measured on the committed policy (docs/results.md, 2026-12-18 (morning)): on the
     # ideal engine and the scenario's paper set it delivers fstc_case1 in members 0 and 1 by the
     # project's definition (final path error 0.038 and 0.038 m <= 0.1 m), with an rms error of
-    # 0.759 m (bound 0.85: FSTC's 0.814, pose's 0.778 on the physical set). An untrained policy
+    # 0.759 m (bound 0.85: 1.11x pose's 0.764 on this set; FSTC's is 0.460). An untrained policy
     # fails both (it starts 3.2 m off the path and never converges: rms 3.41 m). It ends 0.118 m
     # short of the end point, at the 20 s when curve and scenario end, so at_end is not asserted.
     # Retraining the policy means re-measuring this.

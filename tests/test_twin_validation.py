@@ -194,9 +194,14 @@ def test_window_contacts_come_from_active_slots_through_their_pairs():
 
 def test_the_pool_is_sized_by_the_drives_top_speed():
     """The run loop sizes the window's pool for POOL_SPEED_FACTOR x the drive's top rim speed over
-    one control step: the physical set's 1.5 m/s cap gives 3.4 cm contact reach + 1 cm safety +
-    1.9 cm motion, rounded up to 7 cm; without a cap (the paper set, or a cap too fast), the largest
-    margin; a short control period keeps room for SPLIT_SPEED_M_S over a physics step (2 cm at 2 ms)."""
+    one control step: with a 1 ms physics step, the physical set's 1.5 m/s cap gives 3.4 cm contact
+    reach + 1 cm safety + 1.9 cm motion, rounded up to 7 cm (without the speed term: 6 cm); without
+    a cap (the paper set, or a cap too fast), the largest margin; room is kept for SPLIT_SPEED_M_S
+    over a physics step (2 cm at 2 ms, which then decides)."""
+    assert window_margin_m(PHYSICAL, DriveLimits(), 0.01, 0.001) == pytest.approx(0.07)
+    assert window_margin_m(PAPER, DriveLimits(max_rim_speed_m_per_s=2.4), 0.01, 0.001) == pytest.approx(
+        0.08
+    )  # 3 cm of motion (limits only tighten a set's own)
     assert window_margin_m(PHYSICAL, DriveLimits(), 0.01, 0.002) == pytest.approx(0.07)
     assert window_margin_m(PHYSICAL, DriveLimits(max_rim_speed_m_per_s=1.0), 0.01, 0.002) == pytest.approx(0.07)  # 2 cm over a 2 ms physics step > 1.25 cm
     assert window_margin_m(PHYSICAL, DriveLimits(max_rim_speed_m_per_s=0.5), 0.01, 0.001) == pytest.approx(0.06)

@@ -103,8 +103,10 @@ def limit_ratio(
     }
 
 
-# Runs in the subprocess of each side-by-side row: only load_scenario, run_scenario(stage_times_s)
-# and the result's t_s, which every code tree since round 1 has.
+# Runs in the subprocess of each side-by-side row: load_scenario, run_scenario(stage_times_s), the
+# result's t_s and the scenario's parameter_set, packages' controller and trajectory, which every
+# code tree since round 1 has; with a controller (bench --controller), also
+# omnitwin.scenario.schema.with_controller, which trees since 93b7a72 have.
 SIDE_BY_SIDE_SNIPPET = """
 import json, sys, time
 import mujoco

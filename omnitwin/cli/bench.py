@@ -75,6 +75,8 @@ def _side_run(text: str) -> SideRun:
 
 def cmd_bench(args: argparse.Namespace) -> int:
     if args.envs:
+        if args.params is not None or args.controller is not None:
+            raise UsageError("--params and --controller set the twin's scenario run; --envs measures Track-v0's own tasks")
         return cmd_bench_envs(args)
     scenario = load_scenario(args.scenario)
     if args.floor is not None:

@@ -89,8 +89,10 @@ def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int
         for _ in range(vector_steps):
             env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
         wall = time.perf_counter() - start
-    finally:
-        env.close()
+    except BaseException:  # an interrupt mid-step: a graceful close would wait on the workers' pipes for ever
+        env.close(terminate=True)
+        raise
+    env.close()
     rate = num_envs * vector_steps / wall
     return {"engine": engine, "num_envs": num_envs, "threads": 1, "processes": processes, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
 
