@@ -9,9 +9,10 @@ import numpy as np
 
 from omnitwin.analysis.validate_probes import noslip_speed_cap, noslip_steady_state, start_in_steady_state
 from omnitwin.engines.mujoco.plant import MujocoPlant
+from omnitwin.engines.mujoco.window import window_margin_m
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
-from omnitwin.model.params import ConveyorParams
+from omnitwin.model.params import ConveyorParams, DriveLimits
 
 TRANSFER_FLOOR = Floor(3.0, 1.0)  # 34 modules in a strip
 TRANSFER_PACKAGE = BoxBody("box", 0.8, 0.4, 0.2, 2.0, (0.6, 0.47, 0.0))
@@ -62,11 +63,12 @@ def _turning_voltages(floor: Floor, scale_v: float, t_s: float) -> np.ndarray:
 
 
 def window_vs_full(params: ConveyorParams, step_s: float) -> dict:
-    """The same open-loop run in both layouts: box from rest, heading swinging +-LAYOUT_TURN_RAD,
+    """The same open-loop run in both layouts (the window's pool sized as a run's): box from rest, heading swinging +-LAYOUT_TURN_RAD,
     until it has travelled LAYOUT_PATH_M: worst difference of the package poses [m] (position)
     and [rad] (yaw), wheel speeds [rad/s] at the end, path length [m]."""
     floor, pkg = LAYOUT_FLOOR, LAYOUT_PACKAGE
-    plants = [MujocoPlant(floor, params, [pkg], [], step_s, layout=layout) for layout in ("full", "window")]
+    margin = window_margin_m(params, DriveLimits(), LAYOUT_CONTROL_S, step_s)  # the pool a run on this set gets (sim/member.make_plant)
+    plants = [MujocoPlant(floor, params, [pkg], [], step_s, layout=layout, window_margin_m=margin) for layout in ("full", "window")]
     wheels = floor.wheels_under(np.array([pkg.start_xyyaw]), pkg.size_xy[None])[0]
     unit = floor.wheel_drive_xy @ np.array([1.0, 0.0])
     speed = min(LAYOUT_SPEED_M_S, noslip_speed_cap(params, LAYOUT_TRACTION_FRACTION))

@@ -34,7 +34,7 @@ from controllers.differentiator import FilteredDifferentiator
 from controllers.traction import GRAVITY_M_PER_S2
 from omnitwin.envs.record import EpisodeRecording
 from omnitwin.model.geometry import rectangle_clearance, rectangle_corners
-from omnitwin.model.params import parameter_set
+from omnitwin.model.params import DriveLimits, parameter_set, voltage_cap_v
 from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.expect import DELIVERY_TOLERANCE_M
 from omnitwin.scenario.schema import Scenario
@@ -85,11 +85,10 @@ def from_frame(v: np.ndarray, heading: np.ndarray) -> np.ndarray:
     return to_frame(v, -heading)
 
 
-def action_voltage_cap_v(max_voltage_v: float, max_rim_speed_m_per_s: float, k_v: float) -> float:
-    """The voltage an action of 1 stands for [V]: the drive's cap, or the paper's 10 V where none is set
-    (model/params.voltage_cap_v is the drive's own cap, inf where none is set)."""
-    caps = [c for c in (max_voltage_v, max_rim_speed_m_per_s / k_v) if c > 0]
-    return min(caps) if caps else PAPER_VOLTAGE_V
+def action_voltage_cap_v(limits: DriveLimits, k_v: float) -> float:
+    """The voltage an action of 1 stands for [V]: the drive's cap, or the paper's 10 V where none is set."""
+    cap = voltage_cap_v(limits, k_v)
+    return cap if math.isfinite(cap) else PAPER_VOLTAGE_V
 
 
 def member_times(obs: Observation) -> np.ndarray:
@@ -154,7 +153,7 @@ class Tracker:
         params = parameter_set(scenario.parameter_set)
         limits = combine_limits(scenario.limits, params.drive)
         k_v = params.rim_speed_per_volt_m_per_s
-        self.v_cap[b] = action_voltage_cap_v(limits.max_voltage_v, limits.max_rim_speed_m_per_s, k_v)
+        self.v_cap[b] = action_voltage_cap_v(limits, k_v)
         self.speed_limit[b] = k_v * self.v_cap[b]
         self.traction[b] = params.friction.contact_friction * GRAVITY_M_PER_S2
         self.duration[b] = scenario.duration_s
