@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import platform
 import time
+from collections.abc import Callable
 from datetime import UTC, datetime
 
 import numpy as np
@@ -35,6 +36,18 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def _timed_steps(env, num_envs: int, vector_steps: int, rng: np.random.Generator, at_start: Callable[[], object] = lambda: None) -> float:
+    """Wall time [s] of vector_steps steps of random actions in [-1, 1]^3, after WARMUP_STEPS
+    untimed ones (at_start runs between them): every row's loop, native or not."""
+    for _ in range(WARMUP_STEPS):
+        env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+    at_start()
+    start = time.perf_counter()
+    for _ in range(vector_steps):
+        env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
+    return time.perf_counter() - start
+
+
 def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0, processes: int = 1) -> dict:
     """One row: {engine, num_envs, threads, processes, steps_per_s} and the wall time it took. A
     native twin row also has mj_step_fraction, the share of the wall time its members spent
@@ -51,14 +64,13 @@ def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: i
         assert env.tracker is not None
         sim = env.tracker.sim
         sim.inspect_plant = lambda plant: closed.append(getattr(plant, "mj_step_wall_s", 0.0))
-        for _ in range(WARMUP_STEPS):
-            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
-        before = sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs)
-        start = time.perf_counter()
-        for _ in range(vector_steps):
-            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
-        wall = time.perf_counter() - start
-        stepped = sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs) - before
+
+        def in_mj_step() -> float:
+            return sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs)
+
+        before: list[float] = []
+        wall = _timed_steps(env, num_envs, vector_steps, rng, lambda: before.append(in_mj_step()))
+        stepped = in_mj_step() - before[0]
     finally:
         env.close()
     rate = num_envs * vector_steps / wall
@@ -83,12 +95,7 @@ def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int
     rng = np.random.default_rng(seed)
     try:
         env.reset(seed=seed)
-        for _ in range(WARMUP_STEPS):
-            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
-        start = time.perf_counter()
-        for _ in range(vector_steps):
-            env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
-        wall = time.perf_counter() - start
+        wall = _timed_steps(env, num_envs, vector_steps, rng)
     except BaseException:  # an interrupt mid-step: a graceful close would wait on the workers' pipes for ever
         env.close(terminate=True)
         raise
