@@ -40,8 +40,14 @@ def full_rank(g: np.ndarray, tol: float = 1e-9) -> bool:
     return g.shape[0] >= 3 and np.linalg.matrix_rank(g, tol) == 3
 
 
+def force_map(g: np.ndarray) -> np.ndarray:
+    """(n_w, 3) pinv(G^T): a wrench (Fx, Fy, Mz) -> the least-norm contact forces [N] along the
+    drive directions. One pseudo-inverse serves every wrench of the same wheels."""
+    if g.shape[0] == 0:
+        return np.zeros((0, 3))
+    return np.linalg.pinv(g.T)
+
+
 def wheel_forces(g: np.ndarray, wrench: np.ndarray) -> np.ndarray:
     """(n_w,) least-norm contact forces [N] along the drive directions for wrench (Fx, Fy, Mz)."""
-    if g.shape[0] == 0:
-        return np.zeros(0)
-    return np.linalg.pinv(g.T) @ np.asarray(wrench, dtype=float)
+    return force_map(g) @ np.asarray(wrench, dtype=float)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -77,6 +78,22 @@ def capsules(xyyaw: np.ndarray, size_xy: np.ndarray) -> tuple[np.ndarray, np.nda
     axis = np.stack([np.cos(xyyaw[:, 2]), np.sin(xyyaw[:, 2])], axis=1)
     centre = xyyaw[:, :2]
     return centre - half_seg[:, None] * axis, centre + half_seg[:, None] * axis, size[:, 1] / math.sqrt(2.0)
+
+
+class Bodies(NamedTuple):
+    """Shapes of N bodies for :meth:`Avoidance.adjust`: capsule segment ends a, b (N, 2), capsule
+    radii (N,) and bounding-circle radii rho (N,)."""
+
+    a: np.ndarray
+    b: np.ndarray
+    radius: np.ndarray
+    rho: np.ndarray
+
+
+def bodies(xyyaw: np.ndarray, size_xy: np.ndarray) -> Bodies:
+    """(N, 3) poses and (N, 2) sizes -> their :class:`Bodies`."""
+    size_xy = np.atleast_2d(np.asarray(size_xy, dtype=float))
+    return Bodies(*capsules(xyyaw, size_xy), 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1]))
 
 
 def segment_closest_points(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -151,7 +168,7 @@ class Avoidance:
         i: int,
         v_des: np.ndarray,
         xyyaw: np.ndarray,
-        size_xy: np.ndarray,
+        bodies: Bodies,
         velocity_xy: np.ndarray,
         share: np.ndarray,
         reactive: np.ndarray,
@@ -160,12 +177,12 @@ class Avoidance:
     ) -> tuple[np.ndarray, int]:
         """Adjusted velocity for body i against every present body j != i in range.
 
-        Arrays over all bodies (packages then obstacles): xyyaw (N, 3) estimated poses, size_xy
-        (N, 2), velocity_xy (N, 2) current (planned) velocities, share (N,) i's part of the
+        Arrays over all bodies (packages then obstacles): xyyaw (N, 3) estimated poses, bodies
+        their shapes (:func:`bodies`, once per step for every i), velocity_xy (N, 2) current
+        (planned) velocities, share (N,) i's part of the
         avoidance against j, reactive (N,) True where j avoids too, present (N,).
         Returns (velocity, number of neighbours in range)."""
-        a, b, rad = capsules(xyyaw, size_xy)
-        rho = 0.5 * np.hypot(size_xy[:, 0], size_xy[:, 1])
+        a, b, rad, rho = bodies
         v = np.asarray(v_des, dtype=float).copy()
         deflect = np.zeros(2)
         normals: list[np.ndarray] = []

@@ -40,8 +40,8 @@ from typing import Protocol
 
 import numpy as np
 
-from controllers.allocation3 import full_rank, twist_matrix, wheel_forces
-from controllers.avoidance import ArcTable, Avoidance, ObstacleBoxes
+from controllers.allocation3 import force_map, full_rank, twist_matrix
+from controllers.avoidance import ArcTable, Avoidance, ObstacleBoxes, bodies
 from controllers.conveyor import ControlOutput, FloorQuery
 from controllers.traction import WheelMotorModel, check_finite_fields, traction_scale, wheel_force_share_n
 
@@ -390,10 +390,11 @@ class PoseController:
         reactive = np.concatenate([controlled, np.zeros(n_obs, dtype=bool)])
         v_des = v_track.copy()
         in_range = np.zeros(n, dtype=np.int64)
+        shapes = bodies(poses, sizes)
         for i in np.flatnonzero(controlled):
             share = np.ones(n + n_obs)
             share[:n] = np.where(controlled, masses / (masses[i] + masses), 1.0)
-            v_des[i], in_range[i] = self.avoid.adjust(int(i), v_track[i], poses, sizes, velocities, share, reactive, present, self.rim_cap)
+            v_des[i], in_range[i] = self.avoid.adjust(int(i), v_track[i], poses, shapes, velocities, share, reactive, present, self.rim_cap)
         return v_des, in_range
 
     def _wheel_sets(self, controlled: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -403,12 +404,17 @@ class PoseController:
             return np.full(n_w, -1), np.full(n_w, -1)
         pose, size = np.column_stack([self.x_hat, self.yaw_hat]), self._sizes()
         empty = np.empty(0, dtype=np.int64)
-        under = [w if controlled[i] else empty for i, w in enumerate(self.floor.wheels_under(pose, size))]
-        owner = self.floor.wheel_owners(under, self.x_hat)
         margin = self.params.prespin_margin_m
+        # one footprint query for the footprints and, if any, their halos (the sets are the same as two queries')
+        if margin > 0:
+            sets = self.floor.wheels_under(np.concatenate([pose, pose]), np.concatenate([size, size + 2.0 * margin]))
+        else:
+            sets = self.floor.wheels_under(pose, size)
+        under = [w if controlled[i] else empty for i, w in enumerate(sets[:n])]
+        owner = self.floor.wheel_owners(under, self.x_hat)
         if margin <= 0:
             return owner, np.full(n_w, -1)
-        halo = [w[owner[w] < 0] if controlled[i] else empty for i, w in enumerate(self.floor.wheels_under(pose, size + 2.0 * margin))]
+        halo = [w[owner[w] < 0] if controlled[i] else empty for i, w in enumerate(sets[n:])]
         return owner, self.floor.wheel_owners(halo, self.x_hat)
 
     def _drive(
@@ -450,14 +456,15 @@ class PoseController:
         traction, rim acceleration and voltage caps)."""
         pk, motor = self.packages[i], self.motor
         inertia = pk.mass_kg * (pk.size_xy[0] ** 2 + pk.size_xy[1] ** 2) / 12.0
-        forces = wheel_forces(g, np.array([pk.mass_kg * q_acc[0], pk.mass_kg * q_acc[1], inertia * q_acc[2]]))
+        to_forces = force_map(g)  # the same wheels for the acceleration's forces and the drag's
+        forces = to_forces @ np.array([pk.mass_kg * q_acc[0], pk.mass_kg * q_acc[1], inertia * q_acc[2]])
         share_n = self.params.max_accel_fraction * wheel_force_share_n(pk.mass_kg, g.shape[0], motor.contact_friction, motor.gravity_m_per_s2)
         s = traction_scale(forces, share_n)
         rim_acc = g @ q_acc
         peak_a = float(np.max(np.abs(rim_acc)))
         if motor.max_rim_accel_m_per_s2 > 0 and peak_a > motor.max_rim_accel_m_per_s2:
             s = min(s, motor.max_rim_accel_m_per_s2 / peak_a)
-        drag = wheel_forces(g, np.array([motor.package_drag_n_s_per_m * q_plan[0], motor.package_drag_n_s_per_m * q_plan[1], 0.0]))
+        drag = to_forces @ np.array([motor.package_drag_n_s_per_m * q_plan[0], motor.package_drag_n_s_per_m * q_plan[1], 0.0])
         cap_v = motor.voltage_cap_v
         if math.isfinite(cap_v):
             c_u, c_a, c_f = motor.voltage_coefficients(self.params.inductance_feedforward)
