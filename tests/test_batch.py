@@ -104,6 +104,8 @@ def test_bench_writes_the_stable_keys() -> None:
     assert report["twin"]["limit_ratio"] == report["twin_limit"]["limit_ratio"] > 0
     assert report["twin_limit"]["wheels_under_boxes"] <= report["twin_limit"]["window_slots_active"] <= report["twin_limit"]["window_slots"]
     assert report["twin_limit"]["warnings"] == 0
+    assert report["twin_limit"]["carrying"]["wheels"] >= report["twin_limit"]["wheels_under_boxes"]  # under, and touching
+    assert report["twin_limit"]["carrying"]["limit_ratio"] > 0
     assert [r["packages"] for r in report["scaling"]["packages"]] == [1, 2]
     assert [r["floor_m"] for r in report["scaling"]["area"]] == [[10.0, 10.0]]
     json.dumps(report)

@@ -305,3 +305,28 @@ def test_the_paper_set_twin_runs_past_the_window_margin():
     scenario = load_scenario(ROOT / "scenarios/paper/fstc_case1.toml").with_overrides(duration_s=5.0)
     result = run_scenario(scenario, "mujoco")
     assert result.aborted is None and float(result.t_s[-1]) == pytest.approx(5.0)
+
+
+def test_the_physical_limit_starts_where_the_window_is():
+    """bench's limit plant (analysis/bench_twin.py) is built in the window's state at each block:
+    the same package poses and velocities, and for the wheels it holds the same speeds. The
+    carrying set adds to the wheels under the box those whose rollers touch it (a box's edge can
+    rest on rollers of wheels just outside it)."""
+    from omnitwin.analysis.bench_twin import _limit_plant, _touching_wheels  # noqa: PLC0415
+
+    window, _ = _drive_across("window", steps=20)
+    under = window.floor.wheels_under(window.package_poses(), np.array([window.packages[0].size_xy]))
+    touching = _touching_wheels(window)
+    carrying = [np.union1d(u, t) for u, t in zip(under, touching, strict=True)]
+    assert len(touching[0]) > 0 and set(under[0]) <= set(carrying[0])
+    for wheels in (under, carrying):
+        limit = _limit_plant(window, PHYSICAL, wheels)
+        try:
+            assert np.array_equal(limit.package_poses(), window.package_poses())
+            assert np.array_equal(limit.package_velocities(), window.package_velocities())
+            held = wheels[0]
+            assert np.array_equal(limit.wheel_speeds_rad_s()[held], window.wheel_speeds_rad_s()[held])
+            assert limit.n_slots == len(held)
+        finally:
+            limit.close()
+    window.close()

@@ -1,10 +1,10 @@
 """Figures of `omnitwin bench` about the twin's window against its physical limit, and side-by-side
 runs of other interpreters (MuJoCo versions) or code trees, each measured in the same bench run.
 
-* physical limit (``twin.limit_ratio``): the scenario runs on the window layout for a while; from
-  that state the window plant and a plant holding only the wheels under the boxes (a fixed window,
-  no pool) are stepped with the same voltages for the same control steps, in alternating blocks;
-  the ratio of their CPU times per physics step is the window's overhead.
+* physical limit (``twin.limit_ratio``): the scenario runs on the window layout for a while; then,
+  in blocks, a plant holding only the wheels under the boxes (a fixed window, no pool) is built in
+  the window's state, and both are stepped with the same voltages for the same control steps; the
+  ratio of their CPU times per physics step is the window's overhead (:func:`limit_ratio`).
 * side by side: each (label, python, code tree) runs the scenario in a subprocess (the snippet
   below uses only the API every tree since round 1 has), interleaved and repeated, so slow drifts
   of a shared machine reach every row alike.
@@ -58,13 +58,38 @@ def _timed_steps(plant: MujocoPlant, voltages: np.ndarray, control_s: float, ste
     return time.process_time() - t0
 
 
+def _touching_wheels(plant: MujocoPlant) -> list[np.ndarray]:
+    """Per package: the floor wheels whose slot has a contact with it now."""
+    touching = plant.slots.touching()  # (slots, packages)
+    return [plant.slots.slot_wheels(np.flatnonzero(touching[:, i])).reshape(-1) for i in range(touching.shape[1])]
+
+
+def _limit_plant(window: MujocoPlant, params, wheels: list[np.ndarray]) -> MujocoPlant:
+    """A plant holding only the given wheels (per package; a fixed window, no pool), in the
+    window's state now: the packages' poses and velocities and the wheels' speeds and currents."""
+    poses = window.package_poses()
+    boxes = [dataclasses.replace(b, start_xyyaw=(float(pose[0]), float(pose[1]), float(pose[2]))) for b, pose in zip(window.packages, poses, strict=True)]
+    n = len(np.unique(np.concatenate(wheels))) if wheels else 0
+    limit = MujocoPlant(window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n, 1), fixed_window=wheels)
+    _copy_package_state(window, limit)
+    return limit
+
+
 def limit_ratio(
     scenario: Scenario, warm_s: float = LIMIT_WARM_S, steps: int = LIMIT_CONTROL_STEPS, repeats: int = LIMIT_REPEATS, plant_options: dict | None = None
 ) -> dict:
-    """The window plant's wall time per physics step over that of a plant holding only the wheels
-    under the boxes (at the start; a fixed window), both started from the same state (the scenario
-    after warm_s on the window layout) and held at its last voltages; blocks of ``steps`` control
-    steps alternate between the two, ``repeats`` times, and their CPU times are summed.
+    """The window plant's CPU time per physics step over that of a plant holding only the wheels
+    under the boxes. The scenario runs warm_s on the window layout; then, ``repeats`` times, a
+    limit plant is built in the window's state at that moment (:func:`_limit_plant`), and both are
+    stepped ``steps`` control steps with the window's last voltages, the window first; the CPU
+    times are summed. Each block starts from the window's state: a limit plant kept for every
+    block would lose its boxes as they move off the wheels it holds, and get cheaper for it.
+
+    Two limits, each with its own ratio: ``limit_ratio``, the wheels whose centres lie under a
+    footprint (Floor.wheels_under, the issue's definition), and ``carrying``, those plus every
+    wheel with a roller touching a box (a box's edge rests on rollers of wheels just outside it:
+    the set whose contacts are the window's). ``contacts_*_mean``: MuJoCo contacts after each
+    block, per plant, a check that the limit carries the boxes as the window does.
     plant_options: extra MujocoPlant options of the window (e.g. sleep_parked_slots)."""
     params = parameter_set(scenario.parameter_set)
     warm = scenario.with_overrides(duration_s=min(warm_s, scenario.duration_s))
@@ -74,31 +99,46 @@ def limit_ratio(
         assert isinstance(plant, MujocoPlant)  # the twin's run
         window = plant
         voltages = _applied_voltages(window)
-        poses = window.package_poses()
-        under = window.floor.wheels_under(poses, np.array([p.size_xy for p in window.packages]))
-        out["n_under"] = n_under = len(np.unique(np.concatenate(under)))
-        boxes = [dataclasses.replace(b, start_xyyaw=(float(pose[0]), float(pose[1]), float(pose[2]))) for b, pose in zip(window.packages, poses, strict=True)]
-        limit = MujocoPlant(window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n_under, 1), fixed_window=under)
-        _copy_package_state(window, limit)
+        sizes = np.array([p.size_xy for p in window.packages])
         out["used"], out["slots"] = int(np.count_nonzero(window.slots.active())), window.n_slots
-        out["window"] = out["limit"] = 0.0
+        totals = {key: 0.0 for key in ("window", "under", "carrying")}
+        contacts: dict[str, list[int]] = {key: [] for key in totals}
+        counts: dict[str, list[int]] = {"under": [], "carrying": []}
+        warnings = 0
         for _ in range(repeats):
-            out["window"] += _timed_steps(window, voltages, scenario.control_period_s, steps)
-            out["limit"] += _timed_steps(limit, voltages, scenario.control_period_s, steps)
-        out["warnings"] = window.warning_count() + limit.warning_count()
-        limit.close()
+            under = window.floor.wheels_under(window.package_poses(), sizes)
+            carrying = [np.union1d(u, t) for u, t in zip(under, _touching_wheels(window), strict=True)]
+            limits = {"under": _limit_plant(window, params, under), "carrying": _limit_plant(window, params, carrying)}
+            totals["window"] += _timed_steps(window, voltages, scenario.control_period_s, steps)
+            contacts["window"].append(window.data.ncon)
+            for key, limit in limits.items():
+                totals[key] += _timed_steps(limit, voltages, scenario.control_period_s, steps)
+                contacts[key].append(limit.data.ncon)
+                counts[key].append(limit.n_slots)
+                warnings += limit.warning_count()
+                limit.close()
+        out.update(totals=totals, contacts=contacts, counts=counts, warnings=warnings + window.warning_count())
 
     run_scenario(warm, "mujoco", params=params, plant_options={"layout": "window", **(plant_options or {})}, inspect_plant=measure)
     n_phys = repeats * steps * round(scenario.control_period_s / scenario.physics_step_s)
+    totals, contacts, counts = out["totals"], out["contacts"], out["counts"]
     return {
         "warm_s": warm.duration_s,
         "control_steps": repeats * steps,
         "window_slots": out["slots"],
         "window_slots_active": out["used"],
-        "wheels_under_boxes": out["n_under"],
-        "window_ms_per_physics_step": 1e3 * out["window"] / n_phys,
-        "limit_ms_per_physics_step": 1e3 * out["limit"] / n_phys,
-        "limit_ratio": out["window"] / out["limit"],
+        "wheels_under_boxes": round(float(np.mean(counts["under"]))),
+        "window_ms_per_physics_step": 1e3 * totals["window"] / n_phys,
+        "limit_ms_per_physics_step": 1e3 * totals["under"] / n_phys,
+        "limit_ratio": totals["window"] / totals["under"],
+        "contacts_window_mean": float(np.mean(contacts["window"])),
+        "contacts_limit_mean": float(np.mean(contacts["under"])),
+        "carrying": {
+            "wheels": round(float(np.mean(counts["carrying"]))),
+            "ms_per_physics_step": 1e3 * totals["carrying"] / n_phys,
+            "limit_ratio": totals["window"] / totals["carrying"],
+            "contacts_mean": float(np.mean(contacts["carrying"])),
+        },
         "warnings": out["warnings"],
     }
 

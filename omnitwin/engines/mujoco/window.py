@@ -272,7 +272,7 @@ class SlotPool:
         needed = np.zeros(self.floor.n_wheels, dtype=bool)
         for wheels in near:
             needed[wheels] = True
-        touching = self._touching()
+        touching = self.touching()
         release = np.flatnonzero((self.slot_unit >= 0) & ~touching.any(axis=1))
         release = release[~needed[self.slot_unit[release]]]
         if len(release):
@@ -302,7 +302,7 @@ class SlotPool:
         fresh[slots] = True
         self._point_pairs(near, touching, duration_s, fresh)
 
-    def _touching(self) -> np.ndarray:
+    def touching(self) -> np.ndarray:
         """(P, n) bool: slot s has a contact with package i now."""
         n = len(self.idx.pkg_geom)
         touching = np.zeros((self.n_slots, n), dtype=bool)
