@@ -32,6 +32,7 @@ class FootprintIndex:
     def __init__(self, floor: Floor, max_half_diagonal_m: float) -> None:
         self.n_wheels, self.max_half_diagonal_m = floor.n_wheels, max_half_diagonal_m
         self.wheel_xy = np.concatenate([floor.wheel_xy, [[FAR_M, FAR_M]]])
+        self._wheel_x, self._wheel_y = self.wheel_xy[:, 0].copy(), self.wheel_xy[:, 1].copy()  # 1-D gathers: 5x faster than rows of (n, 2)
         cell = max(2.0 * max_half_diagonal_m + 1e-6, MIN_CELL_M)  # >= one footprint circle across
         origin = floor.wheel_xy.min(axis=0) - cell  # one empty cell on every side
         ij = np.floor((floor.wheel_xy - origin) / cell).astype(np.int64)
@@ -63,12 +64,12 @@ class FootprintIndex:
         ny = int(self._shape[1])
         quad = (i0 + _QUAD_DI) * ny + j0 + _QUAD_DJ  # the cells (i0, j0), (i0+1, j0), (i0, j0+1), (i0+1, j0+1)
         cand = self._cells[quad].reshape(len(pose), -1)
-        d = self.wheel_xy[cand] - np.where(finite[:, None], pose[:, :2], 0.0)[:, None, :]
+        dx, dy = self._wheel_x.take(cand) - xy[:, 0:1], self._wheel_y.take(cand) - xy[:, 1:2]
         yaw = np.where(finite, pose[:, 2], 0.0)
         c = np.array([math.cos(a) for a in yaw])[:, None]  # libm's, as the per-package query always had
         s = np.array([math.sin(a) for a in yaw])[:, None]
-        local_x = c * d[..., 0] + s * d[..., 1]
-        local_y = -s * d[..., 0] + c * d[..., 1]
+        local_x = c * dx + s * dy
+        local_y = -s * dx + c * dy
         inside = (np.abs(local_x) <= half[:, 0:1]) & (np.abs(local_y) <= half[:, 1:2]) & finite[:, None]
         sets = np.sort(np.where(inside, cand, self.n_wheels), axis=1)
         width = int(inside.sum(axis=1).max())

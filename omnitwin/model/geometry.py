@@ -81,9 +81,9 @@ def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarra
     valid = sets < n_wheels
     if not np.any(valid):
         return owner.reshape(members, n_wheels)
-    xy = np.asarray(wheel_xy, dtype=float)[np.where(valid, sets, 0)]
+    wheel_xy, at = np.asarray(wheel_xy, dtype=float), np.where(valid, sets, 0)
     centres = np.asarray(centres_xy, dtype=float)
-    dist = np.hypot(xy[..., 0] - centres[:, None, 0], xy[..., 1] - centres[:, None, 1])
+    dist = np.hypot(wheel_xy[:, 0].take(at) - centres[:, None, 0], wheel_xy[:, 1].take(at) - centres[:, None, 1])  # 1-D gathers: faster than rows
     valid &= dist < np.inf  # NaN and inf never own a wheel (the loop's "nearer than the best so far")
     package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
     wheels = (package // n) * n_wheels + sets[valid]  # one key per (member, wheel)
