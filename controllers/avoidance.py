@@ -168,7 +168,7 @@ class Avoidance:
         i: int,
         v_des: np.ndarray,
         xyyaw: np.ndarray,
-        bodies: Bodies,
+        shapes: Bodies,
         velocity_xy: np.ndarray,
         share: np.ndarray,
         reactive: np.ndarray,
@@ -177,12 +177,14 @@ class Avoidance:
     ) -> tuple[np.ndarray, int]:
         """Adjusted velocity for body i against every present body j != i in range.
 
-        Arrays over all bodies (packages then obstacles): xyyaw (N, 3) estimated poses, bodies
-        their shapes (:func:`bodies`, once per step for every i), velocity_xy (N, 2) current
+        Arrays over all bodies (packages then obstacles): xyyaw (N, 3) estimated poses, shapes
+        their :class:`Bodies` (:func:`bodies`, once per step for every i), velocity_xy (N, 2) current
         (planned) velocities, share (N,) i's part of the
         avoidance against j, reactive (N,) True where j avoids too, present (N,).
         Returns (velocity, number of neighbours in range)."""
-        a, b, rad, rho = bodies
+        if not isinstance(shapes, Bodies):  # the sizes of an older call would unpack as four rows
+            raise TypeError(f"Avoidance.adjust takes the bodies' shapes (avoidance.bodies), not {type(shapes).__name__}")
+        a, b, rad, rho = shapes
         v = np.asarray(v_des, dtype=float).copy()
         deflect = np.zeros(2)
         normals: list[np.ndarray] = []

@@ -1,7 +1,7 @@
 """Train PPO (stable-baselines3, the [rl] extra) on Track-v0's ideal VectorEnv; export the policy to numpy.
 
     pip install -e ".[rl]" --extra-index-url https://download.pytorch.org/whl/cpu
-    python examples/train_track.py --timesteps 600000 --out examples/policies/track_ppo.npz \
+    python examples/train_track.py --out examples/policies/track_ppo.npz \
         --curve docs/policy/track_ppo_curve
 
 Writes OUT (the MLP's weights and the observation scaling, read by examples/track_policy.py with
@@ -230,13 +230,13 @@ def write_curve(points: list[dict], meta: dict, stem: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--timesteps", type=int, default=600_000, help="total env steps (default 600000)")
+    ap.add_argument("--timesteps", type=int, default=1_600_000, help="total env steps (default 1600000)")
     ap.add_argument("--num-envs", type=int, default=8)
     ap.add_argument("--n-steps", type=int, default=256, help="rollout length per env per update")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--start-offset", type=float, default=4.0, help="training starts moved up to this far [m]")
     ap.add_argument("--params", default="physical", help="parameter sets, cycled over the envs (and the curve's tasks); default physical")
-    ap.add_argument("--eval-every", type=int, default=50_000, help="learning-curve period [env steps]")
+    ap.add_argument("--eval-every", type=int, default=100_000, help="learning-curve period [env steps]")
     ap.add_argument("--out", type=Path, default=Path("examples/policies/track_ppo.npz"))
     ap.add_argument("--curve", type=Path, default=Path("runs/track_ppo_curve"), help="writes CURVE.json and CURVE.png")
     ap.add_argument("--save-zip", action="store_true", help="also save SB3's zip beside OUT")

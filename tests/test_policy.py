@@ -34,13 +34,13 @@ def test_policy_file_is_small_and_numpy():
 
 
 def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
-    # Rule: facts measured on the committed policy (docs/results.md, 2026-12-18 (morning)): on the
+    # Rule: facts measured on the committed policy (docs/results.md, 2026-12-18 (midday)): on the
     # ideal engine and the scenario's paper set it delivers fstc_case1 in members 0 and 1 by the
-    # project's definition (final path error 0.038 and 0.038 m <= 0.1 m), with an rms error of
-    # 0.759 m (bound 0.85: 1.11x pose's 0.764 on this set; FSTC's is 0.460). An untrained policy
-    # fails both (it starts 3.2 m off the path and never converges: rms 3.41 m). It ends 0.118 m
-    # short of the end point, at the 20 s when curve and scenario end, so at_end is not asserted.
-    # Retraining the policy means re-measuring this.
+    # project's definition (final path error 0.026 and 0.027 m <= 0.1 m), with an rms error of
+    # 0.764 m in both (bound 0.85: 1.11x pose's 0.764 on this set; FSTC's is 0.460), and ends
+    # 0.064 m from the end point in both (at_end: within 0.1 m). An untrained policy fails all of
+    # it (it starts 3.2 m off the path and never converges: rms 3.41 m). Retraining the policy
+    # means re-measuring this.
     out = tmp_path / "case1.json"
     module = _evaluate_track()
     assert module.main([str(POLICY), "--scenario", str(CASE1), "--engine", "ideal", "--members", "2", "--json", str(out)]) == 0
@@ -50,7 +50,7 @@ def test_policy_delivers_case1_ideal_without_torch(tmp_path, capsys):
     assert SUMMARY_KEYS <= set(data) and SUMMARY_KEYS <= set(printed)
     assert data["members"] == 2 and [r["member"] for r in data["member_runs"]] == [0, 1]
     assert data["member_runs"][0]["rms_error_m"] != data["member_runs"][1]["rms_error_m"]  # two different members
-    assert data["delivery_rate"] == 1.0 and data["rms_error_median_m"] < 0.85
+    assert data["delivery_rate"] == 1.0 and data["rms_error_median_m"] < 0.85 and data["at_end_rate"] == 1.0
     assert data["contact_loss_fraction_max"] is None  # the ideal engine has no roller contact
 
 

@@ -317,16 +317,18 @@ def test_the_physical_limit_starts_where_the_window_is():
     window, _ = _drive_across("window", steps=20)
     under = window.floor.wheels_under(window.package_poses(), np.array([window.packages[0].size_xy]))
     touching = _touching_wheels(window)
-    carrying = [np.union1d(u, t) for u, t in zip(under, touching, strict=True)]
-    assert len(touching[0]) > 0 and set(under[0]) <= set(carrying[0])
-    for wheels in (under, carrying):
-        limit = _limit_plant(window, PHYSICAL, wheels)
-        try:
-            assert np.array_equal(limit.package_poses(), window.package_poses())
-            assert np.array_equal(limit.package_velocities(), window.package_velocities())
-            held = wheels[0]
-            assert np.array_equal(limit.wheel_speeds_rad_s()[held], window.wheel_speeds_rad_s()[held])
-            assert limit.n_slots == len(held)
-        finally:
-            limit.close()
-    window.close()
+    assert len(touching[0]) > 0  # the box rests on rollers
+    try:
+        for wheels in (under, [np.union1d(u, t) for u, t in zip(under, touching, strict=True)]):
+            limit = _limit_plant(window, PHYSICAL, wheels)
+            try:
+                assert np.array_equal(limit.package_poses(), window.package_poses())
+                assert np.array_equal(limit.package_velocities(), window.package_velocities())
+                held = wheels[0]
+                for state in ("wheel_angles_rad", "wheel_speeds_rad_s", "wheel_currents_a"):
+                    assert np.array_equal(getattr(limit, state)()[held], getattr(window, state)()[held]), state
+                assert limit.n_slots == len(held)
+            finally:
+                limit.close()
+    finally:
+        window.close()

@@ -264,11 +264,12 @@ def format_report(r: dict) -> str:
         f"physical limit: window {t['window_ms_per_physics_step']:.3f} ms/step ({t['window_slots_active']} of {t['window_slots']} wheel slots active) "
         f"against {t['limit_ms_per_physics_step']:.3f} ms/step for the {t['wheels_under_boxes']} wheels under the boxes: limit_ratio {t['limit_ratio']:.2f}"
     )
-    lines.append(
-        f"  against the {t['carrying']['wheels']} wheels carrying the boxes (under, or a roller touching one): "
-        f"limit_ratio {t['carrying']['limit_ratio']:.2f}; "
-        f"contacts per step: window {t['contacts_window_mean']:.1f}, limits {t['contacts_limit_mean']:.1f} and {t['carrying']['contacts_mean']:.1f}"
-    )
+    if "carrying" in t:  # reports since 2026-12-18 (midday)
+        lines.append(
+            f"  against the {t['carrying']['wheels']} wheels carrying the boxes (under, or a roller touching one): "
+            f"limit_ratio {t['carrying']['limit_ratio']:.2f}; MuJoCo contacts at the blocks' ends: window {t['contacts_window_mean']:.1f}, "
+            f"limits {t['contacts_limit_mean']:.1f} and {t['carrying']['contacts_mean']:.1f}"
+        )
     t = r["twin_limit_sleeping"]
     lines.append(f"  with parked slots sleeping (option, off by default): limit_ratio {t['limit_ratio']:.2f}")
     for row in r.get("side_by_side", {}).get("rows", []):

@@ -2,9 +2,10 @@
 runs of other interpreters (MuJoCo versions) or code trees, each measured in the same bench run.
 
 * physical limit (``twin.limit_ratio``): the scenario runs on the window layout for a while; then,
-  in blocks, a plant holding only the wheels under the boxes (a fixed window, no pool) is built in
-  the window's state, and both are stepped with the same voltages for the same control steps; the
-  ratio of their CPU times per physics step is the window's overhead (:func:`limit_ratio`).
+  in blocks, plants holding only the wheels under the boxes, and only those carrying them (fixed
+  windows, no pool), are built in the window's state, and all are stepped with the same voltages
+  for the same control steps; the ratio of their CPU times per physics step is the window's
+  overhead (:func:`limit_ratio`).
 * side by side: each (label, python, code tree) runs the scenario in a subprocess (the snippet
   below uses only the API every tree since round 1 has), interleaved and repeated, so slow drifts
   of a shared machine reach every row alike.
@@ -24,7 +25,7 @@ import numpy as np
 
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import Plant
-from omnitwin.model.params import parameter_set
+from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.scenario.schema import Scenario
 from omnitwin.sim.runner import run_scenario
 
@@ -34,12 +35,13 @@ LIMIT_REPEATS = 6
 
 
 def _copy_package_state(src: MujocoPlant, dst: MujocoPlant) -> None:
-    """Free-joint qpos (7) and qvel (6) of every package, and every floor wheel's state."""
+    """Free-joint qpos (7) and qvel (6) of every package, and every floor wheel's angle, speed and
+    current (dst's rollers start at rest on their hubs, and its solver cold)."""
     for i, j in zip(src.index.pkg_qpos, dst.index.pkg_qpos, strict=True):
         dst.data.qpos[j : j + 7] = src.data.qpos[i : i + 7]
     for i, j in zip(src.index.pkg_dof, dst.index.pkg_dof, strict=True):
         dst.data.qvel[j : j + 6] = src.data.qvel[i : i + 6]
-    dst.set_state(wheel_speeds_rad_s=src.wheel_speeds_rad_s(), wheel_currents_a=src.wheel_currents_a())
+    dst.set_state(wheel_speeds_rad_s=src.wheel_speeds_rad_s(), wheel_currents_a=src.wheel_currents_a(), wheel_angles_rad=src.wheel_angles_rad())
 
 
 def _applied_voltages(plant: MujocoPlant) -> np.ndarray:
@@ -59,38 +61,48 @@ def _timed_steps(plant: MujocoPlant, voltages: np.ndarray, control_s: float, ste
 
 
 def _touching_wheels(plant: MujocoPlant) -> list[np.ndarray]:
-    """Per package: the floor wheels whose slot has a contact with it now."""
-    touching = plant.slots.touching()  # (slots, packages)
+    """Per package: the floor wheels whose (active) slot has a contact with it now."""
+    touching = plant.slots.touching() & plant.slots.active()[:, None]  # (slots, packages)
     return [plant.slots.slot_wheels(np.flatnonzero(touching[:, i])).reshape(-1) for i in range(touching.shape[1])]
 
 
-def _limit_plant(window: MujocoPlant, params, wheels: list[np.ndarray]) -> MujocoPlant:
+def _limit_plant(window: MujocoPlant, params: ConveyorParams, wheels: list[np.ndarray]) -> MujocoPlant:
     """A plant holding only the given wheels (per package; a fixed window, no pool), in the
-    window's state now: the packages' poses and velocities and the wheels' speeds and currents."""
+    window's state now (:func:`_copy_package_state`). Not cached: its boxes start where the
+    window's are, a model no other run shares."""
     poses = window.package_poses()
     boxes = [dataclasses.replace(b, start_xyyaw=(float(pose[0]), float(pose[1]), float(pose[2]))) for b, pose in zip(window.packages, poses, strict=True)]
     n = len(np.unique(np.concatenate(wheels))) if wheels else 0
-    limit = MujocoPlant(window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n, 1), fixed_window=wheels)
+    limit = MujocoPlant(
+        window.floor, params, boxes, window.obstacles, window.physics_dt_s, layout="window", n_slots=max(n, 1), fixed_window=wheels, use_cache=False
+    )
     _copy_package_state(window, limit)
     return limit
+
+
+LIMITS = ("under", "carrying")
 
 
 def limit_ratio(
     scenario: Scenario, warm_s: float = LIMIT_WARM_S, steps: int = LIMIT_CONTROL_STEPS, repeats: int = LIMIT_REPEATS, plant_options: dict | None = None
 ) -> dict:
     """The window plant's CPU time per physics step over that of a plant holding only the wheels
-    under the boxes. The scenario runs warm_s on the window layout; then, ``repeats`` times, a
-    limit plant is built in the window's state at that moment (:func:`_limit_plant`), and both are
-    stepped ``steps`` control steps with the window's last voltages, the window first; the CPU
-    times are summed. Each block starts from the window's state: a limit plant kept for every
-    block would lose its boxes as they move off the wheels it holds, and get cheaper for it.
+    under the boxes. The scenario runs warm_s on the window layout; then, ``repeats`` times, limit
+    plants are built in the window's state at that moment (:func:`_limit_plant`), and all are
+    stepped ``steps`` control steps with the window's last voltages, the window first in even
+    blocks and last in odd ones; the CPU times are summed. Each block starts from the window's
+    state: a limit plant kept for every block would lose its boxes as they move off the wheels it
+    holds, and get cheaper for it.
 
-    Two limits, each with its own ratio: ``limit_ratio``, the wheels whose centres lie under a
-    footprint (Floor.wheels_under, the issue's definition), and ``carrying``, those plus every
-    wheel with a roller touching a box (a box's edge rests on rollers of wheels just outside it:
-    the set whose contacts are the window's). ``contacts_*_mean``: MuJoCo contacts after each
-    block, per plant, a check that the limit carries the boxes as the window does.
+    Two limits, each with its ratio: ``limit_ratio``, the wheels whose centres lie under a
+    footprint (Floor.wheels_under, the issue's definition; ``wheels_under_boxes``, the mean over
+    blocks), and ``carrying``, those plus every wheel with a roller touching a box (a box's edge
+    can rest on rollers of wheels just outside it). ``contacts_window_mean``,
+    ``contacts_limit_mean`` and ``carrying.contacts_mean``: MuJoCo's contacts at the end of each
+    block, averaged over blocks, a check that a limit carries the boxes as the window does.
     plant_options: extra MujocoPlant options of the window (e.g. sleep_parked_slots)."""
+    if repeats < 1 or steps < 1:
+        raise ValueError(f"limit_ratio needs repeats >= 1 and steps >= 1, got {repeats} and {steps}")
     params = parameter_set(scenario.parameter_set)
     warm = scenario.with_overrides(duration_s=min(warm_s, scenario.duration_s))
     out: dict = {}
@@ -99,24 +111,28 @@ def limit_ratio(
         assert isinstance(plant, MujocoPlant)  # the twin's run
         window = plant
         voltages = _applied_voltages(window)
-        sizes = np.array([p.size_xy for p in window.packages])
+        sizes = np.array([p.size_xy for p in window.packages], dtype=float).reshape(-1, 2)
         out["used"], out["slots"] = int(np.count_nonzero(window.slots.active())), window.n_slots
-        totals = {key: 0.0 for key in ("window", "under", "carrying")}
+        totals = dict.fromkeys(("window", *LIMITS), 0.0)
         contacts: dict[str, list[int]] = {key: [] for key in totals}
-        counts: dict[str, list[int]] = {"under": [], "carrying": []}
+        counts: dict[str, list[int]] = {key: [] for key in LIMITS}
         warnings = 0
-        for _ in range(repeats):
-            under = window.floor.wheels_under(window.package_poses(), sizes)
+        for block in range(repeats):
+            under = window.floor.wheels_under(window.package_poses(), sizes) if len(sizes) else []
             carrying = [np.union1d(u, t) for u, t in zip(under, _touching_wheels(window), strict=True)]
-            limits = {"under": _limit_plant(window, params, under), "carrying": _limit_plant(window, params, carrying)}
-            totals["window"] += _timed_steps(window, voltages, scenario.control_period_s, steps)
-            contacts["window"].append(window.data.ncon)
-            for key, limit in limits.items():
-                totals[key] += _timed_steps(limit, voltages, scenario.control_period_s, steps)
-                contacts[key].append(limit.data.ncon)
-                counts[key].append(limit.n_slots)
-                warnings += limit.warning_count()
-                limit.close()
+            limits: dict[str, MujocoPlant] = {}
+            try:
+                for key, wheels in zip(LIMITS, (under, carrying), strict=True):
+                    limits[key] = _limit_plant(window, params, wheels)
+                    counts[key].append(len(np.unique(np.concatenate(wheels))) if wheels else 0)
+                plants = {"window": window, **limits}
+                for key in list(plants) if block % 2 == 0 else list(plants)[::-1]:
+                    totals[key] += _timed_steps(plants[key], voltages, scenario.control_period_s, steps)
+                    contacts[key].append(plants[key].data.ncon)
+                warnings += sum(limit.warning_count() for limit in limits.values())
+            finally:
+                for limit in limits.values():
+                    limit.close()
         out.update(totals=totals, contacts=contacts, counts=counts, warnings=warnings + window.warning_count())
 
     run_scenario(warm, "mujoco", params=params, plant_options={"layout": "window", **(plant_options or {})}, inspect_plant=measure)

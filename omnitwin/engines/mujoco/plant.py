@@ -255,6 +255,12 @@ class MujocoPlant:
         """(n,) world-frame yaw rates [rad/s]."""
         return self.data.cvel[self.index.pkg_body, 2].copy()  # cvel = [angular; linear], world frame
 
+    def wheel_angles_rad(self) -> np.ndarray:
+        """(n_wheels,) hub angles [rad] (which rollers face up)."""
+        if self.layout == "full":
+            return self.data.qpos[self.index.axle_qpos.reshape(-1)].copy()
+        return self._wheels.theta_rad.copy()
+
     def wheel_speeds_rad_s(self) -> np.ndarray:
         """(n_wheels,) hub speeds [rad/s]; positive moves the top of the rim along d_j."""
         if self.layout == "full":
@@ -279,17 +285,23 @@ class MujocoPlant:
         mujoco.mj_forward(self.model, self.data)
 
     def set_state(
-        self, *, wheel_speeds_rad_s: np.ndarray | None = None, wheel_currents_a: np.ndarray | None = None, package_velocities: np.ndarray | None = None
+        self,
+        *,
+        wheel_speeds_rad_s: np.ndarray | None = None,
+        wheel_currents_a: np.ndarray | None = None,
+        package_velocities: np.ndarray | None = None,
+        wheel_angles_rad: np.ndarray | None = None,
     ) -> None:
         """Overwrite part of the state (initial conditions for tests and warm starts): (n_wheels,)
-        hub speeds [rad/s], (n_wheels,) paper currents [A], (n, 2) package velocities [m/s]."""
+        hub speeds [rad/s], (n_wheels,) paper currents [A], (n, 2) package velocities [m/s],
+        (n_wheels,) hub angles [rad]."""
         active = np.flatnonzero(self.slots.active())
         self.slots.pull(active)
-        if wheel_speeds_rad_s is not None:
-            self._wheels.omega_rad_s[:] = np.broadcast_to(wheel_speeds_rad_s, (self.n_wheels,))
-        if wheel_currents_a is not None:
-            self._wheels.current_a[:] = np.broadcast_to(wheel_currents_a, (self.n_wheels,))
-        if wheel_speeds_rad_s is not None or wheel_currents_a is not None:
+        wheels = {"omega_rad_s": wheel_speeds_rad_s, "current_a": wheel_currents_a, "theta_rad": wheel_angles_rad}
+        for name, value in wheels.items():
+            if value is not None:
+                getattr(self._wheels, name)[:] = np.broadcast_to(value, (self.n_wheels,))
+        if any(value is not None for value in wheels.values()):
             self.slots.push(active, reset_rollers=False)
         if package_velocities is not None:
             v = np.broadcast_to(package_velocities, (len(self.packages), 2))
