@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from controllers.allocation3 import full_rank, twist_from_rim_speeds, twist_matrix, wheel_forces
-from controllers.avoidance import capsules, segment_closest_points
+from controllers.avoidance import Avoidance, bodies, capsules, segment_closest_points
 from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettings
 from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
 from omnitwin.model.floor import Floor
@@ -343,3 +343,16 @@ def test_pose_cannot_share_a_floor_with_paper_controllers():
     data = {**TWIN_LINE, "packages": [TWIN_LINE["packages"][0], {**TWIN_LINE["packages"][0], "start": [2.4, 1.0, 0.0], "controller": "fstc"}]}
     with pytest.raises(ScenarioError, match=r"packages\[1\]\.controller.*all must be 'pose'"):
         parse_scenario(data, Path("mixed.toml"))
+
+
+def test_avoidance_takes_shapes_once_per_step_and_refuses_sizes():
+    """Avoidance.adjust takes the bodies' shapes (avoidance.bodies, built once per step); an
+    (N, 2) size array, what it took before, would unpack as four rows: it is refused."""
+    poses = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
+    sizes = np.array([[0.4, 0.2], [0.4, 0.2]])
+    avoid = Avoidance(1.0, 0.12, 0.15, 2.0, 1.0)
+    args = (np.zeros((2, 2)), np.ones(2), np.ones(2, dtype=bool), np.ones(2, dtype=bool), 1.5)
+    v, in_range = avoid.adjust(0, np.array([1.0, 0.0]), poses, bodies(poses, sizes), *args)
+    assert in_range == 1 and v[0] < 1.0  # heading at its neighbour 0.1 m away: slowed
+    with pytest.raises(TypeError, match="shapes"):
+        avoid.adjust(0, np.array([1.0, 0.0]), poses, sizes, *args)
