@@ -27,6 +27,20 @@ def owned_pairs(owner: np.ndarray, sets: np.ndarray | None = None) -> tuple[np.n
     return member[owned], sets[owned], (row % n)[owned]
 
 
+def owned_rows(owner: np.ndarray, sets: np.ndarray) -> np.ndarray:
+    """(P, K) the wheels each of the P = B x n footprints owns, ascending, padded with -1 (the
+    run log's rows): sets (P, K) as in :func:`owned_pairs`, owner (B, n_wheels)."""
+    w = owner.shape[1]
+    if not sets.size:
+        return np.full(sets.shape, -1, dtype=np.int64)
+    n = len(sets) // len(owner)
+    row = np.arange(len(sets))[:, None]
+    safe = np.minimum(sets, w - 1)
+    owned = (sets < w) & (owner[row // n, safe] == row % n)
+    rows = np.sort(np.where(owned, sets, w), axis=1)  # sets are ascending: the owned ones first, in order
+    return np.where(rows < w, rows, -1)
+
+
 def allocate_wheel_voltages(command_xy: np.ndarray, owner: np.ndarray, wheel_drive_xy: np.ndarray, sets: np.ndarray | None = None) -> np.ndarray:
     """(B, n_wheels) commanded voltages [V] of B members: row j of D times the owner's u_c, 0 V for unowned wheels.
 

@@ -19,7 +19,7 @@ from typing import Protocol
 
 import numpy as np
 
-from controllers.allocation import allocate_wheel_voltages
+from controllers.allocation import allocate_wheel_voltages, owned_rows
 from controllers.fica import FicaParams, fica_adjust, fica_inference, nearest_neighbour_inputs
 from controllers.fstc import FstcParams, fstc_output, sliding_surface
 from controllers.pid import PidParams, pid_command
@@ -66,6 +66,7 @@ class ControlOutput:
     fica_gain: np.ndarray  # (n,) g_sg
     fica_deflection_rad: np.ndarray  # (n,) theta_da
     wheel_sets: list[np.ndarray] = field(default_factory=list)
+    owned_ids: np.ndarray | None = None  # (n, K) the wheels each package owns, ascending, -1 padded; None: the log finds them
 
 
 class FloorQuery(Protocol):
@@ -230,10 +231,13 @@ class ConveyorController:
         owner = self.footprints.owners(sets, xy, n) if n else np.full((b, w), -1, dtype=np.int64)
         voltages = allocate_wheel_voltages(adjusted.reshape(b, n, 2), owner, self.wheel_drive_xy, sets)
         wheel_sets = [row[row < w] for row in sets]
+        owned = owned_rows(owner, sets) if n else np.zeros((0, 0), dtype=np.int64)
         out = []
         for m in range(b):
             r = slice(m * n, (m + 1) * n)
-            out.append(ControlOutput(voltages[m], owner[m], reference[r], error[r], sigma[r], command[r], adjusted[r], gain[r], deflection[r], wheel_sets[r]))
+            out.append(
+                ControlOutput(voltages[m], owner[m], reference[r], error[r], sigma[r], command[r], adjusted[r], gain[r], deflection[r], wheel_sets[r], owned[r])
+            )
         return out
 
     def _tracking(self, t_s: float, error: np.ndarray, error_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

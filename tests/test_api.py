@@ -485,5 +485,9 @@ def test_a_member_restarted_mid_run_runs_as_a_fresh_run_of_its_scenario():
         assert _strip(mine.metrics) == _strip(theirs.metrics)
         assert np.array_equal(mine.t_s, theirs.t_s) and np.array_equal(mine.true_xyyaw, theirs.true_xyyaw)
         assert np.array_equal(mine.reference_xy, theirs.reference_xy)
+        for name in ("wheel_ids", "commanded_v", "applied_v", "wheels_under"):  # its log row held the ended run
+            assert np.array_equal(getattr(mine, name), getattr(theirs, name)), name
+        assert mine.diagnostics.keys() == theirs.diagnostics.keys()
+        assert all(np.array_equal(mine.diagnostics[key], theirs.diagnostics[key]) for key in mine.diagnostics)
     with pytest.raises(ValueError, match="members must share"):
         sim.reset_member(0, load_scenario(TWO))

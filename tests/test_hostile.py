@@ -398,7 +398,7 @@ def test_parked_feed_slots_are_not_divergence(tmp_path, capsys):
 def test_voltage_beyond_bounds_stops_the_run(tmp_path, capsys, monkeypatch):
     from omnitwin.sim import drive  # noqa: PLC0415  (patched only in this test)
 
-    monkeypatch.setattr(drive.Drive, "apply", lambda self, v: np.full_like(v, 2e4))
+    monkeypatch.setattr(drive.Drive, "apply", lambda self, v, members=None: np.full_like(v, 2e4))
     scenario_file = tmp_path / "s.toml"
     scenario_file.write_text(to_toml(BASE))
     assert main(["run", str(scenario_file), "--engine", "ideal", "--out", str(tmp_path / "o"), "--no-record"]) == 1

@@ -64,6 +64,51 @@ def test_drive_limits_clamp_and_slew():
     assert out[-1] == pytest.approx([2.0, -2.0])  # 1.2 m/s / 0.6 = 2 V cap, below the 24 V saturation
 
 
+def test_the_drive_of_many_members_is_each_members_own_drive():
+    # one Drive with a member axis: mixed limits (none, clamp only, clamp and slew) and faults; a
+    # member's voltages are the one-member drive's, bit for bit, whichever members are driven
+    k_v, wheels = 0.6, 5
+    limits = [DriveLimits(), DriveLimits(max_voltage_v=3.0), DriveLimits(max_voltage_v=24.0, max_rim_speed_m_per_s=1.2, max_rim_accel_m_per_s2=3.0)]
+    cut = np.zeros(wheels, dtype=bool)
+    cut[1] = True
+    faults = [None, WheelFaults(cut, np.zeros(wheels, dtype=bool)), WheelFaults(np.zeros(wheels, dtype=bool), cut)]
+    alone = [Drive(lim, k_v, 0.01, wheels, f) for lim, f in zip(limits, faults, strict=True)]
+    together = Drive(DriveLimits(), k_v, 0.01, wheels, members=3)
+    for b, (lim, f) in enumerate(zip(limits, faults, strict=True)):
+        together.set_member(b, lim, k_v, f)
+    rng = np.random.default_rng(0)
+    for step in range(40):
+        rows = np.array([0, 1, 2]) if step % 3 else np.array([2, 0])  # some steps drive only some members
+        commanded = rng.uniform(-30, 30, (len(rows), wheels))
+        got = together.apply(commanded, rows)
+        for j, b in enumerate(rows):
+            assert np.array_equal(got[j], alone[b].apply(commanded[j]))
+    assert np.all(together.apply(np.full((3, wheels), 9.0))[1:, 1] == 0.0)  # the cut wheels get 0 V
+
+
+def test_a_reused_log_row_keeps_nothing_of_the_previous_run():
+    from controllers.conveyor import ControlOutput  # noqa: PLC0415
+    from omnitwin.sim.run_log import RunLog, StepControls  # noqa: PLC0415
+
+    def control(owned: list[int]) -> StepControls:
+        volts = np.arange(1.0, 9.0)
+        ids = np.array([owned], dtype=np.int64)
+        out = ControlOutput(volts, np.full(8, -1), *(np.zeros((1, 2)),) * 5, np.ones(1), np.zeros(1), [np.array(owned)], ids)
+        return StepControls.stack([out])
+
+    log = RunLog(1, 3, 1, 4)
+    rows, k = np.array([0]), np.array([0])
+    for owned in ([1, 2, 3, 5], [6]):  # the member's first run owns 4 wheels at step 0; its next run 1
+        c = control(owned)
+        log.record(rows, k, 0.01, np.zeros((1, 1, 3)), np.zeros((1, 1, 3)), c, c.wheel_voltages_v, np.zeros((1, 1, 2)), {})
+    got = log.trimmed(0, 1, 4)
+    assert got["wheel_ids"].tolist() == [[[6, -1, -1, -1]]]
+    assert got["commanded_v"].tolist() == [[[7.0, 0.0, 0.0, 0.0]]] and got["applied_v"].tolist() == [[[7.0, 0.0, 0.0, 0.0]]]
+    log.fit(5, 6)  # a longer run with more slots: what is logged stays, the new slots are padded
+    grown = log.trimmed(0, 1, 6)
+    assert grown["wheel_ids"].tolist() == [[[6, -1, -1, -1, -1, -1]]] and log.a["t"].shape == (1, 5)
+
+
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():
 
     floor = Floor(3.0, 2.0)

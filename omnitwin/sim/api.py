@@ -23,7 +23,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from controllers.allocation import allocate_wheel_voltages, owned_pairs
+from controllers.allocation import allocate_wheel_voltages, owned_pairs, owned_rows
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams, DriveLimits
 
@@ -133,16 +133,18 @@ def member_rows(value: Any, members: int, shape: tuple[int, ...], what: str) -> 
 
 @dataclass(frozen=True)
 class Allocation:
-    """One member's action mapped onto the motors: the voltages and which package owns each wheel."""
+    """The action of B members mapped onto the motors: the voltages and which package owns each
+    wheel, a member axis first."""
 
-    wheel_voltages_v: np.ndarray  # (n_motors,)
-    wheel_owner: np.ndarray  # (n_motors,) package index or -1
-    wheel_sets: list[np.ndarray]  # per package: the wheels under its measured footprint
-    command_xy: np.ndarray  # (n, 2) u_c [V]; zeros for WheelVoltages
+    wheel_voltages_v: np.ndarray  # (B, n_motors)
+    wheel_owner: np.ndarray  # (B, n_motors) package index or -1
+    wheel_sets: list[np.ndarray]  # per footprint (B x n, member-major): the wheels under it (measured)
+    command_xy: np.ndarray  # (B, n, 2) u_c [V]; zeros for WheelVoltages
+    owned_ids: np.ndarray  # (B, n, K) the wheels each package owns, ascending, -1 padded
 
 
-def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray) -> list[Allocation]:
-    """Each member's :class:`Allocation` of an action; measured_xyyaw (B, n, 3). One footprint
+def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray) -> Allocation:
+    """The :class:`Allocation` of an action of B members; measured_xyyaw (B, n, 3). One footprint
     query and one owner pass for all B x n measured footprints."""
     n, w = measured_xyyaw.shape[1], floor.n_wheels
     flat = np.asarray(measured_xyyaw, dtype=float).reshape(-1, 3)
@@ -173,4 +175,4 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
         commands = np.zeros((members, n, 2))
     else:
         raise ActionError(f"a controller returned {type(action).__name__}; expected PackageCommands or WheelVoltages")
-    return [Allocation(volts[b], owner[b], wheel_sets[b * n : (b + 1) * n], commands[b]) for b in range(members)]
+    return Allocation(volts, owner, wheel_sets, commands, owned_rows(owner, sets).reshape(members, n, sets.shape[1]))

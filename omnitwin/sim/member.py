@@ -1,6 +1,6 @@
-"""One member's run of a scenario: its plant, camera, drive, log and recorders
-(:class:`MemberRun`), the plants of both engines, and the log's view of an allocation. The
-:class:`omnitwin.sim.runner.Simulation` steps B of them together."""
+"""One member's run of a scenario: its plant, camera and recorders (:class:`MemberRun`), and the
+plants of both engines. The :class:`omnitwin.sim.runner.Simulation` steps B of them together;
+the drive and the log, with a member axis, are the Simulation's."""
 
 from __future__ import annotations
 
@@ -9,7 +9,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from controllers.conveyor import ControlOutput
 from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
@@ -18,8 +17,7 @@ from omnitwin.engines.plant import Plant
 from omnitwin.model.params import ConveyorParams
 from omnitwin.scenario.members import camera_rng
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.api import Allocation
-from omnitwin.sim.drive import Drive, combine_limits
+from omnitwin.sim.drive import combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.feed import FeedState
 from omnitwin.sim.run_log import (
@@ -28,10 +26,8 @@ from omnitwin.sim.run_log import (
     RunLog,
     RunResult,
     StageClock,
-    StepFrame,
-    assemble_result,
     resident_memory_mb,
-    voltage_divergence,
+    result_from_arrays,
     wheel_slots_per_package,
 )
 from omnitwin.sim.sensing import make_camera
@@ -53,26 +49,8 @@ def ideal_plant(scenarios: Sequence[Scenario], params: Sequence[ConveyorParams])
     return IdealPlant(scenarios[0].floor, list(params), bodies, scenarios[0].ideal_step_s, [wheel_faults(s) for s in scenarios])
 
 
-def control_output(allocation: Allocation, reference_xy: np.ndarray, measured_xyyaw: np.ndarray) -> ControlOutput:
-    """The log's view of an action from a controller of your own: no sliding surface, no FICA."""
-    n = len(reference_xy)
-    command = allocation.command_xy
-    return ControlOutput(
-        allocation.wheel_voltages_v,
-        allocation.wheel_owner,
-        reference_xy,
-        reference_xy - measured_xyyaw[:, :2],
-        np.zeros((n, 2)),
-        command,
-        command,
-        np.ones(n),
-        np.zeros(n),
-        allocation.wheel_sets,
-    )
-
-
 class MemberRun:
-    """One member's run: plant, camera, drive, log and recorders. Sense, then act, then advance."""
+    """One member's run: plant, camera and recorders. Sense, then (the Simulation) act, then advance."""
 
     def __init__(self, scenario: Scenario, engine: str, params: ConveyorParams, recorders: tuple[Recorder, ...], clock: StageClock, plant: Plant):
         self.scenario, self.clock, self.recorders = scenario, clock, recorders
@@ -82,10 +60,10 @@ class MemberRun:
         self.plant = plant
         self.period = scenario.control_period_s
         self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member), plant)
-        self.drive = Drive(combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, self.period, scenario.floor.n_wheels, faults)
+        self.limits, self.rim_speed_per_volt, self.faults = combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, faults
         n = len(scenario.packages)
         self.n_steps = round(scenario.duration_s / self.period)
-        self.log = RunLog(self.n_steps + 1, n, wheel_slots_per_package(scenario))
+        self.wheel_slots = wheel_slots_per_package(scenario)
         self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         self.memory_mb: list[float] = []
         self.steps_per_minute = round(60.0 / self.period)
@@ -121,33 +99,6 @@ class MemberRun:
             return
         self.measured = self.camera.measure(k * self.period, self.true)
 
-    def act(self, k: int, control: ControlOutput, stop_requested: bool) -> None:
-        """Drive, log and record step k's control; then stop at the end, on request or on a bad voltage."""
-        t = k * self.period
-        self.applied_v = self.drive.apply(control.wheel_voltages_v)
-        self.clock.lap("controllers")
-        plant = self.plant
-        diagnostics = plant.diagnostics()
-        self.log.record(k, t, self.true, self.measured, control, self.applied_v, self.velocity, diagnostics)
-        self.recorded = k + 1
-        self.clock.lap("logging")
-        if self.recorders:
-            currents, speeds = plant.wheel_currents_a(), plant.wheel_speeds_rad_s()
-            frame = StepFrame(k, t, self.true, self.measured, control, self.applied_v, currents, speeds, diagnostics, self.camera.frame_taken)
-            for r in self.recorders:
-                r.log_step(frame)
-        self.clock.lap("recording")
-        if self.feed is not None and k % self.steps_per_minute == 0:
-            self.memory_mb.append(resident_memory_mb())
-        # the state and the plant's warnings passed at sensing and have not changed since: the voltages remain
-        cause = voltage_divergence(self.applied_v)
-        if cause is not None:
-            self.stop(f"diverged at t = {t:.3f} s: {cause}")
-        elif k == self.n_steps:
-            self.stop(None)
-        elif stop_requested:
-            self.stop(f"interrupted at t = {t:.3f} s")
-
     def advance(self, k: int) -> None:
         try:
             self.plant.step(self.applied_v, self.period)
@@ -155,10 +106,17 @@ class MemberRun:
             self.stop(f"diverged at t = {k * self.period:.3f} s: {exc}")
         self.clock.lap("physics")
 
-    def result(self) -> RunResult:
+    def sample_memory(self, k: int) -> None:
+        """A soak run's resident memory, once a minute of its steps."""
+        if self.feed is not None and k % self.steps_per_minute == 0:
+            self.memory_mb.append(resident_memory_mb())
+
+    def result(self, log: RunLog, b: int) -> RunResult:
+        """This run's RunResult, from its rows (b) of the Simulation's log."""
         if self.feed is not None:
             self.memory_mb.append(resident_memory_mb())
-        result = assemble_result(self.context, self.log, self.recorded, self.aborted, self.wall_start, self.plant.warning_count())
+        arrays = log.trimmed(b, self.recorded, self.wheel_slots)
+        result = result_from_arrays(self.context, arrays, self.aborted, time.perf_counter() - self.wall_start, self.plant.warning_count())
         if (camera := self.camera.metrics()) is not None:
             result.metrics["camera"] = camera
         if self.feed is not None:  # soak runs: throughput, and resident memory (not deterministic, so only here)

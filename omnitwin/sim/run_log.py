@@ -1,8 +1,7 @@
 """What one run leaves behind: its context, per-step log, divergence checks, result and metrics.
 
-The run loop (omnitwin/sim/runner.py) fills a :class:`RunLog` once per control step and turns it
-into a :class:`RunResult` with :func:`assemble_result`; the ideal batch (omnitwin/sim/batch.py)
-assembles the same results from its own arrays with :func:`compute_metrics`.
+The run loop (omnitwin/sim/runner.py) fills one :class:`RunLog` for all its members once per
+control step and turns each member's rows into a :class:`RunResult` with :func:`result_from_arrays`.
 """
 
 from __future__ import annotations
@@ -45,6 +44,86 @@ class StepFrame:
     wheel_speeds_rad_s: np.ndarray
     diagnostics: dict[str, np.ndarray]
     camera_frame: Frame | None = None  # model "camera": the frame the rig took at this step
+
+
+@dataclass
+class StepControls:
+    """One control step of R members, as the drive, the log and the recorders read it: a
+    ControlOutput with a member axis first. owned_ids (R, n, K): the wheels each package owns,
+    ascending, -1 padded; under (R, n): the wheels under each measured footprint. outputs: the
+    members' own ControlOutputs where they came from controllers (recorders get them as they
+    were); otherwise :meth:`member` makes one."""
+
+    wheel_voltages_v: np.ndarray  # (R, n_wheels)
+    wheel_owner: np.ndarray  # (R, n_wheels)
+    reference_xy: np.ndarray  # (R, n, 2)
+    error_xy: np.ndarray
+    sigma_xy: np.ndarray
+    command_xy: np.ndarray
+    adjusted_xy: np.ndarray
+    fica_gain: np.ndarray  # (R, n)
+    fica_deflection_rad: np.ndarray
+    owned_ids: np.ndarray  # (R, n, K)
+    under: np.ndarray  # (R, n)
+    wheel_sets: list[list[np.ndarray]]  # per member, per package
+    outputs: Sequence[ControlOutput] | None = None
+
+    @classmethod
+    def stack(cls, outputs: Sequence[ControlOutput]) -> StepControls:
+        """The ControlOutputs of R members (any controller's): the owned wheels from each one's
+        owned_ids, else looked up (:func:`owned_wheels`)."""
+        n = len(outputs[0].reference_xy)
+        rows = [o.owned_ids if o.owned_ids is not None else _padded(owned_wheels(o.wheel_owner, o.wheel_sets, n)) for o in outputs]
+        width = max((r.shape[1] for r in rows), default=0)
+        owned = np.full((len(outputs), n, width), -1, dtype=np.int64)
+        for j, r in enumerate(rows):
+            owned[j, :, : r.shape[1]] = r
+
+        def stacked(field: str) -> np.ndarray:
+            return np.stack([np.asarray(getattr(o, field)) for o in outputs])
+
+        under = np.array([[len(w) for w in o.wheel_sets] for o in outputs], dtype=np.int64).reshape(len(outputs), -1)
+        return cls(
+            stacked("wheel_voltages_v"),
+            stacked("wheel_owner"),
+            stacked("reference_xy"),
+            stacked("error_xy"),
+            stacked("sigma_xy"),
+            stacked("command_xy"),
+            stacked("adjusted_xy"),
+            stacked("fica_gain"),
+            stacked("fica_deflection_rad"),
+            owned,
+            under,
+            [list(o.wheel_sets) for o in outputs],
+            outputs,
+        )
+
+    def member(self, j: int) -> ControlOutput:
+        """Member j's ControlOutput (its own, if it came from a controller)."""
+        if self.outputs is not None:
+            return self.outputs[j]
+        return ControlOutput(
+            self.wheel_voltages_v[j],
+            self.wheel_owner[j],
+            self.reference_xy[j],
+            self.error_xy[j],
+            self.sigma_xy[j],
+            self.command_xy[j],
+            self.adjusted_xy[j],
+            self.fica_gain[j],
+            self.fica_deflection_rad[j],
+            self.wheel_sets[j],
+            self.owned_ids[j],
+        )
+
+
+def _padded(rows: list[np.ndarray]) -> np.ndarray:
+    """(n, K) the n index arrays, -1 padded."""
+    out = np.full((len(rows), max((len(r) for r in rows), default=0)), -1, dtype=np.int64)
+    for i, r in enumerate(rows):
+        out[i, : len(r)] = r
+    return out
 
 
 class Recorder(Protocol):
@@ -106,11 +185,6 @@ class StageClock:
             self._last = now
 
 
-def assemble_result(context: RunContext, log: RunLog, recorded: int, aborted: str | None, wall_start_s: float, plant_warnings: int) -> RunResult:
-    """The run's logged arrays, clearance and metrics."""
-    return result_from_arrays(context, log.trimmed(recorded), aborted, time.perf_counter() - wall_start_s, plant_warnings)
-
-
 SERIES = ("t", "true", "meas", "ref", "err", "sig", "cmd", "adj", "gain", "defl", "vel", "under")  # RunResult's per-step arrays, in order
 
 
@@ -154,67 +228,103 @@ def owned_wheels(owner: np.ndarray, wheel_sets: Sequence[np.ndarray], n: int) ->
     return [any_owned[owner[any_owned] == i] for i in range(n)]
 
 
+# RunLog's per-step arrays other than the wheels' ((B, T, *shape) float64 unless "under")
+_SERIES_SHAPES = {
+    "t": (),
+    "true": (3,),
+    "meas": (3,),
+    "ref": (2,),
+    "err": (2,),
+    "sig": (2,),
+    "cmd": (2,),
+    "adj": (2,),
+    "gain": (),
+    "defl": (),
+    "vel": (2,),
+    "under": (),
+}
+_WHEEL_ARRAYS = {"wheel_ids": (-1, np.int32), "commanded_v": (0.0, np.float32), "applied_v": (0.0, np.float32)}
+
+
 class RunLog:
-    """Preallocated per-step arrays: a long run's memory stays flat after its first step."""
+    """Preallocated per-step arrays of B members, (B, T, ...): a long run's memory stays flat
+    after its first step. Row b holds member b's current run (its steps from 0); a member's
+    next run (an environment's episode) reuses its row, and ``trimmed`` copies a run out."""
 
-    def __init__(self, steps: int, n: int, wheel_slots: int) -> None:
-        # np.full writes every page now: the resident set is taken at the start, not during the run
-        self.a = {
-            "t": np.full(steps, 0.0),
-            "true": np.full((steps, n, 3), 0.0),
-            "meas": np.full((steps, n, 3), 0.0),
-            "ref": np.full((steps, n, 2), 0.0),
-            "err": np.full((steps, n, 2), 0.0),
-            "sig": np.full((steps, n, 2), 0.0),
-            "cmd": np.full((steps, n, 2), 0.0),
-            "adj": np.full((steps, n, 2), 0.0),
-            "gain": np.full((steps, n), 0.0),
-            "defl": np.full((steps, n), 0.0),
-            "vel": np.full((steps, n, 2), 0.0),
-            "under": np.full((steps, n), 0, dtype=np.int64),
-            # the wheels each package owns, and their commanded and applied voltages [V]
-            # (float32: a voltage log to 1e-7 relative; -1 / 0 pads the unused slots)
-            "wheel_ids": np.full((steps, n, wheel_slots), -1, dtype=np.int32),
-            "commanded_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
-            "applied_v": np.full((steps, n, wheel_slots), 0.0, dtype=np.float32),
-        }
-        self.steps = steps
+    def __init__(self, members: int, steps: int, n: int, wheel_slots: int) -> None:
+        self.members, self.steps, self.n, self.slots = members, 0, n, 0
+        self.a: dict[str, np.ndarray] = {}
         self.diagnostics: dict[str, np.ndarray] = {}
+        self.fit(steps, wheel_slots)
 
-    def record(self, k: int, t: float, true, measured, control: ControlOutput, applied_v: np.ndarray, velocity, diagnostics: dict) -> None:
-        a = self.a
-        slots = a["wheel_ids"].shape[2]
-        owner = control.wheel_owner
-        owned_by = owned_wheels(owner, control.wheel_sets, a["wheel_ids"].shape[1])
-        for i, owned in enumerate(owned_by):
-            owned = owned[:slots]
-            a["wheel_ids"][k, i, : len(owned)] = owned
-            a["commanded_v"][k, i, : len(owned)] = control.wheel_voltages_v[owned]
-            a["applied_v"][k, i, : len(owned)] = applied_v[owned]
-        a["t"][k] = t
-        a["true"][k] = true
-        a["meas"][k] = measured
-        a["ref"][k] = control.reference_xy
-        a["err"][k] = control.error_xy
-        a["sig"][k] = control.sigma_xy
-        a["cmd"][k] = control.command_xy
-        a["adj"][k] = control.adjusted_xy
-        a["gain"][k] = control.fica_gain
-        a["defl"][k] = control.fica_deflection_rad
-        a["vel"][k] = velocity
-        a["under"][k] = [len(w) for w in control.wheel_sets]
+    def fit(self, steps: int, wheel_slots: int) -> None:
+        """Room for runs of `steps` steps and `wheel_slots` wheels per package; what is logged stays."""
+        if steps <= self.steps and wheel_slots <= self.slots:
+            return
+        old, old_diag, t0, s0 = self.a, self.diagnostics, self.steps, self.slots
+        self.steps, self.slots = max(steps, t0), max(wheel_slots, s0)
+        b, t, n = self.members, self.steps, self.n
+        # np.full writes every page now: the resident set is taken at the start, not during the run
+        self.a = {"t": np.full((b, t), 0.0)}
+        for name, shape in _SERIES_SHAPES.items():
+            if name != "t":
+                self.a[name] = np.full((b, t, n, *shape), 0, dtype=np.int64 if name == "under" else float)
+        # the wheels each package owns, and their commanded and applied voltages [V]
+        # (float32: a voltage log to 1e-7 relative; -1 / 0 pads the unused slots)
+        self.a.update({name: np.full((b, t, n, self.slots), pad, dtype=dtype) for name, (pad, dtype) in _WHEEL_ARRAYS.items()})
+        for name, value in old.items():
+            if name in _WHEEL_ARRAYS:
+                self.a[name][:, :t0, :, :s0] = value
+            else:
+                self.a[name][:, :t0] = value
+        self.diagnostics = {}
+        for name, value in old_diag.items():
+            self.diagnostics[name] = np.full((b, t, *value.shape[2:]), 0, dtype=value.dtype)
+            self.diagnostics[name][:, :t0] = value
+
+    def record(
+        self, members: np.ndarray, k: np.ndarray, period_s: float, true, measured, control: StepControls, applied_v: np.ndarray, velocity, diagnostics: dict
+    ) -> None:
+        """Step k[j] of member members[j], for R members at once: true, measured (R, n, 3), applied_v
+        (R, n_wheels), velocity (R, n, 2), diagnostics {name: (R, ...)}: a signal whose shape
+        differs from its first step's (a variable-size one) is not kept."""
+        a, at = self.a, (members, k)
+        ids = control.owned_ids[..., : self.slots]
+        owned = ids >= 0
+        safe = np.where(owned, ids, 0)
+        row = np.arange(len(members))[:, None, None]
+        width = ids.shape[2]
+        a["wheel_ids"][members, k, :, :width] = ids
+        a["commanded_v"][members, k, :, :width] = np.where(owned, control.wheel_voltages_v[row, safe], 0.0)
+        a["applied_v"][members, k, :, :width] = np.where(owned, applied_v[row, safe], 0.0)
+        if width < self.slots:  # the pads, written: a member's row may hold its previous run
+            for name, (pad, _) in _WHEEL_ARRAYS.items():
+                a[name][members, k, :, width:] = pad
+        a["t"][at] = k * period_s
+        a["true"][at] = true
+        a["meas"][at] = measured
+        a["ref"][at] = control.reference_xy
+        a["err"][at] = control.error_xy
+        a["sig"][at] = control.sigma_xy
+        a["cmd"][at] = control.command_xy
+        a["adj"][at] = control.adjusted_xy
+        a["gain"][at] = control.fica_gain
+        a["defl"][at] = control.fica_deflection_rad
+        a["vel"][at] = velocity
+        a["under"][at] = control.under
         for name, value in diagnostics.items():
             value = np.asarray(value)
             store = self.diagnostics.get(name)
-            if store is None or store.shape[1:] != value.shape:
+            if store is None or store.shape[2:] != value.shape[1:]:
                 if store is not None:  # a variable-size signal (e.g. contact points): not kept in the run log
                     continue
-                store = self.diagnostics[name] = np.full((self.steps, *value.shape), 0, dtype=value.dtype)
-            store[k] = value
+                store = self.diagnostics[name] = np.full((self.members, self.steps, *value.shape[1:]), 0, dtype=value.dtype)
+            store[at] = value
 
-    def trimmed(self, count: int) -> dict:
-        out: dict[str, Any] = {name: v[:count] for name, v in self.a.items()}
-        out["diagnostics"] = {name: v[:count] for name, v in self.diagnostics.items()}
+    def trimmed(self, b: int, count: int, wheel_slots: int) -> dict:
+        """Member b's first count steps, copied (its row is reused by its next run), with its own wheel_slots."""
+        out: dict[str, Any] = {name: v[b, :count, ..., :wheel_slots].copy() if name in _WHEEL_ARRAYS else v[b, :count].copy() for name, v in self.a.items()}
+        out["diagnostics"] = {name: v[b, :count].copy() for name, v in self.diagnostics.items()}
         return out
 
 

@@ -22,13 +22,14 @@ from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
+from omnitwin.sim.act import act, allocated, member_diagnostics
 from omnitwin.sim.api import Action, ActionError, Controller, ControllerInfo, Observation, PackageCommands, allocate
-from omnitwin.sim.drive import combine_limits
+from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.laws import ScenarioControllers
-from omnitwin.sim.member import MemberRun, control_output, ideal_plant, make_plant
+from omnitwin.sim.member import MemberRun, ideal_plant, make_plant
 from omnitwin.sim.plugins import NamedController, make_controller
-from omnitwin.sim.run_log import Recorder, RunContext, RunResult, StageClock, StepFrame, divergence  # noqa: F401  (RunContext, StepFrame: re-exported)
+from omnitwin.sim.run_log import Recorder, RunContext, RunLog, RunResult, StageClock, StepControls, StepFrame, divergence  # noqa: F401  (RunContext, StepFrame: re-exported)
 
 
 class Simulation:
@@ -73,6 +74,8 @@ class Simulation:
         self._recorders = recorders or (lambda b: ())
         self.threads, self.stage_times_s, self.plant_options = max(1, threads), stage_times_s, plant_options
         self.runs: list[MemberRun] = []
+        self.drive: Drive  # the members' drives and log, with a member axis (reset)
+        self.log: RunLog
         self.results: list[RunResult | None] = []
         self.k = 0
         self.stop_requested: Callable[[], bool] | None = None
@@ -151,6 +154,10 @@ class Simulation:
             self.close()
             raise
         self.runs = runs
+        self.drive = Drive(runs[0].limits, runs[0].rim_speed_per_volt, self.info.control_period_s, self.info.floor.n_wheels, members=self.members)
+        for b, run in enumerate(runs):
+            self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
+        self.log = RunLog(self.members, max(run.n_steps + 1 for run in runs), len(self.info.package_names), max(run.wheel_slots for run in runs))
         self._parked = [False] * self.members
         self.results = [None] * self.members
         self.k = 0
@@ -203,18 +210,21 @@ class Simulation:
         if not running:
             return self.observation()
         measured = np.stack([run.measured for run in self.runs])
-        allocations = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m) if self.outputs is None else None
         stop = self.stop_requested is not None and self.stop_requested()
-        for b in running:
-            run = self.runs[b]
-            out = self.outputs[b] if self.outputs is not None else None
-            if out is None:
-                assert allocations is not None
-                out = control_output(allocations[b], self._reference(b), run.measured)
-            run.act(self.k - run.k0, out, stop)
+        if self.outputs is None:
+            allocation = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m)
+            rows = None if len(running) == self.members else np.array(running, dtype=np.int64)
+            reference = self.references()[0]
+            controls = allocated(allocation, rows, reference if rows is None else reference[rows], measured if rows is None else measured[rows])
+        else:  # the scenario's own controllers: each running member's output
+            outputs = [out for b in running if (out := self.outputs[b]) is not None]
+            if len(outputs) != len(running):
+                raise RuntimeError("the scenario's controllers gave a running member no output")
+            controls = StepControls.stack(outputs)
+        applied = self._act(running, controls, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
         if self._shared is not None:
-            self._advance_ideal(running)
+            self._advance_ideal(running, applied)
         elif self._pool is not None and len(advancing) > 1:
             list(self._pool.map(lambda run: run.advance(self.k - run.k0), advancing))
         else:
@@ -258,19 +268,30 @@ class Simulation:
         """Member b's B(t) at this step."""
         return self.references()[0][b]
 
-    def _advance_ideal(self, running: list[int]) -> None:
-        """One call steps every member of the shared IdealPlant. A member that stopped (at its end, on
-        request, or diverged when sensed or acted) is parked once at its start, at rest: a
-        non-physical state is not stepped on; its last sensed state stays in its MemberRun."""
+    def _act(self, members: list[int], controls: StepControls, stop_requested: bool) -> np.ndarray:
+        """The act stage of the given members (omnitwin/sim/act.py): their applied voltages."""
+        runs = [self.runs[b] for b in members]
+        k = np.array([self.k - run.k0 for run in runs], dtype=np.int64)
+        diagnostics = member_diagnostics(self._shared, runs, members)
+        return act(runs, np.array(members, dtype=np.int64), k, controls, self.drive, self.log, diagnostics, stop_requested)
+
+    def _advance_ideal(self, running: list[int], applied: np.ndarray) -> None:
+        """One call steps every member of the shared IdealPlant (running: the members acted on,
+        applied: their voltages). A member that stopped (at its end, on request, or diverged when
+        sensed or acted) is parked once at its start, at rest, and gets 0 V: a non-physical state
+        is not stepped on; its last sensed state stays in its MemberRun."""
         plant = self._shared
         assert plant is not None
-        volts = np.zeros((self.members, self.info.floor.n_wheels))
         for b, run in enumerate(self.runs):
             if run.done and not self._parked[b]:
                 plant.reset_member(b, plant.starts[b])
                 self._parked[b] = True
-            elif not run.done:
-                volts[b] = run.applied_v
+        stepping = [j for j, b in enumerate(running) if not self.runs[b].done]
+        if len(stepping) == self.members:
+            volts = applied  # every member acted and runs on: its rows in member order
+        else:
+            volts = np.zeros((self.members, self.info.floor.n_wheels))
+            volts[np.array(running, dtype=np.int64)[stepping]] = applied[stepping]
         if not all(self._parked):
             plant.step(volts, self.info.control_period_s)
         self.runs[running[0]].clock.lap("physics")
@@ -299,14 +320,12 @@ class Simulation:
             n = len(self.info.package_names)
             measured = np.stack([self.runs[b].measured for b in cut])
             hold = allocate(PackageCommands(np.zeros((len(cut), n, 2))), len(cut), measured, self.info.floor, self.info.package_sizes_m)
-            for j, b in enumerate(cut):
-                run = self.runs[b]
-                run.act(self.k - run.k0, control_output(hold[j], self._reference(b), run.measured), True)
+            self._act(cut, allocated(hold, None, self.references()[0][cut], measured), True)
         for b in members:
             run = self.runs[b]
             if not run.done:
                 run.stop(f"interrupted at t = {max(run.recorded - 1, 0) * run.period:.3f} s")
-            self.results[b] = run.result()
+            self.results[b] = run.result(self.log, b)
 
     def _member_index(self, b: int, what: str) -> int:
         """b as a member index, checked (before anything is changed)."""
@@ -383,6 +402,8 @@ class Simulation:
             self.inspect_plant(old.plant)
         old.close()
         run.k0 = self.k
+        self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
+        self.log.fit(run.n_steps + 1, run.wheel_slots)
         self.runs[b], self.scenarios[b], self.params[b] = run, s, params
         self._parked[b], self.results[b] = False, None
 
