@@ -19,7 +19,7 @@ from typing import Protocol
 
 import numpy as np
 
-from controllers.allocation import allocate_wheel_voltages, owned_rows
+from controllers.allocation import allocate_wheel_voltages, owned_rows, owning_mask
 from controllers.fica import FicaParams, fica_adjust, fica_inference, nearest_neighbour_inputs
 from controllers.fstc import FstcParams, fstc_output, sliding_surface
 from controllers.pid import PidParams, pid_command
@@ -231,7 +231,7 @@ class ConveyorController:
         owner = self.footprints.owners(sets, xy, n) if n else np.full((b, w), -1, dtype=np.int64)
         voltages = allocate_wheel_voltages(adjusted.reshape(b, n, 2), owner, self.wheel_drive_xy, sets)
         wheel_sets = [row[row < w] for row in sets]
-        owned = owned_rows(owner, sets) if n else np.zeros((0, 0), dtype=np.int64)
+        owned = owned_rows(owning_mask(owner, sets), sets, w) if n else np.zeros((0, 0), dtype=np.int64)
         out = []
         for m in range(b):
             r = slice(m * n, (m + 1) * n)

@@ -369,16 +369,16 @@ def test_overlap_still_found_among_many(tmp_path):
     ],
 )
 def test_non_physical_state_stops_the_run(tmp_path, capsys, monkeypatch, attr, value, needle):
-    from omnitwin.engines.ideal import IdealMember  # noqa: PLC0415  (patched only in this test: what the run loop reads of an ideal member)
+    from omnitwin.engines.ideal import IdealPlant  # noqa: PLC0415  (patched only in this test: what the run loop reads of the ideal engine, once a step for all members)
 
-    original = getattr(IdealMember, attr)
+    original = getattr(IdealPlant, attr)
     calls = {"n": 0}
 
     def late(self, *a, **k):
         calls["n"] += 1
-        return value if calls["n"] > 2 else original(self, *a, **k)
+        return value[None] if calls["n"] > 2 else original(self, *a, **k)  # (members, packages, ...)
 
-    monkeypatch.setattr(IdealMember, attr, late)
+    monkeypatch.setattr(IdealPlant, attr, late)
     scenario_file = tmp_path / "s.toml"
     scenario_file.write_text(to_toml(BASE))
     out = tmp_path / "out"

@@ -12,7 +12,7 @@ import pytest
 
 from omnitwin.cli.main import main
 from omnitwin.engines.faults import WheelFaults
-from omnitwin.engines.ideal import IdealMember, IdealPlant
+from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.mujoco.plant import MujocoPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -189,7 +189,7 @@ def test_soak_first_minute_is_stable_and_delivers(engine):
 
 
 def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatch, capsys):
-    original = IdealMember.package_poses  # what the run loop reads of a member of the ideal engine
+    original = IdealPlant.package_poses  # what the run loop reads of the ideal engine: (members, packages, 3)
     original_step = IdealPlant.step
     steps = {"n": 0}
 
@@ -200,12 +200,12 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
     def poisoned(self):
         poses = original(self)
         if steps["n"] >= 50:  # from the 51st control step on, t = 0.50 s
-            poses[0, 0] = math.nan
+            poses[0, 0, 0] = math.nan
         return poses
 
     monkeypatch.setattr(IdealPlant, "step", counting_step)
 
-    monkeypatch.setattr(IdealMember, "package_poses", poisoned)
+    monkeypatch.setattr(IdealPlant, "package_poses", poisoned)
     code = main(["run", str(ROOT / "scenarios/paper/fstc_case1.toml"), "--engine", "ideal", "--out", str(tmp_path), "--no-record"])
     assert code == 1
     metrics = json.loads((tmp_path / "fstc_case1.ideal.metrics.json").read_text())

@@ -133,6 +133,7 @@ class IdealPlant:
         self.velocity = np.zeros((b * n, 2))
         self.omega = np.zeros((b, w))
         self.current = np.zeros((b, w))
+        self.awake = np.zeros((b, w), dtype=bool)  # omega or current not exactly 0 (_wake)
         self.dead = np.stack([f.dead for f in faults])
         self.seized = np.stack([f.seized for f in faults])
         self.live = ~(self.dead | self.seized)
@@ -180,15 +181,14 @@ class IdealPlant:
             index[u] = found
         return index[inverse.reshape(-1)]
 
-    def _free_wheels(self, under: np.ndarray, voltages: np.ndarray) -> None:
-        """The free, live wheels through the 2 x 2 ZOH, written out elementwise (so a wheel's
-        numbers do not depend on which others are stepped with it). A wheel at rest (speed and
-        current exactly 0) under 0 V stays at rest, so only the others are stepped: a floor's
-        wheels are almost all at rest."""
-        stirred = np.logical_or(self.omega, self.current)  # nonzero (NaN too), as != 0.0
-        np.logical_or(stirred, voltages, out=stirred)
+    def _free_wheels(self, under: tuple[np.ndarray, np.ndarray], voltages: np.ndarray) -> None:
+        """The free, live wheels (not under: the (member, wheel) pairs under a package) through the
+        2 x 2 ZOH, written out elementwise (so a wheel's numbers do not depend on which others are
+        stepped with it). A wheel at rest (speed and current exactly 0: not ``awake``) under 0 V
+        stays at rest, so only the others are stepped: a floor's wheels are almost all at rest."""
+        stirred = np.logical_or(self.awake, voltages)  # nonzero voltages (NaN too), as != 0.0
         stirred &= self.live
-        stirred &= ~under
+        stirred[under] = False
         member, wheel = np.divmod(np.flatnonzero(stirred), stirred.shape[1])  # np.nonzero's pairs, in its order, 4x faster on (B, n_wheels)
         for k, model in enumerate(self._models):
             pick = slice(None) if len(self._models) == 1 else self.model_of[member] == k
@@ -197,11 +197,19 @@ class IdealPlant:
             phi, gamma = model.free_phi, model.free_gamma
             self.omega[m, w] = phi[0, 0] * omega + phi[0, 1] * current + gamma[0, 0] * volts
             self.current[m, w] = phi[1, 0] * omega + phi[1, 1] * current + gamma[1, 0] * volts
+        self._wake(member, wheel)
         if self.any_faults:
             coast = np.array([m.coast_decay for m in self._models])[self.model_of]
-            dead_free = ~under & self.dead
+            dead_free = self.dead.copy()
+            dead_free[under] = False
             self.omega[dead_free] *= np.broadcast_to(coast[:, None], dead_free.shape)[dead_free]
             self.omega[self.seized] = 0.0
+            self.awake = np.logical_or(self.omega, self.current)
+
+    def _wake(self, member: np.ndarray, wheel: np.ndarray) -> None:
+        """awake, (B, n_wheels) true where a wheel's speed or current is not exactly 0 (NaN too),
+        brought up to date at the given wheels after their state changed."""
+        self.awake[member, wheel] = np.logical_or(self.omega[member, wheel], self.current[member, wheel])
 
     def _seized_force(self, owned: np.ndarray, sets: np.ndarray, seized: np.ndarray) -> np.ndarray:
         force = np.zeros((len(sets), 2))
@@ -227,21 +235,21 @@ class IdealPlant:
             wheels = packed[rows, :k]
             speeds = np.matmul(drive[wheels], self.velocity[rows][:, :, None])[..., 0] / self._radius[rows][:, None]
             self.omega[self.member_of[rows][:, None], wheels] = speeds
+            self._wake(np.broadcast_to(self.member_of[rows][:, None], wheels.shape), wheels)
 
     # -- one physics step -------------------------------------------------------------------------
     def _advance(self, voltages: np.ndarray) -> None:
         b, n, w = self.members, self.n, self.floor.n_wheels
         if n == 0:  # a floor without packages: every wheel is free
-            self._free_wheels(np.zeros((b, w), dtype=bool), voltages)
+            self._free_wheels((np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)), voltages)
             self.time_s += self.step_s
             return
         sets = self.footprints.wheels_under(self.pose, self.size_xy)
-        owner = self.footprints.owners(sets, self.pose[:, :2], n)
+        owned = self.footprints.owning(sets, self.pose[:, :2], n)
         member = self.member_of[:, None]
         safe = np.minimum(sets, w - 1)
-        owned = (sets < w) & (owner[member, safe] == (np.arange(b * n) % n)[:, None])
         self.wheels_under_count = owned.sum(axis=1).reshape(b, n)
-        self._free_wheels(owner >= 0, voltages)
+        self._free_wheels((np.broadcast_to(member, sets.shape)[owned], sets[owned]), voltages)
         seized = owned & self.seized[member, safe]
         rolling = owned & ~seized
         live = owned & self.live[member, safe]
@@ -267,6 +275,7 @@ class IdealPlant:
         decay = self._decay[owner_of]
         deviation = decay * deviation + (1.0 - decay) * target
         self.current[wheel_member, wheel] = (x[:, 4:7] / n_j)[owner_of, t_live] + deviation
+        self._wake(wheel_member, wheel)
         self._rolling_speeds(sets, rolling)
         self.time_s += self.step_s
 
@@ -305,7 +314,7 @@ class IdealPlant:
         """Park an aborted member out of harm's way: its numbers are no longer used."""
         rows = slice(member * self.n, (member + 1) * self.n)
         self.pose[rows], self.velocity[rows] = poses, 0.0
-        self.omega[member], self.current[member] = 0.0, 0.0
+        self.omega[member], self.current[member], self.awake[member] = 0.0, 0.0, False
 
     def package_poses(self) -> np.ndarray:
         return self.pose.reshape(self.members, self.n, 3).copy()

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from omnitwin.model.geometry import nearest_owners
+from omnitwin.model.geometry import nearest_owners, owning_entries
 
 if TYPE_CHECKING:  # Floor builds its own index: a runtime import would be a cycle
     from omnitwin.model.floor import Floor
@@ -74,6 +74,10 @@ class FootprintIndex:
         sets = np.sort(np.where(inside, cand, self.n_wheels), axis=1)
         width = int(inside.sum(axis=1).max())
         return sets[:, :width]
+
+    def owning(self, sets: np.ndarray, centres_xy: np.ndarray, packages_per_member: int) -> np.ndarray:
+        """(P, K) true where a footprint owns that wheel of its set (:func:`omnitwin.model.geometry.owning_entries`)."""
+        return owning_entries(sets, self.wheel_xy, centres_xy, packages_per_member, self.n_wheels)
 
     def owners(self, sets: np.ndarray, centres_xy: np.ndarray, packages_per_member: int) -> np.ndarray:
         """(B, n_wheels) index (within its member) of the package owning each wheel, -1: none

@@ -68,30 +68,43 @@ def rectangle_clearance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.where(rectangles_overlap(a, b), 0.0, dist)
 
 
-def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
-    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none).
+def owning_entries(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
+    """(P, K) true where footprint p owns wheel sets[p, k]: the project's one owner rule.
 
     sets (P, K): the wheels under each of P = B x n footprints, padded with n_wheels; centres_xy
     (P, 2). A wheel in two sets of one member goes to the package whose centre is nearer, the first
-    package on a tie (a NaN or infinite distance never owns). The one owner rule of the project:
-    the floor's, the ideal engine's and the controllers' queries all come here."""
+    package on a tie (a NaN or infinite distance never owns). The floor's, the ideal engine's and
+    the controllers' queries all come here (:func:`nearest_owners` is its per-wheel view)."""
     n, count = packages_per_member, len(sets)
-    members = count // n if n else 0
-    owner = np.full(members * n_wheels, -1, dtype=np.int64)
     valid = sets < n_wheels
     if not np.any(valid):
-        return owner.reshape(members, n_wheels)
+        return valid
     wheel_xy, at = np.asarray(wheel_xy, dtype=float), np.where(valid, sets, 0)
     centres = np.asarray(centres_xy, dtype=float)
     dist = np.hypot(wheel_xy[:, 0].take(at) - centres[:, None, 0], wheel_xy[:, 1].take(at) - centres[:, None, 1])  # 1-D gathers: faster than rows
     valid &= dist < np.inf  # NaN and inf never own a wheel (the loop's "nearer than the best so far")
-    package = np.broadcast_to(np.arange(count)[:, None], sets.shape)[valid]
-    wheels = (package // n) * n_wheels + sets[valid]  # one key per (member, wheel)
-    dist = dist[valid]
-    order = np.lexsort((package, dist, wheels))  # by wheel, then nearest, then first package
+    if n == 1:  # one package per member: no wheel is contested
+        return valid
+    entry = np.flatnonzero(valid)
+    package = entry // sets.shape[1]
+    wheels = (package // n) * n_wheels + sets.reshape(-1)[entry]  # one key per (member, wheel)
+    order = np.lexsort((package, dist.reshape(-1)[entry], wheels))  # by wheel, then nearest, then first package
     first = np.ones(len(order), dtype=bool)
     first[1:] = wheels[order][1:] != wheels[order][:-1]
-    owner[wheels[order][first]] = (package % n)[order][first]
+    owns = np.zeros(count * sets.shape[1], dtype=bool)
+    owns[entry[order][first]] = True
+    return owns.reshape(sets.shape)
+
+
+def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
+    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none):
+    :func:`owning_entries`, per wheel."""
+    n, count = packages_per_member, len(sets)
+    members = count // n if n else 0
+    owner = np.full(members * n_wheels, -1, dtype=np.int64)
+    owns = owning_entries(sets, wheel_xy, centres_xy, n, n_wheels)
+    package, k = np.nonzero(owns)
+    owner[(package // n) * n_wheels + sets[package, k]] = package % n
     return owner.reshape(members, n_wheels)
 
 

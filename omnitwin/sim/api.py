@@ -23,7 +23,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from controllers.allocation import allocate_wheel_voltages, owned_pairs, owned_rows
+from controllers.allocation import owned_rows, pairs_of, wheel_voltages
 from omnitwin.model.floor import Floor
 from omnitwin.model.params import ConveyorParams, DriveLimits
 
@@ -133,12 +133,11 @@ def member_rows(value: Any, members: int, shape: tuple[int, ...], what: str) -> 
 
 @dataclass(frozen=True)
 class Allocation:
-    """The action of B members mapped onto the motors: the voltages and which package owns each
-    wheel, a member axis first."""
+    """The action of B members mapped onto the motors: the voltages and the wheels each package
+    owns, a member axis first."""
 
     wheel_voltages_v: np.ndarray  # (B, n_motors)
-    wheel_owner: np.ndarray  # (B, n_motors) package index or -1
-    wheel_sets: list[np.ndarray]  # per footprint (B x n, member-major): the wheels under it (measured)
+    wheel_sets: np.ndarray  # (B, n, K) the wheels under each measured footprint, ascending, padded with n_motors
     command_xy: np.ndarray  # (B, n, 2) u_c [V]; zeros for WheelVoltages
     owned_ids: np.ndarray  # (B, n, K) the wheels each package owns, ascending, -1 padded
 
@@ -152,10 +151,10 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
         sizes = np.tile(np.asarray(sizes_xy, dtype=float).reshape(n, 2), (members, 1))
         index = floor.footprint_index(sizes)
         sets = index.wheels_under(flat, sizes)
-        owner = index.owners(sets, flat[:, :2], n)
+        owns = index.owning(sets, flat[:, :2], n)
     else:
-        sets, owner = np.zeros((0, 0), dtype=np.int64), np.full((members, w), -1, dtype=np.int64)
-    wheel_sets = [row[row < w] for row in sets]
+        sets = owns = np.zeros((0, 0), dtype=np.int64)
+    pairs = pairs_of(owns, sets, max(n, 1))
     if isinstance(action, PackageCommands):
         u = real_array(action.u, "PackageCommands.u")
         cols = u.shape[-1] if u.ndim else 0
@@ -163,9 +162,9 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
             raise ActionError(f"PackageCommands.u has shape {u.shape}; its last axis must be 2 (u_c) or 3 (u_c and yaw)")
         u = member_rows(u, members, (n, cols), "PackageCommands.u")
         with np.errstate(invalid="ignore", over="ignore"):  # a non-finite command: the run stops on its voltages (divergence), without warnings
-            volts = allocate_wheel_voltages(u[..., :2], owner, floor.wheel_drive_xy, sets)
+            volts = wheel_voltages(u[..., :2], pairs, (members, w), floor.wheel_drive_xy)
             if cols == 3:  # the yaw term: V_j += u_yaw (r_j x d_j), r_j from the owner's measured centre
-                member, wheel, package = owned_pairs(owner, sets)
+                member, wheel, package = pairs
                 r = floor.wheel_xy[wheel] - measured_xyyaw[member, package, :2]
                 d = floor.wheel_drive_xy[wheel]
                 volts[member, wheel] += u[member, package, 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
@@ -175,4 +174,5 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
         commands = np.zeros((members, n, 2))
     else:
         raise ActionError(f"a controller returned {type(action).__name__}; expected PackageCommands or WheelVoltages")
-    return Allocation(volts, owner, wheel_sets, commands, owned_rows(owner, sets).reshape(members, n, sets.shape[1]))
+    k = sets.shape[1]
+    return Allocation(volts, sets.reshape(members, n, k), commands, owned_rows(owns, sets, w).reshape(members, n, k))

@@ -91,14 +91,6 @@ class MemberRun:
         self.true = self.plant.package_poses()
         self.velocity = np.asarray(self.plant.package_velocities(), dtype=float).reshape(-1, 2)  # the same sensed state
 
-    def measure(self, k: int, cause: str | None) -> None:
-        """Step k's measured poses, or a stop if the state read is not physical (cause, from
-        :func:`divergence`): the controllers never see such a state."""
-        if cause is not None:
-            self.stop(f"diverged at t = {k * self.period:.3f} s: {cause}")
-            return
-        self.measured = self.camera.measure(k * self.period, self.true)
-
     def advance(self, k: int) -> None:
         try:
             self.plant.step(self.applied_v, self.period)

@@ -50,12 +50,11 @@ class StepFrame:
 class StepControls:
     """One control step of R members, as the drive, the log and the recorders read it: a
     ControlOutput with a member axis first. owned_ids (R, n, K): the wheels each package owns,
-    ascending, -1 padded; under (R, n): the wheels under each measured footprint. outputs: the
-    members' own ControlOutputs where they came from controllers (recorders get them as they
-    were); otherwise :meth:`member` makes one."""
+    ascending, -1 padded; under (R, n): the number of wheels under each measured footprint.
+    outputs: the members' own ControlOutputs where they came from controllers (recorders get them
+    as they were); otherwise :meth:`member` makes one from the arrays and wheel_sets."""
 
     wheel_voltages_v: np.ndarray  # (R, n_wheels)
-    wheel_owner: np.ndarray  # (R, n_wheels)
     reference_xy: np.ndarray  # (R, n, 2)
     error_xy: np.ndarray
     sigma_xy: np.ndarray
@@ -65,7 +64,7 @@ class StepControls:
     fica_deflection_rad: np.ndarray
     owned_ids: np.ndarray  # (R, n, K)
     under: np.ndarray  # (R, n)
-    wheel_sets: list[list[np.ndarray]]  # per member, per package
+    wheel_sets: np.ndarray | None = None  # (R, n, K) the wheels under each footprint, padded with n_wheels (when outputs is None)
     outputs: Sequence[ControlOutput] | None = None
 
     @classmethod
@@ -85,7 +84,6 @@ class StepControls:
         under = np.array([[len(w) for w in o.wheel_sets] for o in outputs], dtype=np.int64).reshape(len(outputs), -1)
         return cls(
             stacked("wheel_voltages_v"),
-            stacked("wheel_owner"),
             stacked("reference_xy"),
             stacked("error_xy"),
             stacked("sigma_xy"),
@@ -95,17 +93,21 @@ class StepControls:
             stacked("fica_deflection_rad"),
             owned,
             under,
-            [list(o.wheel_sets) for o in outputs],
-            outputs,
+            outputs=outputs,
         )
 
     def member(self, j: int) -> ControlOutput:
         """Member j's ControlOutput (its own, if it came from a controller)."""
         if self.outputs is not None:
             return self.outputs[j]
+        assert self.wheel_sets is not None
+        w = self.wheel_voltages_v.shape[1]
+        owner = np.full(w, -1, dtype=np.int64)
+        for i, ids in enumerate(self.owned_ids[j]):
+            owner[ids[ids >= 0]] = i
         return ControlOutput(
             self.wheel_voltages_v[j],
-            self.wheel_owner[j],
+            owner,
             self.reference_xy[j],
             self.error_xy[j],
             self.sigma_xy[j],
@@ -113,7 +115,7 @@ class StepControls:
             self.adjusted_xy[j],
             self.fica_gain[j],
             self.fica_deflection_rad[j],
-            self.wheel_sets[j],
+            [row[row < w] for row in self.wheel_sets[j]],
             self.owned_ids[j],
         )
 

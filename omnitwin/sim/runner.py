@@ -22,14 +22,14 @@ from omnitwin.model.params import ConveyorParams, parameter_set
 from omnitwin.model.trajectory import BezierTrajectory, Curves
 from omnitwin.scenario.limits import check_run_size
 from omnitwin.scenario.schema import Scenario
-from omnitwin.sim.act import act, allocated, member_diagnostics
 from omnitwin.sim.api import Action, ActionError, Controller, ControllerInfo, Observation, PackageCommands, allocate
 from omnitwin.sim.drive import Drive, combine_limits
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.laws import ScenarioControllers
 from omnitwin.sim.member import MemberRun, ideal_plant, make_plant
 from omnitwin.sim.plugins import NamedController, make_controller
-from omnitwin.sim.run_log import Recorder, RunContext, RunLog, RunResult, StageClock, StepControls, StepFrame, divergence  # noqa: F401  (RunContext, StepFrame: re-exported)
+from omnitwin.sim.run_log import Recorder, RunContext, RunLog, RunResult, StageClock, StepControls, StepFrame  # noqa: F401  (RunContext, StepFrame: re-exported)
+from omnitwin.sim.stages import act, allocated, member_diagnostics, sense
 
 
 class Simulation:
@@ -160,6 +160,8 @@ class Simulation:
         self.log = RunLog(self.members, max(run.n_steps + 1 for run in runs), len(self.info.package_names), max(run.wheel_slots for run in runs))
         self._parked = [False] * self.members
         self.results = [None] * self.members
+        n = len(self.info.package_names)  # each run's last sensed state: true and measured poses (B, n, 3), velocities (B, n, 2)
+        self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
         self.k = 0
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
             self._pool = ThreadPoolExecutor(max_workers=self.threads)
@@ -176,12 +178,8 @@ class Simulation:
         if not runs:
             return
         runs[0].clock.start()
-        for b, run in zip(members, runs, strict=True):
-            run.read_state(self.k - run.k0, self._feed_controller(b))
-        true, velocity = np.stack([r.true for r in runs]), np.stack([r.velocity for r in runs])
-        causes = divergence(true, velocity, [r.scenario for r in runs], [r.plant.warning_message() for r in runs])
-        for run, cause in zip(runs, causes, strict=True):
-            run.measure(self.k - run.k0, cause)
+        feeds = [self._feed_controller(b) for b in members]
+        sense(runs, np.array(members, dtype=np.int64), self.k, self._shared, feeds, (self._true, self._measured, self._velocity))
         runs[0].clock.lap("sensing", len(runs))
 
     def _feed_controller(self, b: int):
@@ -194,7 +192,7 @@ class Simulation:
     def observation(self) -> Observation:
         t = self.k * self.info.control_period_s
         times = self._times()
-        measured = np.stack([run.measured for run in self.runs])
+        measured = self._measured.copy()
         xy, v = self._evaluate_references(measured, times)
         self._references = (self.k, xy, v)
         done = np.array([run.done for run in self.runs], dtype=bool)
@@ -209,7 +207,7 @@ class Simulation:
         running = [b for b, run in enumerate(self.runs) if not run.done]
         if not running:
             return self.observation()
-        measured = np.stack([run.measured for run in self.runs])
+        measured = self._measured
         stop = self.stop_requested is not None and self.stop_requested()
         if self.outputs is None:
             allocation = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m)
@@ -261,7 +259,7 @@ class Simulation:
         """(B, n, 2) B(t) [m] and B'(t) [m/s] at this step: the last observation's, unless the run
         has moved on since."""
         if self._references[0] != self.k:
-            self._references = (self.k, *self._evaluate_references(np.stack([run.measured for run in self.runs]), self._times()))
+            self._references = (self.k, *self._evaluate_references(self._measured, self._times()))
         return self._references[1], self._references[2]
 
     def _reference(self, b: int) -> np.ndarray:
@@ -269,11 +267,13 @@ class Simulation:
         return self.references()[0][b]
 
     def _act(self, members: list[int], controls: StepControls, stop_requested: bool) -> np.ndarray:
-        """The act stage of the given members (omnitwin/sim/act.py): their applied voltages."""
+        """The act stage of the given members (omnitwin/sim/stages.py): their applied voltages."""
         runs = [self.runs[b] for b in members]
         k = np.array([self.k - run.k0 for run in runs], dtype=np.int64)
+        rows = np.array(members, dtype=np.int64)
         diagnostics = member_diagnostics(self._shared, runs, members)
-        return act(runs, np.array(members, dtype=np.int64), k, controls, self.drive, self.log, diagnostics, stop_requested)
+        sensed = (self._true[rows], self._measured[rows], self._velocity[rows])
+        return act(runs, rows, k, controls, self.drive, self.log, sensed, diagnostics, stop_requested)
 
     def _advance_ideal(self, running: list[int], applied: np.ndarray) -> None:
         """One call steps every member of the shared IdealPlant (running: the members acted on,
@@ -417,7 +417,7 @@ class Simulation:
         run.begin()
         self._sense([b])
         if self._references[0] == self.k:  # the last observation's references, with member b's new run
-            self._references = (self.k, *self._evaluate_references(np.stack([r.measured for r in self.runs]), self._times()))
+            self._references = (self.k, *self._evaluate_references(self._measured, self._times()))
 
     def metrics(self) -> list[dict]:
         """One metrics dict per member, as metrics.json holds it (after at least one step)."""

@@ -50,6 +50,9 @@ class Camera:
         self._frames: deque[tuple[float, np.ndarray]] = deque()
         self._previous_delivered: tuple[float, np.ndarray] | None = None
         self._eps = 1e-9 * control_period_s
+        # every control step's frame, delivered at once (a frame per step, no latency, no dropouts,
+        # no frame source): measure() is then noisy() of the true poses (measure_many skips the queue)
+        self.direct = source is None and spec.rate_hz <= 0 and self.latency_s == 0 and not spec.dropouts_s
 
     def in_dropout(self, t_s: float) -> bool:
         return any(start - self._eps <= t_s < start + length - self._eps for start, length in self.spec.dropouts_s)
@@ -80,12 +83,7 @@ class Camera:
 
     def _take(self, t_s: float, true_xyyaw: np.ndarray) -> tuple[float, np.ndarray]:
         if self.source is None:
-            frame = true_xyyaw.copy()
-            if self.spec.noise_std_m > 0:
-                frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
-            if self.spec.yaw_noise_std_deg > 0:
-                frame[:, 2] += self.rng.normal(0.0, np.radians(self.spec.yaw_noise_std_deg), size=len(frame))
-            return t_s, frame
+            return t_s, self.noisy(true_xyyaw)
         taken_s, frame = self.source.frame(t_s, true_xyyaw)
         self.frame_taken = getattr(self.source, "last_frame", None)
         missed = ~np.isfinite(frame[:, 0])
@@ -94,6 +92,15 @@ class Camera:
             frame[missed] = self._fill(taken_s, missed, true_xyyaw)
         self._taken.append((taken_s, frame))
         return taken_s, frame
+
+    def noisy(self, true_xyyaw: np.ndarray) -> np.ndarray:
+        """A Gaussian frame of the (n, 3) true poses: its noise drawn from the run's generator."""
+        frame = true_xyyaw.copy()
+        if self.spec.noise_std_m > 0:
+            frame[:, :2] += self.rng.normal(0.0, self.spec.noise_std_m, size=(len(frame), 2))
+        if self.spec.yaw_noise_std_deg > 0:
+            frame[:, 2] += self.rng.normal(0.0, np.radians(self.spec.yaw_noise_std_deg), size=len(frame))
+        return frame
 
     def _fill(self, taken_s: float, missed: np.ndarray, true_xyyaw: np.ndarray) -> np.ndarray:
         """The missed packages' rows of a new frame: a per-package dropout (module docstring)."""
@@ -115,6 +122,20 @@ class Camera:
     def close(self) -> None:
         if self.source is not None:
             self.source.close()
+
+
+def measure_many(cameras: list[Camera], times_s: np.ndarray, true_xyyaw: np.ndarray) -> np.ndarray:
+    """(R, n, 3) measured poses of R cameras at their times (R,), given the (R, n, 3) true poses:
+    each camera's measure(); a direct one's (a noise-free one: the true poses) without its queue."""
+    measured = true_xyyaw.copy()
+    for j, camera in enumerate(cameras):
+        if not camera.direct:
+            measured[j] = camera.measure(float(times_s[j]), true_xyyaw[j])
+        else:
+            camera.frame_taken = None
+            if camera.spec.noise_std_m > 0 or camera.spec.yaw_noise_std_deg > 0:
+                measured[j] = camera.noisy(true_xyyaw[j])
+    return measured
 
 
 def make_camera(scenario: Scenario, rng: np.random.Generator, plant: object = None) -> Camera:

@@ -1,7 +1,8 @@
-"""The act stage of a control step, for R members at once: the commanded voltages through the
-drive, into the log and the recorders, then each member's stop (its end, a request, a voltage that
-is not physical). :class:`omnitwin.sim.runner.Simulation` calls it once per step for its running
-members, whatever engine they run on and whoever controls them."""
+"""The sense and act stages of a control step, for R members at once. Sense: the plants' state,
+one divergence screen, the cameras. Act: the commanded voltages through the drive, into the log
+and the recorders, then each member's stop (its end, a request, a voltage that is not physical).
+:class:`omnitwin.sim.runner.Simulation` calls them once per step for its running members,
+whatever engine they run on and whoever controls them."""
 
 from __future__ import annotations
 
@@ -13,7 +14,39 @@ from omnitwin.engines.ideal import IdealPlant
 from omnitwin.sim.api import Allocation
 from omnitwin.sim.drive import Drive
 from omnitwin.sim.member import MemberRun
-from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame, voltage_divergence
+from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame, divergence, voltage_divergence
+from omnitwin.sim.sensing import measure_many
+
+
+def sense(runs: Sequence[MemberRun], members: np.ndarray, k: int, shared: IdealPlant | None, feeds: Sequence, sensed: tuple[np.ndarray, ...]) -> None:
+    """Step k's state of R runs (members: their rows; feeds: each one's feed controller or None):
+    true poses and velocities (one read of the ideal engine's shared plant, unless a feed places
+    packages first), one divergence screen for all of them (a member whose state is not physical
+    stops before any controller sees it, keeping its last measured poses), then their cameras.
+    sensed: the Simulation's (B, n, 3) true and measured poses and (B, n, 2) velocities, whose
+    rows are written."""
+    all_true, all_measured, all_velocity = sensed
+    if shared is not None and all(run.feed is None for run in runs):
+        true, velocity = shared.package_poses()[members], shared.package_velocities()[members]
+        for j, run in enumerate(runs):
+            run.true, run.velocity = true[j], velocity[j]
+    else:
+        for run, feed in zip(runs, feeds, strict=True):
+            run.read_state(k - run.k0, feed)
+        true, velocity = np.stack([r.true for r in runs]), np.stack([r.velocity for r in runs])
+    all_true[members], all_velocity[members] = true, velocity
+    causes = divergence(true, velocity, [r.scenario for r in runs], [r.plant.warning_message() for r in runs])
+    for j, cause in enumerate(causes):
+        if cause is not None:
+            runs[j].stop(f"diverged at t = {(k - runs[j].k0) * runs[j].period:.3f} s: {cause}")
+            all_measured[members[j]] = runs[j].measured
+    sane = [j for j, cause in enumerate(causes) if cause is None]
+    if sane:
+        times = np.array([(k - runs[j].k0) * runs[j].period for j in sane])
+        measured = measure_many([runs[j].camera for j in sane], times, true[sane])
+        for i, j in enumerate(sane):
+            runs[j].measured = measured[i]
+        all_measured[members[sane]] = measured
 
 
 def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.ndarray, measured: np.ndarray) -> StepControls:
@@ -24,13 +57,11 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
         return a if rows is None else a[rows]
 
     count, n = measured.shape[0], measured.shape[1]
-    sets = allocation.wheel_sets
-    members = range(count) if rows is None else rows.tolist()
     command = pick(allocation.command_xy)
-    under = np.array([len(w) for w in sets], dtype=np.int64).reshape(-1, n) if n else np.zeros((len(allocation.command_xy), 0), dtype=np.int64)
+    sets = pick(allocation.wheel_sets)
+    w = allocation.wheel_voltages_v.shape[1]
     return StepControls(
         pick(allocation.wheel_voltages_v),
-        pick(allocation.wheel_owner),
         reference,
         reference - measured[..., :2],
         np.zeros((count, n, 2)),
@@ -39,8 +70,8 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
         np.ones((count, n)),
         np.zeros((count, n)),
         pick(allocation.owned_ids),
-        pick(under),
-        [sets[b * n : (b + 1) * n] for b in members],
+        (sets < w).sum(axis=2),
+        sets,
     )
 
 
@@ -67,17 +98,18 @@ def act(
     controls: StepControls,
     drive: Drive,
     log: RunLog,
+    sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
     diagnostics: dict[str, np.ndarray],
     stop_requested: bool,
 ) -> np.ndarray:
     """Drive, log and record one control step of R runs (members: their rows of drive and log;
-    k: each one's own step); then stop each at its end, on request or on a bad voltage. The (R,
-    n_wheels) applied voltages (each run's applied_v is its row)."""
+    k: each one's own step; sensed: their true and measured poses (R, n, 3) and velocities (R, n,
+    2) at this step); then stop each at its end, on request or on a bad voltage. The (R, n_wheels)
+    applied voltages (each run's applied_v is its row)."""
     applied = drive.apply(controls.wheel_voltages_v, members)
     clock = runs[0].clock
     clock.lap("controllers", len(runs))
-    true, measured = np.stack([run.true for run in runs]), np.stack([run.measured for run in runs])
-    velocity = np.stack([run.velocity for run in runs])
+    true, measured, velocity = sensed
     log.record(members, k, runs[0].period, true, measured, controls, applied, velocity, diagnostics)
     clock.lap("logging", len(runs))
     for j, run in enumerate(runs):
