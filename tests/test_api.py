@@ -277,6 +277,21 @@ def test_an_infinite_yaw_command_stops_the_run_as_diverged_without_warnings(tmp_
     assert len(err) == 1 and "NaN or inf in the wheel voltages" in err[0], err
 
 
+def test_a_voltage_beyond_bounds_stops_only_its_member():
+    # member 1's command drives its wheels far beyond the drives' bound: it stops as diverged at
+    # t = 0 with the voltage named; member 0 (a sane command) runs to its end
+    scenario = load_scenario(CASE1).with_overrides(duration_s=0.2)
+    sim = runner.Simulation([scenario, scenario], "ideal")
+    obs = sim.reset()
+    while not sim.finished():
+        u = 20.0 * (obs.reference_xy - obs.poses[..., :2])
+        u[1] = 1e6
+        obs = sim.step(PackageCommands(u))
+    sane, wild = sim.run_results()
+    assert sane.metrics["aborted"] is None and len(sane.t_s) == 21
+    assert wild.metrics["diverged"] and "diverged at t = 0.000 s: wheel voltage" in wild.metrics["aborted"] and "V beyond" in wild.metrics["aborted"]
+
+
 def test_a_module_reference_is_found_in_the_current_folder(tmp_path, monkeypatch, capsys):
     """As ``python -m omnitwin`` finds it; the console script did not (its path holds no current folder)."""
     (tmp_path / "my_law.py").write_text((ROOT / "examples" / "follow_reference.py").read_text())

@@ -140,6 +140,7 @@ class Allocation:
     wheel_sets: np.ndarray  # (B, n, K) the wheels under each measured footprint, ascending, padded with n_motors
     command_xy: np.ndarray  # (B, n, 2) u_c [V]; zeros for WheelVoltages
     owned_ids: np.ndarray  # (B, n, K) the wheels each package owns, ascending, -1 padded
+    support: tuple[np.ndarray, np.ndarray] | None = None  # (member, wheel) outside which every voltage is 0 V; None: anywhere
 
 
 def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray) -> Allocation:
@@ -175,4 +176,5 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
     else:
         raise ActionError(f"a controller returned {type(action).__name__}; expected PackageCommands or WheelVoltages")
     k = sets.shape[1]
-    return Allocation(volts, sets.reshape(members, n, k), commands, owned_rows(owns, sets, w).reshape(members, n, k))
+    support = pairs[:2] if isinstance(action, PackageCommands) else None
+    return Allocation(volts, sets.reshape(members, n, k), commands, owned_rows(owns, sets, w).reshape(members, n, k), support)

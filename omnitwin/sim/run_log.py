@@ -65,6 +65,7 @@ class StepControls:
     owned_ids: np.ndarray  # (R, n, K)
     under: np.ndarray  # (R, n)
     wheel_sets: np.ndarray | None = None  # (R, n, K) the wheels under each footprint, padded with n_wheels (when outputs is None)
+    support: tuple[np.ndarray, np.ndarray] | None = None  # (row, wheel) outside which wheel_voltages_v is 0 V; None: anywhere
     outputs: Sequence[ControlOutput] | None = None
 
     @classmethod

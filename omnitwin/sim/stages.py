@@ -60,6 +60,12 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
     command = pick(allocation.command_xy)
     sets = pick(allocation.wheel_sets)
     w = allocation.wheel_voltages_v.shape[1]
+    support = allocation.support
+    if support is not None and rows is not None:  # the pairs of the given rows, numbered by their place in rows
+        place = np.full(len(allocation.wheel_voltages_v), -1, dtype=np.int64)
+        place[rows] = np.arange(len(rows))
+        keep = place[support[0]] >= 0
+        support = (place[support[0]][keep], support[1][keep])
     return StepControls(
         pick(allocation.wheel_voltages_v),
         reference,
@@ -72,6 +78,7 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
         pick(allocation.owned_ids),
         (sets < w).sum(axis=2),
         sets,
+        support,
     )
 
 
@@ -124,18 +131,29 @@ def act(
         run.sample_memory(step)
     clock.lap("recording", len(runs))
     # the state and the plants' warnings passed at sensing and have not changed since: the voltages
-    # remain. Two reductions screen every member (NaN fails both); only a flagged one is looked at alone.
-    if applied.shape[1]:
-        fine = (applied.max(axis=1) <= MAX_VOLTAGE_V) & (applied.min(axis=1) >= -MAX_VOLTAGE_V)
-    else:
-        fine = np.ones(len(runs), dtype=bool)
-    for j, run in enumerate(runs):
-        step = int(k[j])
-        cause = None if fine[j] else voltage_divergence(applied[j])
+    # remain; only a member the screen flags, or at its end, or asked to stop, is looked at alone
+    ended = k == np.array([run.n_steps for run in runs])
+    for j in np.flatnonzero(~_voltages_fine(applied, controls) | ended | stop_requested).tolist():
+        run, step = runs[j], int(k[j])
+        cause = voltage_divergence(applied[j])
         if cause is not None:
             run.stop(f"diverged at t = {step * run.period:.3f} s: {cause}")
-        elif step == run.n_steps:
+        elif ended[j]:
             run.stop(None)
-        elif stop_requested:
+        else:
             run.stop(f"interrupted at t = {step * run.period:.3f} s")
     return applied
+
+
+def _voltages_fine(applied: np.ndarray, controls: StepControls) -> np.ndarray:
+    """(R,) true where a member's applied voltages are all finite and within MAX_VOLTAGE_V: two
+    reductions over its row (NaN fails both), or, where the drive let the commanded voltages
+    through unchanged and they are 0 V outside a known support, a test of the support alone."""
+    fine = np.ones(len(applied), dtype=bool)
+    if not applied.shape[1]:
+        return fine
+    if applied is controls.wheel_voltages_v and controls.support is not None:
+        row, wheel = controls.support
+        fine[row[~(np.abs(applied[row, wheel]) <= MAX_VOLTAGE_V)]] = False
+        return fine
+    return (applied.max(axis=1) <= MAX_VOLTAGE_V) & (applied.min(axis=1) >= -MAX_VOLTAGE_V)
