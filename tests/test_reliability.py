@@ -21,7 +21,7 @@ from omnitwin.scenario.load import SensingSpec, load_scenario
 from omnitwin.sim.drive import Drive
 from omnitwin.sim.faults import wheel_faults
 from omnitwin.sim.runner import run_scenario
-from omnitwin.sim.sensing import Camera
+from omnitwin.sim.sensing import Camera, measure_many
 
 from .conftest import ROOT, rerun_cli
 
@@ -54,6 +54,20 @@ def test_camera_dropout_hold_and_predict():
             np.testing.assert_allclose(p[0, :2], _truth(t)[0, :2], atol=1e-9)  # exact for constant velocity
         else:
             np.testing.assert_allclose(h[0, :2], _truth(t)[0, :2], atol=1e-12)
+
+
+def test_a_camera_takes_its_frames_on_time_over_a_long_run():
+    # frames are scheduled by index (index x frame period): a schedule summed step by step drifts,
+    # and at 10 ms it skipped its 9,173rd frame (t = 91.72 s), handing the controller the last one
+    # again; the direct path (measure_many) and the queue agree at every step
+    every_step, at_25_hz = _camera(), _camera(rate_hz=25.0)
+    direct = _camera()
+    assert every_step.direct and not at_25_hz.direct
+    for k in range(12_000):
+        t, true = k * 0.01, np.array([[float(k), 0.0, 0.0]])
+        assert every_step.measure(t, true)[0, 0] == k
+        assert measure_many([direct], np.array([t]), true[None])[0, 0, 0] == k
+        assert at_25_hz.measure(t, true)[0, 0] == 4 * (k // 4)  # a frame each 0.04 s
 
 
 def test_drive_limits_clamp_and_slew():
@@ -107,6 +121,20 @@ def test_a_reused_log_row_keeps_nothing_of_the_previous_run():
     log.fit(5, 6)  # a longer run with more slots: what is logged stays, the new slots are padded
     grown = log.trimmed(0, 1, 6)
     assert grown["wheel_ids"].tolist() == [[[6, -1, -1, -1, -1, -1]]] and log.a["t"].shape == (1, 5)
+    for step, size in enumerate((1, 1, 2)):  # a signal whose shape changes is not logged at all, nor what was
+        log.record(
+            rows,
+            np.array([step]),
+            0.01,
+            np.zeros((1, 1, 3)),
+            np.zeros((1, 1, 3)),
+            c,
+            c.wheel_voltages_v,
+            np.zeros((1, 1, 2)),
+            {"points": np.ones((1, size)), "count": np.ones((1, 1))},
+        )
+        assert ("points" in log.trimmed(0, step + 1, 6)["diagnostics"]) == (size == 1)
+    assert "count" in log.trimmed(0, 3, 6)["diagnostics"]
 
 
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():

@@ -96,16 +96,21 @@ def owning_entries(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarra
     return owns.reshape(sets.shape)
 
 
-def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
-    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none):
-    :func:`owning_entries`, per wheel."""
+def owner_table(owns: np.ndarray, sets: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
+    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none),
+    from the (P, K) owning entries of the footprints' sets (:func:`owning_entries`)."""
     n, count = packages_per_member, len(sets)
     members = count // n if n else 0
     owner = np.full(members * n_wheels, -1, dtype=np.int64)
-    owns = owning_entries(sets, wheel_xy, centres_xy, n, n_wheels)
     package, k = np.nonzero(owns)
     owner[(package // n) * n_wheels + sets[package, k]] = package % n
     return owner.reshape(members, n_wheels)
+
+
+def nearest_owners(sets: np.ndarray, wheel_xy: np.ndarray, centres_xy: np.ndarray, packages_per_member: int, n_wheels: int) -> np.ndarray:
+    """(B, n_wheels) index (within its member) of the package each wheel belongs to (-1: none):
+    :func:`owning_entries`, per wheel."""
+    return owner_table(owning_entries(sets, wheel_xy, centres_xy, packages_per_member, n_wheels), sets, packages_per_member, n_wheels)
 
 
 def nearest_owner(wheel_sets: list[np.ndarray], wheel_xy: np.ndarray, centres_xy: np.ndarray, n_wheels: int) -> np.ndarray:

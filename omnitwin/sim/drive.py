@@ -39,7 +39,6 @@ class Drive:
         members: int = 1,
     ) -> None:
         self.period_s, self.n_wheels = control_period_s, n_wheels
-        self.limits: list[DriveLimits] = [limits] * members
         self.cap_v, self.max_step_v = np.zeros(members), np.zeros(members)
         self.active = np.zeros(members, dtype=bool)
         self.previous = np.zeros((members, n_wheels))
@@ -51,7 +50,6 @@ class Drive:
     def set_member(self, b: int, limits: DriveLimits, rim_speed_per_volt_m_per_s: float, faults: WheelFaults | None = None) -> None:
         """Member b's limits and faults, its drive at rest (a run's start)."""
         k_v = rim_speed_per_volt_m_per_s
-        self.limits[b] = limits
         self.cap_v[b] = voltage_cap_v(limits, k_v)
         self.max_step_v[b] = limits.max_rim_accel_m_per_s2 / k_v * self.period_s if limits.max_rim_accel_m_per_s2 > 0 else np.inf
         self.active[b] = limits.active
@@ -67,7 +65,7 @@ class Drive:
         rows = np.arange(len(out)) if members is None else np.asarray(members, dtype=np.int64)
         cut = self.any_cut[rows]
         if cut.any():
-            out = np.where(self.cut[rows], 0.0, out) if cut.all() else np.where(cut[:, None] & self.cut[rows], 0.0, out)
+            out = np.where(self.cut[rows], 0.0, out)
         active = self.active[rows]
         if active.any():
             limited = rows[active]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -252,12 +252,14 @@ _WHEEL_ARRAYS = {"wheel_ids": (-1, np.int32), "commanded_v": (0.0, np.float32), 
 class RunLog:
     """Preallocated per-step arrays of B members, (B, T, ...): a long run's memory stays flat
     after its first step. Row b holds member b's current run (its steps from 0); a member's
-    next run (an environment's episode) reuses its row, and ``trimmed`` copies a run out."""
+    next run (an environment's episode) reuses its row, and ``trimmed`` copies a run out. T is
+    the longest run's: members of different durations take B times the longest's memory."""
 
     def __init__(self, members: int, steps: int, n: int, wheel_slots: int) -> None:
         self.members, self.steps, self.n, self.slots = members, 0, n, 0
         self.a: dict[str, np.ndarray] = {}
         self.diagnostics: dict[str, np.ndarray] = {}
+        self.variable: set[str] = set()  # diagnostics of varying shape: not logged
         self.fit(steps, wheel_slots)
 
     def fit(self, steps: int, wheel_slots: int) -> None:
@@ -286,11 +288,22 @@ class RunLog:
             self.diagnostics[name][:, :t0] = value
 
     def record(
-        self, members: np.ndarray, k: np.ndarray, period_s: float, true, measured, control: StepControls, applied_v: np.ndarray, velocity, diagnostics: dict
+        self,
+        members: np.ndarray,
+        k: np.ndarray,
+        period_s: float,
+        true,
+        measured,
+        control: StepControls,
+        applied_v: np.ndarray,
+        velocity,
+        diagnostics: dict,
+        variable: Iterable[str] = (),
     ) -> None:
         """Step k[j] of member members[j], for R members at once: true, measured (R, n, 3), applied_v
-        (R, n_wheels), velocity (R, n, 2), diagnostics {name: (R, ...)}: a signal whose shape
-        differs from its first step's (a variable-size one) is not kept."""
+        (R, n_wheels), velocity (R, n, 2), diagnostics {name: (R, ...)}. A variable-size signal
+        (named in variable, whose shape differs between the members, or whose shape differs from
+        the one logged so far) is not logged at all, from now on and for what was logged."""
         a, at = self.a, (members, k)
         ids = control.owned_ids[..., : self.slots]
         owned = ids >= 0
@@ -315,12 +328,16 @@ class RunLog:
         a["defl"][at] = control.fica_deflection_rad
         a["vel"][at] = velocity
         a["under"][at] = control.under
+        self.variable.update(variable)
         for name, value in diagnostics.items():
             value = np.asarray(value)
             store = self.diagnostics.get(name)
-            if store is None or store.shape[2:] != value.shape[1:]:
-                if store is not None:  # a variable-size signal (e.g. contact points): not kept in the run log
-                    continue
+            if name not in self.variable and store is not None and store.shape[2:] != value.shape[1:]:
+                self.variable.add(name)
+            if name in self.variable:
+                self.diagnostics.pop(name, None)
+                continue
+            if store is None:
                 store = self.diagnostics[name] = np.full((self.members, self.steps, *value.shape[1:]), 0, dtype=value.dtype)
             store[at] = value
 
@@ -383,9 +400,17 @@ def _member_divergence(true: np.ndarray, speed: np.ndarray, finite: np.ndarray, 
     return None
 
 
+def voltages_fine(volts: np.ndarray) -> np.ndarray:
+    """(R,) true where a row of (R, n_wheels) voltages [V] is finite and within MAX_VOLTAGE_V: two
+    reductions screen it (NaN fails both)."""
+    if not volts.shape[-1]:
+        return np.ones(len(volts), dtype=bool)
+    return (volts.max(axis=-1) <= MAX_VOLTAGE_V) & (volts.min(axis=-1) >= -MAX_VOLTAGE_V)
+
+
 def voltage_divergence(volts: np.ndarray) -> str | None:
     """None, or why the applied wheel voltages [V] are not physical (NaN, inf, beyond MAX_VOLTAGE_V)."""
-    if not volts.size or (volts.max() <= MAX_VOLTAGE_V and volts.min() >= -MAX_VOLTAGE_V):  # two reductions screen it (NaN fails both)
+    if voltages_fine(volts[None])[0]:
         return None
     if not np.all(np.isfinite(volts)):
         return "NaN or inf in the wheel voltages"

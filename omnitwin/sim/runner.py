@@ -29,7 +29,7 @@ from omnitwin.sim.laws import ScenarioControllers
 from omnitwin.sim.member import MemberRun, ideal_plant, make_plant
 from omnitwin.sim.plugins import NamedController, make_controller
 from omnitwin.sim.run_log import Recorder, RunContext, RunLog, RunResult, StageClock, StepControls, StepFrame  # noqa: F401  (RunContext, StepFrame: re-exported)
-from omnitwin.sim.stages import act, allocated, member_diagnostics, sense
+from omnitwin.sim.stages import act, allocated, sense
 
 
 class Simulation:
@@ -76,6 +76,8 @@ class Simulation:
         self.runs: list[MemberRun] = []
         self.drive: Drive  # the members' drives and log, with a member axis (reset)
         self.log: RunLog
+        n = len(first.packages)  # each run's last sensed state (reset): true and measured poses (B, n, 3), velocities (B, n, 2)
+        self._true, self._measured, self._velocity = np.zeros((0, n, 3)), np.zeros((0, n, 3)), np.zeros((0, n, 2))
         self.results: list[RunResult | None] = []
         self.k = 0
         self.stop_requested: Callable[[], bool] | None = None
@@ -160,7 +162,7 @@ class Simulation:
         self.log = RunLog(self.members, max(run.n_steps + 1 for run in runs), len(self.info.package_names), max(run.wheel_slots for run in runs))
         self._parked = [False] * self.members
         self.results = [None] * self.members
-        n = len(self.info.package_names)  # each run's last sensed state: true and measured poses (B, n, 3), velocities (B, n, 2)
+        n = len(self.info.package_names)
         self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
         self.k = 0
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
@@ -262,18 +264,13 @@ class Simulation:
             self._references = (self.k, *self._evaluate_references(self._measured, self._times()))
         return self._references[1], self._references[2]
 
-    def _reference(self, b: int) -> np.ndarray:
-        """Member b's B(t) at this step."""
-        return self.references()[0][b]
-
     def _act(self, members: list[int], controls: StepControls, stop_requested: bool) -> np.ndarray:
         """The act stage of the given members (omnitwin/sim/stages.py): their applied voltages."""
         runs = [self.runs[b] for b in members]
         k = np.array([self.k - run.k0 for run in runs], dtype=np.int64)
         rows = np.array(members, dtype=np.int64)
-        diagnostics = member_diagnostics(self._shared, runs, members)
         sensed = (self._true[rows], self._measured[rows], self._velocity[rows])
-        return act(runs, rows, k, controls, self.drive, self.log, sensed, diagnostics, stop_requested)
+        return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested)
 
     def _advance_ideal(self, running: list[int], applied: np.ndarray) -> None:
         """One call steps every member of the shared IdealPlant (running: the members acted on,
@@ -318,7 +315,7 @@ class Simulation:
         cut = [b for b in members if not self.runs[b].done and self.runs[b].recorded == self.k - self.runs[b].k0]
         if cut:
             n = len(self.info.package_names)
-            measured = np.stack([self.runs[b].measured for b in cut])
+            measured = self._measured[cut]
             hold = allocate(PackageCommands(np.zeros((len(cut), n, 2))), len(cut), measured, self.info.floor, self.info.package_sizes_m)
             self._act(cut, allocated(hold, None, self.references()[0][cut], measured), True)
         for b in members:
@@ -429,12 +426,12 @@ class Simulation:
 
     def true_poses(self) -> np.ndarray:
         """(B, n, 3) true poses [m, m, rad] at this step: for rewards and metrics, never for a controller."""
-        return np.stack([run.true for run in self.runs])
+        return self._true.copy()
 
     def true_velocities(self) -> np.ndarray:
         """(B, n, 2) true planar velocities [m/s] at this step (sensed with :meth:`true_poses`; a stopped
         member keeps its last): for rewards and metrics, never for a controller."""
-        return np.stack([run.velocity for run in self.runs])
+        return self._velocity.copy()
 
     def close(self) -> None:
         for run in self.runs:

@@ -46,7 +46,7 @@ class Camera:
         self.frame_taken = None  # the source's frame taken by the last measure() call, or None (for recorders)
         self._taken: deque[tuple[float, np.ndarray]] = deque(maxlen=2)  # the newest two frames, delivered or not
         self.frame_period_s = 1.0 / spec.rate_hz if spec.rate_hz > 0 else control_period_s
-        self._next_frame_s = 0.0
+        self._next_frame = 0  # the next frame's index: it is taken at index x frame_period_s (a product: no drift over a long run)
         self._frames: deque[tuple[float, np.ndarray]] = deque()
         self._previous_delivered: tuple[float, np.ndarray] | None = None
         self._eps = 1e-9 * control_period_s
@@ -60,13 +60,13 @@ class Camera:
     def measure(self, t_s: float, true_xyyaw: np.ndarray) -> np.ndarray:
         """(n, 3) measured poses at control time t_s, given the (n, 3) true poses now."""
         self.frame_taken = None
-        if t_s + self._eps >= self._next_frame_s:
+        if t_s + self._eps >= self._next_frame * self.frame_period_s:
             if not self.in_dropout(t_s) or not self._frames:
                 self._frames.append(self._take(t_s, true_xyyaw))
             elif self.source is not None:
                 self.source.observe(true_xyyaw)
-            while self._next_frame_s <= t_s + self._eps:
-                self._next_frame_s += self.frame_period_s
+            while self._next_frame * self.frame_period_s <= t_s + self._eps:
+                self._next_frame += 1
         elif self.source is not None:
             self.source.observe(true_xyyaw)
         cutoff = t_s - self.latency_s + self._eps

@@ -14,7 +14,7 @@ from omnitwin.engines.ideal import IdealPlant
 from omnitwin.sim.api import Allocation
 from omnitwin.sim.drive import Drive
 from omnitwin.sim.member import MemberRun
-from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame, divergence, voltage_divergence
+from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame, divergence, voltage_divergence, voltages_fine
 from omnitwin.sim.sensing import measure_many
 
 
@@ -82,20 +82,22 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
     )
 
 
-def member_diagnostics(shared: IdealPlant | None, runs: Sequence[MemberRun], members: Sequence[int]) -> dict[str, np.ndarray]:
-    """{name: (R, ...)} the plants' diagnostics of the given runs (members: their indices; shared:
-    the ideal engine's one plant, read once); a signal whose shape differs between members (a
-    variable-size one) is left out."""
+def member_diagnostics(shared: IdealPlant | None, runs: Sequence[MemberRun], members: np.ndarray) -> tuple[dict[str, np.ndarray], list[dict] | None, list[str]]:
+    """The plants' diagnostics of the given runs (members: their rows; shared: the ideal engine's
+    one plant, read once): {name: (R, ...)}, each run's own dict (None for the shared plant, whose
+    rows are the runs'), and the names whose shape differs between the runs (left out: a
+    variable-size signal)."""
     if shared is not None:
-        rows = np.array(members, dtype=np.int64)
-        return {name: value[rows] for name, value in shared.diagnostics().items()}
+        return {name: value[members] for name, value in shared.diagnostics().items()}, None, []
     each = [run.plant.diagnostics() for run in runs]
-    out = {}
+    out, variable = {}, []
     for name in each[0]:
         values = [np.asarray(d[name]) for d in each]
         if all(v.shape == values[0].shape for v in values):
             out[name] = np.stack(values)
-    return out
+        else:
+            variable.append(name)
+    return out, each, variable
 
 
 def act(
@@ -106,25 +108,27 @@ def act(
     drive: Drive,
     log: RunLog,
     sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
-    diagnostics: dict[str, np.ndarray],
+    shared: IdealPlant | None,
     stop_requested: bool,
 ) -> np.ndarray:
     """Drive, log and record one control step of R runs (members: their rows of drive and log;
     k: each one's own step; sensed: their true and measured poses (R, n, 3) and velocities (R, n,
-    2) at this step); then stop each at its end, on request or on a bad voltage. The (R, n_wheels)
-    applied voltages (each run's applied_v is its row)."""
+    2) at this step; shared: the ideal engine's one plant, if theirs); then stop each at its end,
+    on request or on a bad voltage. The (R, n_wheels) applied voltages (each run's applied_v is
+    its row)."""
     applied = drive.apply(controls.wheel_voltages_v, members)
     clock = runs[0].clock
     clock.lap("controllers", len(runs))
     true, measured, velocity = sensed
-    log.record(members, k, runs[0].period, true, measured, controls, applied, velocity, diagnostics)
+    diagnostics, each, variable = member_diagnostics(shared, runs, members)
+    log.record(members, k, runs[0].period, true, measured, controls, applied, velocity, diagnostics, variable)
     clock.lap("logging", len(runs))
     for j, run in enumerate(runs):
         step = int(k[j])
         run.recorded, run.applied_v = step + 1, applied[j]
         if run.recorders:
             currents, speeds = run.plant.wheel_currents_a(), run.plant.wheel_speeds_rad_s()
-            own = {name: value[j] for name, value in diagnostics.items()}
+            own = each[j] if each is not None else {name: value[j] for name, value in diagnostics.items()}
             frame = StepFrame(step, step * run.period, run.true, run.measured, controls.member(j), applied[j], currents, speeds, own, run.camera.frame_taken)
             for r in run.recorders:
                 r.log_step(frame)
@@ -132,15 +136,15 @@ def act(
     clock.lap("recording", len(runs))
     # the state and the plants' warnings passed at sensing and have not changed since: the voltages
     # remain; only a member the screen flags, or at its end, or asked to stop, is looked at alone
-    ended = k == np.array([run.n_steps for run in runs])
-    for j in np.flatnonzero(~_voltages_fine(applied, controls) | ended | stop_requested).tolist():
+    fine, ended = _voltages_fine(applied, controls), k == np.array([run.n_steps for run in runs])
+    for j in np.flatnonzero(~fine | ended | stop_requested).tolist():
         run, step = runs[j], int(k[j])
-        cause = voltage_divergence(applied[j])
+        cause = None if fine[j] else voltage_divergence(applied[j])
         if cause is not None:
             run.stop(f"diverged at t = {step * run.period:.3f} s: {cause}")
         elif ended[j]:
             run.stop(None)
-        else:
+        elif stop_requested:
             run.stop(f"interrupted at t = {step * run.period:.3f} s")
     return applied
 
@@ -149,11 +153,9 @@ def _voltages_fine(applied: np.ndarray, controls: StepControls) -> np.ndarray:
     """(R,) true where a member's applied voltages are all finite and within MAX_VOLTAGE_V: two
     reductions over its row (NaN fails both), or, where the drive let the commanded voltages
     through unchanged and they are 0 V outside a known support, a test of the support alone."""
-    fine = np.ones(len(applied), dtype=bool)
-    if not applied.shape[1]:
-        return fine
     if applied is controls.wheel_voltages_v and controls.support is not None:
+        fine = np.ones(len(applied), dtype=bool)
         row, wheel = controls.support
         fine[row[~(np.abs(applied[row, wheel]) <= MAX_VOLTAGE_V)]] = False
         return fine
-    return (applied.max(axis=1) <= MAX_VOLTAGE_V) & (applied.min(axis=1) >= -MAX_VOLTAGE_V)
+    return voltages_fine(applied)
