@@ -135,6 +135,9 @@ def test_a_reused_log_row_keeps_nothing_of_the_previous_run():
         )
         assert ("points" in log.trimmed(0, step + 1, 6)["diagnostics"]) == (size == 1)
     assert "count" in log.trimmed(0, 3, 6)["diagnostics"]
+    # a signal whose shape differs between members (left out of the step's diagnostics, named variable) goes too
+    log.record(rows, np.array([3]), 0.01, np.zeros((1, 1, 3)), np.zeros((1, 1, 3)), c, c.wheel_voltages_v, np.zeros((1, 1, 2)), {}, variable=["count"])
+    assert "count" not in log.trimmed(0, 4, 6)["diagnostics"]
 
 
 def test_dead_motors_give_no_drive_and_coast_while_seized_hubs_stand():

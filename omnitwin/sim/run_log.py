@@ -328,15 +328,17 @@ class RunLog:
         a["defl"][at] = control.fica_deflection_rad
         a["vel"][at] = velocity
         a["under"][at] = control.under
+        self.variable.update(
+            name for name, value in diagnostics.items() if name in self.diagnostics and self.diagnostics[name].shape[2:] != np.shape(value)[1:]
+        )
         self.variable.update(variable)
+        for name in self.variable:
+            self.diagnostics.pop(name, None)
         for name, value in diagnostics.items():
+            if name in self.variable:
+                continue
             value = np.asarray(value)
             store = self.diagnostics.get(name)
-            if name not in self.variable and store is not None and store.shape[2:] != value.shape[1:]:
-                self.variable.add(name)
-            if name in self.variable:
-                self.diagnostics.pop(name, None)
-                continue
             if store is None:
                 store = self.diagnostics[name] = np.full((self.members, self.steps, *value.shape[1:]), 0, dtype=value.dtype)
             store[at] = value

@@ -426,11 +426,15 @@ class Simulation:
 
     def true_poses(self) -> np.ndarray:
         """(B, n, 3) true poses [m, m, rad] at this step: for rewards and metrics, never for a controller."""
+        if not self.runs:
+            raise RuntimeError("call reset() before true_poses()")
         return self._true.copy()
 
     def true_velocities(self) -> np.ndarray:
         """(B, n, 2) true planar velocities [m/s] at this step (sensed with :meth:`true_poses`; a stopped
         member keeps its last): for rewards and metrics, never for a controller."""
+        if not self.runs:
+            raise RuntimeError("call reset() before true_velocities()")
         return self._velocity.copy()
 
     def close(self) -> None:
