@@ -29,6 +29,9 @@ Per control step, for each package (all vectors world frame):
    speed they will meet, so they do not enter under the box at rest. The controller never
    clips: the drive (omnitwin/sim/drive.py) alone limits what reaches the motors; step 6 plans
    inside those limits.
+
+Steps 5-7 run for every package at once (controllers/pose_drive.py: each package's wheels are one
+padded row of a batch), the others package by package.
 """
 
 from __future__ import annotations
@@ -40,10 +43,10 @@ from typing import Protocol
 
 import numpy as np
 
-from controllers.allocation3 import force_map, full_rank, twist_matrix
 from controllers.avoidance import ArcTable, Avoidance, ObstacleBoxes, bodies
 from controllers.conveyor import ControlOutput, FloorQuery
-from controllers.traction import WheelMotorModel, check_finite_fields, traction_scale, wheel_force_share_n
+from controllers.pose_drive import StepLimits, WheelBlock, drive, halo_volts, twist_matrices, wheel_block
+from controllers.traction import WheelMotorModel, check_finite_fields
 
 YAW_MODES = ("hold", "tangent")
 # least-norm wheel forces of a balanced kiwi wheel set: |f_k| = (2 / n_w) m |a| |d_k . a_hat|, at
@@ -194,6 +197,7 @@ class PoseController:
         self.active = np.ones(n, dtype=bool)
         self.rim_cap = self.motor.rim_speed_cap_m_per_s(p.default_rim_speed_cap_m_per_s) * p.speed_fraction
         self.plan_accel = p.max_accel_fraction * self.motor.contact_friction * self.motor.gravity_m_per_s2 * KIWI_TRACTION_FACTOR
+        self._limits = StepLimits(self.motor, self.rim_cap, p.max_accel_fraction, self.period_s, p.velocity_time_constant_s, p.inductance_feedforward)
         self.avoid = Avoidance(p.avoid_radius_m, p.min_clearance_m, p.pass_margin_m, p.barrier_gain_per_s, self.plan_accel)
         self._lanes: dict[int, ArcTable] = {}
         self.x_hat = np.zeros((n, 2))
@@ -270,11 +274,7 @@ class PoseController:
         v_track, w_des = self._desired(controlled, targets)
         v_des, in_range = self._avoided(controlled, v_track)
         owner, halo_owner = self._wheel_sets(controlled)
-        voltages = np.zeros(len(self.wheel_xy))
-        acc_cmd = np.zeros((n, 2))
-        scale = np.ones(n)
-        for i in np.flatnonzero(controlled).tolist():
-            acc_cmd[i], scale[i] = self._drive(i, np.flatnonzero(owner == i), np.flatnonzero(halo_owner == i), v_des[i], w_des[i], targets.accel[i], voltages)
+        voltages, acc_cmd, scale = self._drive(controlled, owner, halo_owner, v_des, w_des, targets.accel)
         gain, deflection = _deflection(v_track, v_des, controlled)
         k_v = self.motor.rim_speed_per_volt_m_per_s
         return PoseOutput(
@@ -418,63 +418,37 @@ class PoseController:
         return owner, self.floor.wheel_owners(halo, self.x_hat)
 
     def _drive(
-        self, i: int, idx: np.ndarray, hidx: np.ndarray, v_des: np.ndarray, w_des: float, ref_acc: np.ndarray, voltages: np.ndarray
-    ) -> tuple[np.ndarray, float]:
-        """Steps 5-7 for package i on its wheels idx (halo hidx): writes voltages, returns (a, s)."""
-        if len(idx) == 0:  # no wheel under it: nothing to command, the plan is at rest
-            self.v_plan[i] = 0.0
-            self.w_plan[i] = 0.0
-            return np.zeros(2), 1.0
-        g = twist_matrix(self.wheel_xy[idx], self.wheel_drive_xy[idx], self.x_hat[i])
-        yaw_ok = full_rank(g)
-        if not yaw_ok:
-            w_des = 0.0
-            g[:, 2] = 0.0
-        q_des = np.array([v_des[0], v_des[1], w_des])
-        peak = float(np.max(np.abs(g @ q_des)))
-        if peak > self.rim_cap:  # 5. rim speed cap
-            q_des *= self.rim_cap / peak
-        q_plan = np.array([self.v_plan[i, 0], self.v_plan[i, 1], self.w_plan[i]])
-        q_acc = np.array([ref_acc[0], ref_acc[1], 0.0]) + (q_des - q_plan) / max(self.params.velocity_time_constant_s, self.period_s)
-        forces, drag, s = self._limit(i, g, q_plan, q_acc)
-        q_acc *= s
-        q_plan = q_plan + q_acc * self.period_s
-        self.v_plan[i], self.w_plan[i] = q_plan[:2], q_plan[2]
-        # 7. voltages: rim speeds, rim accelerations (with the centripetal term of the lever arms), forces
-        c_u, c_a, c_f = self.motor.voltage_coefficients(self.params.inductance_feedforward)
-        centripetal = -(q_plan[2] ** 2) * np.sum((self.wheel_xy[idx] - self.x_hat[i]) * self.wheel_drive_xy[idx], axis=1)
-        voltages[idx] = c_u * (g @ q_plan) + c_a * (g @ q_acc + centripetal) + c_f * (s * forces + drag)
-        if len(hidx):
-            gh = twist_matrix(self.wheel_xy[hidx], self.wheel_drive_xy[hidx], self.x_hat[i])
-            if not yaw_ok:
-                gh[:, 2] = 0.0
-            voltages[hidx] = c_u * (gh @ q_plan) + c_a * (gh @ q_acc)
-        return q_acc[:2], s
-
-    def _limit(self, i: int, g: np.ndarray, q_plan: np.ndarray, q_acc: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-        """Step 6: (forces of q_acc, drag forces of q_plan, the largest scale s <= 1 of q_acc within
-        traction, rim acceleration and voltage caps)."""
-        pk, motor = self.packages[i], self.motor
-        inertia = pk.mass_kg * (pk.size_xy[0] ** 2 + pk.size_xy[1] ** 2) / 12.0
-        to_forces = force_map(g)  # the same wheels for the acceleration's forces and the drag's
-        forces = to_forces @ np.array([pk.mass_kg * q_acc[0], pk.mass_kg * q_acc[1], inertia * q_acc[2]])
-        share_n = self.params.max_accel_fraction * wheel_force_share_n(pk.mass_kg, g.shape[0], motor.contact_friction, motor.gravity_m_per_s2)
-        s = traction_scale(forces, share_n)
-        rim_acc = g @ q_acc
-        peak_a = float(np.max(np.abs(rim_acc)))
-        if motor.max_rim_accel_m_per_s2 > 0 and peak_a > motor.max_rim_accel_m_per_s2:
-            s = min(s, motor.max_rim_accel_m_per_s2 / peak_a)
-        drag = to_forces @ np.array([motor.package_drag_n_s_per_m * q_plan[0], motor.package_drag_n_s_per_m * q_plan[1], 0.0])
-        cap_v = motor.voltage_cap_v
-        if math.isfinite(cap_v):
-            c_u, c_a, c_f = motor.voltage_coefficients(self.params.inductance_feedforward)
-            base = c_u * (g @ q_plan) + c_f * drag
-            slope = c_u * rim_acc * self.period_s + c_a * rim_acc + c_f * forces
-            growing = base * slope > 0
-            if np.any(growing):
-                room = np.maximum(cap_v - np.abs(base[growing]), 0.0) / np.abs(slope[growing])
-                s = min(s, float(room.min()))
-        return forces, drag, max(0.0, min(1.0, s))
+        self, controlled: np.ndarray, owner: np.ndarray, halo_owner: np.ndarray, v_des: np.ndarray, w_des: np.ndarray, ref_acc: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Steps 5-7 for every controlled package at once (controllers/pose_drive.py): (the floor's
+        voltages, (n, 2) commanded accelerations, (n,) scales s)."""
+        n = len(self.packages)
+        voltages, acc_cmd, scale = np.zeros(len(self.wheel_xy)), np.zeros((n, 2)), np.ones(n)
+        rows = np.flatnonzero(controlled)
+        block = wheel_block(owner, rows)
+        bare = rows[block.count == 0]  # no wheel under it: nothing to command, the plan is at rest
+        self.v_plan[bare], self.w_plan[bare] = 0.0, 0.0
+        keep = block.count > 0
+        rows = rows[keep]
+        if not len(rows):
+            return voltages, acc_cmd, scale
+        block = WheelBlock(block.ids[keep], block.valid[keep], block.count[keep])
+        centre = self.x_hat[rows]
+        g, lever = twist_matrices(block, self.wheel_xy, self.wheel_drive_xy, centre)
+        q_des = np.column_stack([v_des[rows], w_des[rows]])
+        q_plan = np.column_stack([self.v_plan[rows], self.w_plan[rows]])
+        sizes = self._sizes()[rows]
+        masses = np.array([self.packages[i].mass_kg for i in rows.tolist()], dtype=float)
+        plan, yaw_ok = drive(self._limits, g, lever, block.count, q_des, q_plan, ref_acc[rows], masses, sizes)
+        self.v_plan[rows], self.w_plan[rows] = plan.q_plan[:, :2], plan.q_plan[:, 2]
+        voltages[block.ids[block.valid]] = plan.volts[block.valid]
+        acc_cmd[rows], scale[rows] = plan.q_acc[:, :2], plan.scale
+        halo = wheel_block(halo_owner, rows)
+        if halo.valid.any():
+            gh, _ = twist_matrices(halo, self.wheel_xy, self.wheel_drive_xy, centre)
+            gh[~yaw_ok, :, 2] = 0.0
+            voltages[halo.ids[halo.valid]] = halo_volts(self._limits, plan, gh)[halo.valid]
+        return voltages, acc_cmd, scale
 
 
 def _deflection(v_track: np.ndarray, v_des: np.ndarray, controlled: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

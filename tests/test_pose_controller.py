@@ -11,10 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from controllers.allocation3 import full_rank, twist_from_rim_speeds, twist_matrix, wheel_forces
+from controllers.allocation3 import force_map, full_rank, twist_from_rim_speeds, twist_matrix, wheel_forces
 from controllers.avoidance import Avoidance, bodies, capsules, segment_closest_points
 from controllers.pose import PoseController, PosePackage, PoseParams, PoseSettings
-from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, wheel_force_share_n
+from controllers.pose_drive import StepLimits, drive, twist_matrices, wheel_block
+from controllers.traction import WheelMotorModel, reach_distance_m, time_optimal_bound_s, traction_scale, wheel_force_share_n
 from omnitwin.model.floor import Floor
 from omnitwin.scenario.load import load_scenario, parse_scenario, with_controller
 from omnitwin.scenario.schema import ScenarioError, SensingSpec
@@ -356,3 +357,77 @@ def test_avoidance_takes_shapes_once_per_step_and_refuses_sizes():
     assert in_range == 1 and v[0] < 1.0  # heading at its neighbour 0.1 m away: slowed
     with pytest.raises(TypeError, match="shapes"):
         avoid.adjust(0, np.array([1.0, 0.0]), poses, sizes, *args)
+
+
+def _drive_one(motor: WheelMotorModel, g: np.ndarray, q_des: np.ndarray, q_plan: np.ndarray, ref_acc: np.ndarray, mass: float, size: tuple, lever: np.ndarray):
+    """Steps 5-7 of one package with the per-package arithmetic of controllers/allocation3.py and traction.py (the reference)."""
+    params, period, cap = PoseParams(), 0.01, motor.rim_speed_cap_m_per_s(1.5)
+    g = g.copy()
+    q_des = q_des.copy()
+    if not full_rank(g):
+        q_des[2], g[:, 2] = 0.0, 0.0
+    peak = float(np.max(np.abs(g @ q_des)))
+    if peak > cap:
+        q_des *= cap / peak
+    q_acc = np.array([ref_acc[0], ref_acc[1], 0.0]) + (q_des - q_plan) / max(params.velocity_time_constant_s, period)
+    inertia = mass * (size[0] ** 2 + size[1] ** 2) / 12.0
+    to_forces = force_map(g)
+    forces = to_forces @ np.array([mass * q_acc[0], mass * q_acc[1], inertia * q_acc[2]])
+    s = traction_scale(forces, params.max_accel_fraction * wheel_force_share_n(mass, len(g), motor.contact_friction, motor.gravity_m_per_s2))
+    rim_acc = g @ q_acc
+    if motor.max_rim_accel_m_per_s2 > 0 and np.max(np.abs(rim_acc)) > motor.max_rim_accel_m_per_s2:
+        s = min(s, motor.max_rim_accel_m_per_s2 / float(np.max(np.abs(rim_acc))))
+    drag = to_forces @ np.array([motor.package_drag_n_s_per_m * q_plan[0], motor.package_drag_n_s_per_m * q_plan[1], 0.0])
+    c_u, c_a, c_f = motor.voltage_coefficients(True)
+    base, slope = c_u * (g @ q_plan) + c_f * drag, c_u * rim_acc * period + c_a * rim_acc + c_f * forces
+    growing = base * slope > 0
+    if np.any(growing):
+        s = min(s, float((np.maximum(motor.voltage_cap_v - np.abs(base[growing]), 0.0) / np.abs(slope[growing])).min()))
+    s = max(0.0, min(1.0, s))
+    q_acc = q_acc * s
+    q_plan = q_plan + q_acc * period
+    volts = c_u * (g @ q_plan) + c_a * (g @ q_acc - q_plan[2] ** 2 * lever) + c_f * (s * forces + drag)
+    return q_plan, q_acc, s, volts
+
+
+CAPPED_MOTOR = WheelMotorModel(1e-3, 1e-3, 0.045, 0.07, 0.03, 4.5e-5, 0.3, 0.8, max_voltage_v=10.0, max_rim_accel_m_per_s2=2.0, package_drag_n_s_per_m=4.0)
+
+
+@pytest.mark.parametrize("motor", [MOTOR, CAPPED_MOTOR])
+def test_batched_drive_step_equals_each_package_alone(motor: WheelMotorModel) -> None:
+    """The batched steps 5-7 (controllers/pose_drive.py) give every package what its own wheels
+    give it alone: padded rows add nothing, whatever the other packages' wheel counts, including
+    packages whose wheels cannot turn them (one or two wheels, or one drive direction)."""
+    _, wheel_xy, drive_xy = make_floor(3.0, 3.0)
+    rng = np.random.default_rng(7)
+    limits = StepLimits(motor, motor.rim_speed_cap_m_per_s(1.5), PoseParams().max_accel_fraction, 0.01, PoseParams().velocity_time_constant_s, True)
+    same_direction = np.flatnonzero(np.all(np.isclose(drive_xy, drive_xy[0]), axis=1))
+    for trial in range(20):
+        n = 5
+        owner = np.full(len(wheel_xy), -1)
+        picks = rng.permutation(len(wheel_xy))
+        counts = [1, 2, int(rng.integers(3, 14)), int(rng.integers(3, 30)), 4]
+        start = 0
+        for i, c in enumerate(counts[:4]):
+            owner[picks[start : start + c]] = i
+            start += c
+        owner[np.setdiff1d(same_direction, np.flatnonzero(owner >= 0))[:4]] = 4  # rank 2: one drive direction
+        rows = np.arange(n)
+        block = wheel_block(owner, rows)
+        assert [list(block.ids[i][block.valid[i]]) for i in range(n)] == [list(np.flatnonzero(owner == i)) for i in range(n)]
+        centre = rng.uniform(0.5, 2.5, (n, 2))
+        g, lever = twist_matrices(block, wheel_xy, drive_xy, centre)
+        q_des, q_plan = rng.normal(0, 1.0, (n, 3)), rng.normal(0, 0.5, (n, 3))
+        ref_acc, mass, size = rng.normal(0, 1.0, (n, 2)), rng.uniform(1, 10, n), rng.uniform(0.2, 0.8, (n, 2))
+        plan, yaw_ok = drive(limits, g, lever, block.count, q_des, q_plan, ref_acc, mass, size)
+        for i in range(n):
+            idx = np.flatnonzero(owner == i)
+            gi = twist_matrix(wheel_xy[idx], drive_xy[idx], centre[i])
+            lever_i = np.sum((wheel_xy[idx] - centre[i]) * drive_xy[idx], axis=1)
+            want = _drive_one(motor, gi, q_des[i], q_plan[i], ref_acc[i], mass[i], tuple(size[i]), lever_i)
+            assert yaw_ok[i] == full_rank(gi), (trial, i)
+            np.testing.assert_allclose(plan.q_plan[i], want[0], rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(plan.q_acc[i], want[1], rtol=1e-12, atol=1e-12)
+            assert plan.scale[i] == pytest.approx(want[2], rel=1e-12, abs=1e-14)
+            np.testing.assert_allclose(plan.volts[i][block.valid[i]], want[3], rtol=1e-12, atol=1e-10)
+        assert not yaw_ok[0] and not yaw_ok[1] and not yaw_ok[4]
