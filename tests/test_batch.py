@@ -121,6 +121,18 @@ def test_side_by_side_runs_the_parameter_set_and_controller_asked_for() -> None:
     assert (plain["rows"][0]["parameter_set"], plain["rows"][0]["controllers"]) == ("paper", ["fstc"])
 
 
+def test_a_side_by_side_row_runs_the_code_of_its_own_tree(tmp_path: Path) -> None:
+    """A row with a tree imports that tree's code, also when the bench runs from this checkout's root
+    (where `python -c` would find this tree's packages first), and says which code it ran."""
+    for package in ("omnitwin", "controllers"):
+        (tmp_path / package).symlink_to(ROOT / package, target_is_directory=True)
+    path = ROOT / "scenarios" / "paper" / "two_packages.toml"
+    out = side_by_side(path, 0.05, [SideRun("here", sys.executable), SideRun("other", sys.executable, str(tmp_path))], repeats=1)
+    here, other = out["rows"]
+    assert Path(here["omnitwin_file"]) == ROOT / "omnitwin" / "__init__.py"
+    assert Path(other["omnitwin_file"]) == tmp_path / "omnitwin" / "__init__.py"
+
+
 def test_a_report_without_batch_rows_is_printed(capsys) -> None:
     """A pose controller's bench has no ideal batch rows (it runs alone): the committed main-job run."""
     report = json.loads((ROOT / "docs" / "bench" / "issue22_main_job_2026-12-18.json").read_text())

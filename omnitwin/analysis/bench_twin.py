@@ -164,8 +164,9 @@ def limit_ratio(
 # code tree since round 1 has; with a controller (bench --controller), also
 # omnitwin.scenario.schema.with_controller, which trees since 93b7a72 have.
 SIDE_BY_SIDE_SNIPPET = """
-import json, sys, time
+import json, os, sys, time
 import mujoco
+import omnitwin
 from omnitwin.scenario.load import load_scenario
 from omnitwin.sim.runner import run_scenario
 sc = load_scenario(sys.argv[1]).with_overrides(duration_s=float(sys.argv[2]))
@@ -185,7 +186,7 @@ steps = round(sc.duration_s / sc.physics_step_s)
 print(json.dumps({"mujoco": mujoco.__version__, "sim_s": float(r.t_s[-1]), "real_time_factor": float(r.t_s[-1]) / wall,
                   "loop_real_time_factor": float(r.t_s[-1]) / loop, "physics_ms_per_step": 1e3 * sum(stages["physics"]) / steps,
                   "cpu_real_time_factor": float(r.t_s[-1]) / cpu, "parameter_set": sc.parameter_set,
-                  "controllers": sorted({p.controller for p in sc.packages if p.trajectory is not None})}))
+                  "controllers": sorted({p.controller for p in sc.packages if p.trajectory is not None}), "omnitwin_file": os.path.abspath(omnitwin.__file__)}))
 """
 
 
@@ -206,18 +207,25 @@ def side_by_side(
     interleaved ``repeats`` times; per row the best of its repeats, and its speed over the first row's,
     by wall time (loop only) and by the process's CPU time (robust on a shared, overloaded machine)."""
     here = str(Path(__file__).resolve().parents[2])
+    scenario_path = Path(scenario_path).resolve()
     samples: dict[str, list[dict]] = {r.label: [] for r in runs}
     for _ in range(repeats):
         for r in runs:
-            env = {**os.environ, "PYTHONPATH": r.tree or here}
+            tree = Path(r.tree or here).absolute()
+            # in the tree: `python -c` puts the working directory before PYTHONPATH, so a row run
+            # from another checkout's root would import that checkout's code (it did until 2026-12-25)
             out = subprocess.run(
                 [r.python, "-c", SIDE_BY_SIDE_SNIPPET, str(scenario_path), repr(duration_s), parameter_set, controller],
-                env=env,
+                cwd=tree,
+                env={**os.environ, "PYTHONPATH": str(tree)},
                 capture_output=True,
                 text=True,
                 check=True,
             )
-            samples[r.label].append(json.loads(out.stdout.strip().splitlines()[-1]))
+            row = json.loads(out.stdout.strip().splitlines()[-1])
+            if not Path(row["omnitwin_file"]).is_relative_to(tree):
+                raise RuntimeError(f"side-by-side row {r.label!r} imported {row['omnitwin_file']}, not the code of {tree}")
+            samples[r.label].append(row)
     rows = []
     for r in runs:
         best = max(samples[r.label], key=lambda x: x["loop_real_time_factor"])
