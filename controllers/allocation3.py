@@ -10,6 +10,9 @@ wheels under a footprint gives u = G q with G (n_w, 3) and q = (vx, vy, omega).
 * Forces: the contact force of wheel k acts along d_k at r_k, so the wrench on the package is
   (Fx, Fy, Mz) = G^T f. The least-norm forces for a wrench are f = pinv(G^T) w.
 
+These are the one-package forms; the pose controller runs them for every package at once
+(controllers/pose_drive.py), and a test checks the two against each other.
+
 Pure numpy; no MuJoCo, no omnitwin.
 """
 

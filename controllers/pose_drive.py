@@ -2,7 +2,9 @@
 
 Each package's wheels form one row of a padded block ((P, W) wheel ids, ascending, and a mask), so
 the twist matrices G (P, W, 3), their least-norm force maps pinv(G^T) and the limits of step 6 are
-one batched array expression instead of one small-matrix loop per package. A padded row is zero in
+one batched array expression instead of one small-matrix loop per package. The one-package forms
+(controllers/allocation3.py, controllers/traction.py) stay the reference: a test checks the batch
+against them. A padded row is zero in
 G: it adds no rim speed, no force and no singular value, so each package's result is its own
 wheels' (the same arithmetic as one package alone, up to the rounding of batched products).
 """
@@ -64,7 +66,9 @@ def _times(g: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class StepLimits:
-    """What step 6 limits: the motor model, the rim speed cap [m/s], the traction share fraction and the period [s]."""
+    """The drives' model, the rim speed cap [m/s], the part of each wheel's traction share that
+    step 6 plans with, the control period [s], the velocity time constant [s] (planned -> desired)
+    and whether the voltages feed the inductance forward."""
 
     motor: WheelMotorModel
     rim_cap_m_per_s: float
@@ -132,7 +136,7 @@ def _limit(
     motor, period = limits.motor, limits.period_s
     inertia = mass_kg * (size_xy[:, 0] ** 2 + size_xy[:, 1] ** 2) / 12.0
     gt = np.swapaxes(g, 1, 2)
-    to_forces = np.linalg.pinv(gt, rtol=np.maximum(count, 3) * np.finfo(float).eps)  # (P, W, 3), each package's own cutoff
+    to_forces = np.linalg.pinv(gt)  # (P, W, 3); the cutoff (1e-15 of the largest singular value) is each matrix's own
     forces = _times(to_forces, np.column_stack([mass_kg * q_acc[:, 0], mass_kg * q_acc[:, 1], inertia * q_acc[:, 2]]))
     share = limits.accel_fraction * motor.contact_friction * mass_kg * motor.gravity_m_per_s2 / np.maximum(count, 1)
     peak = np.max(np.abs(forces), axis=1)

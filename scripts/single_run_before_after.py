@@ -7,20 +7,21 @@ time), the real-time factor they imply, and each stage's median ms per control s
     python scripts/single_run_before_after.py --tree now=. --tree issue=/tmp/issue --engine mujoco \\
         --params physical --controller pose --duration 10 --repeats 5 --json OUT.json
 
-Each child runs in its checkout (``cwd``: ``python -c`` puts the working directory first on the
-import path) and reports the ``omnitwin`` it imported; a row that imported another tree's code is
-an error. ``--params`` and ``--controller`` need trees that have ``with_controller`` (since 93b7a72).
+Each child runs in its checkout (``omnitwin.analysis.bench_twin.run_in_tree``: ``python -c`` puts
+the working directory first on the import path), reports the ``omnitwin`` it imported (a row that
+imported another tree's code is an error) and is recorded with the checkout's commit.
+``--params`` and ``--controller`` need trees that have ``with_controller`` (since 93b7a72).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
 import sys
 from pathlib import Path
+
+from omnitwin.analysis.bench_twin import run_in_tree
 
 CHILD = """
 import dataclasses, json, os, sys, time
@@ -63,19 +64,14 @@ def main() -> None:
     trees = dict(t.split("=", 1) for t in args.tree)
     if args.before:
         trees = {"before": args.before, "after": args.after or str(Path(__file__).resolve().parents[1]), **trees}
-    trees = {k: str(Path(v).absolute()) for k, v in trees.items()}
+    trees = {k: str(Path(v).resolve()) for k, v in trees.items()}
     if len(trees) < 2:
         ap.error("give --before, or two --tree")
     rows: dict[str, list[dict]] = {k: [] for k in trees}
     for _ in range(args.repeats):
         for name, tree in trees.items():
-            env = {**os.environ, "PYTHONPATH": tree, "OPENBLAS_NUM_THREADS": "1"}
-            command = [sys.executable, "-c", CHILD, tree, args.engine, args.params, args.controller, args.duration]
-            p = subprocess.run(command, env=env, capture_output=True, text=True, cwd=tree, check=True)
-            row = json.loads(p.stdout.strip().splitlines()[-1])
-            if not Path(row["omnitwin_file"]).is_relative_to(tree):
-                raise SystemExit(f"{name}: imported {row['omnitwin_file']}, not the code of {tree}")
-            rows[name].append(row)
+            child_args = [tree, args.engine, args.params, args.controller, args.duration]
+            rows[name].append(run_in_tree(sys.executable, CHILD, child_args, tree, name, env={"OPENBLAS_NUM_THREADS": "1"}))
     first = next(iter(trees))
     median = {k: statistics.median(r["rtf_cpu"] for r in v) for k, v in rows.items()}
     stages = {k: {s: statistics.median(r["stages_ms"][s] for r in v) for s in v[0]["stages_ms"]} for k, v in rows.items()}

@@ -126,11 +126,16 @@ def test_a_side_by_side_row_runs_the_code_of_its_own_tree(tmp_path: Path) -> Non
     (where `python -c` would find this tree's packages first), and says which code it ran."""
     for package in ("omnitwin", "controllers"):
         (tmp_path / package).symlink_to(ROOT / package, target_is_directory=True)
+    (tmp_path / "sub").mkdir()
     path = ROOT / "scenarios" / "paper" / "two_packages.toml"
-    out = side_by_side(path, 0.05, [SideRun("here", sys.executable), SideRun("other", sys.executable, str(tmp_path))], repeats=1)
+    other_tree = str(tmp_path / "sub" / "..")  # a tree named through "..": the row still runs, in that tree
+    out = side_by_side(path, 0.05, [SideRun("here", sys.executable), SideRun("other", sys.executable, other_tree)], repeats=1)
     here, other = out["rows"]
     assert Path(here["omnitwin_file"]) == ROOT / "omnitwin" / "__init__.py"
-    assert Path(other["omnitwin_file"]) == tmp_path / "omnitwin" / "__init__.py"
+    assert Path(other["omnitwin_file"]) == tmp_path.resolve() / "omnitwin" / "__init__.py"
+    assert other["commit"] == ""  # not a git checkout
+    if (ROOT / ".git").exists():
+        assert len(here["commit"]) == 40 and int(here["commit"], 16) >= 0
 
 
 def test_a_report_without_batch_rows_is_printed(capsys) -> None:

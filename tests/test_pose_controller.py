@@ -431,3 +431,37 @@ def test_batched_drive_step_equals_each_package_alone(motor: WheelMotorModel) ->
             assert plan.scale[i] == pytest.approx(want[2], rel=1e-12, abs=1e-14)
             np.testing.assert_allclose(plan.volts[i][block.valid[i]], want[3], rtol=1e-12, atol=1e-10)
         assert not yaw_ok[0] and not yaw_ok[1] and not yaw_ok[4]
+
+
+def test_owned_and_prespin_wheels_get_their_voltages_and_no_other_wheel_does() -> None:
+    """The controller's wiring of the batched drive: two packages near each other and a third without
+    a reference. Each controlled package's owned wheels are driven; its pre-spin halo (wheels within
+    prespin_margin_m that nobody owns, split between the two by the owner rule) gets
+    c_u G q_plan + c_a G q_acc of the twist it plans about its own centre (at the first step from
+    rest q_acc = q_plan / T; the first package turns toward a fixed yaw); every other wheel gets
+    0 V, and the third package owns nothing."""
+    floor, wheel_xy, drive_xy = make_floor(4.0, 3.0)
+    packages = [PosePackage(Line((1.0, 1.5), (2.0, 1.5), 2.0), (0.6, 0.4), 5.0, yaw=0.6), PosePackage(Line((1.7, 1.0), (1.7, 2.5), 2.0), (0.4, 0.4), 3.0)]
+    packages.append(PosePackage(None, (0.4, 0.4), 3.0))
+    start = np.array([[0.9, 1.4, 0.2], [1.7, 0.9, 0.0], [3.0, 0.48, 0.0]])
+    out = PoseController(packages, floor, SETTINGS).update(0.0, start)
+    assert out.planned_yaw_rate_rad_s[0] > 0.0 and out.planned_yaw_rate_rad_s[1] == 0.0
+    c_u, c_a, _ = MOTOR.voltage_coefficients(True)
+    sizes = np.array([p.size_xy for p in packages])
+    grown = floor.wheels_under(start, sizes + 2 * PoseParams().prespin_margin_m)
+    halo_sets = [grown[i][out.wheel_owner[grown[i]] < 0] for i in (0, 1)] + [np.empty(0, dtype=np.int64)]
+    halo_owner = floor.wheel_owners(halo_sets, start[:, :2])
+    assert np.all(np.isin(np.flatnonzero(halo_owner >= 0), np.concatenate(halo_sets[:2])))
+    driven = np.zeros(len(wheel_xy), dtype=bool)
+    for i in (0, 1):
+        owned, halo = np.flatnonzero(out.wheel_owner == i), np.flatnonzero(halo_owner == i)
+        assert len(owned) >= 3 and np.all(out.wheel_voltages_v[owned] != 0.0)
+        g = twist_matrix(wheel_xy[halo], drive_xy[halo], start[i, :2])
+        q_plan = np.array([*out.planned_velocity_xy[i], out.planned_yaw_rate_rad_s[i]])
+        q_acc = q_plan / SETTINGS.control_period_s
+        np.testing.assert_allclose(q_acc[:2], out.accel_command_xy[i], rtol=1e-12)
+        assert len(halo) > 10
+        np.testing.assert_allclose(out.wheel_voltages_v[halo], c_u * (g @ q_plan) + c_a * (g @ q_acc), rtol=1e-12, atol=1e-12)
+        driven[owned] = driven[halo] = True
+    assert not np.any(out.wheel_voltages_v[~driven]), "a wheel neither owned nor in a halo was driven"
+    assert not np.any(out.wheel_owner[floor.wheels_under(start[2:3], sizes[2:3])[0]] >= 0)

@@ -199,6 +199,25 @@ class SideRun:
     tree: str | None = None
 
 
+def run_in_tree(python: str, code: str, args: Sequence[str], tree: str | Path, label: str, env: dict[str, str] | None = None) -> dict:
+    """``python -c code *args`` inside a checkout: the JSON object its last line prints, with the
+    checkout's commit (``git rev-parse HEAD``, "" outside git). The child runs in the tree (``python -c``
+    puts the working directory before PYTHONPATH: a child started in another checkout's root imports
+    that checkout's code, as every side-by-side row did until 2026-12-25) and must print
+    ``omnitwin_file``, the package it imported; one from outside the tree is an error."""
+    root = Path(tree).resolve()  # the physical path, as the child's working directory is
+    interpreter = str(Path(python).absolute()) if os.sep in python else python  # not looked up in the tree
+    done = subprocess.run(
+        [interpreter, "-c", code, *args], cwd=root, env={**os.environ, **(env or {}), "PYTHONPATH": str(root)}, capture_output=True, text=True, check=True
+    )
+    row = json.loads(done.stdout.strip().splitlines()[-1])
+    if not Path(row["omnitwin_file"]).is_relative_to(root):
+        raise RuntimeError(f"row {label!r} imported {row['omnitwin_file']}, not the code of {root}")
+    head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, check=False)
+    row["commit"] = head.stdout.strip() if head.returncode == 0 else ""
+    return row
+
+
 def side_by_side(
     scenario_path: str | Path, duration_s: float, runs: Sequence[SideRun], repeats: int = 2, parameter_set: str = "", controller: str = ""
 ) -> dict:
@@ -211,21 +230,8 @@ def side_by_side(
     samples: dict[str, list[dict]] = {r.label: [] for r in runs}
     for _ in range(repeats):
         for r in runs:
-            tree = Path(r.tree or here).absolute()
-            # in the tree: `python -c` puts the working directory before PYTHONPATH, so a row run
-            # from another checkout's root would import that checkout's code (it did until 2026-12-25)
-            out = subprocess.run(
-                [r.python, "-c", SIDE_BY_SIDE_SNIPPET, str(scenario_path), repr(duration_s), parameter_set, controller],
-                cwd=tree,
-                env={**os.environ, "PYTHONPATH": str(tree)},
-                capture_output=True,
-                text=True,
-                check=True,
-            )
-            row = json.loads(out.stdout.strip().splitlines()[-1])
-            if not Path(row["omnitwin_file"]).is_relative_to(tree):
-                raise RuntimeError(f"side-by-side row {r.label!r} imported {row['omnitwin_file']}, not the code of {tree}")
-            samples[r.label].append(row)
+            args = [str(scenario_path), repr(duration_s), parameter_set, controller]
+            samples[r.label].append(run_in_tree(r.python, SIDE_BY_SIDE_SNIPPET, args, r.tree or here, r.label))
     rows = []
     for r in runs:
         best = max(samples[r.label], key=lambda x: x["loop_real_time_factor"])
