@@ -213,8 +213,11 @@ def run_in_tree(python: str, code: str, args: Sequence[str], tree: str | Path, l
     row = json.loads(done.stdout.strip().splitlines()[-1])
     if not Path(row["omnitwin_file"]).is_relative_to(root):
         raise RuntimeError(f"row {label!r} imported {row['omnitwin_file']}, not the code of {root}")
-    head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, check=False)
-    row["commit"] = head.stdout.strip() if head.returncode == 0 else ""
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, check=False)
+        row["commit"] = head.stdout.strip() if head.returncode == 0 else ""
+    except OSError:  # no git on this machine
+        row["commit"] = ""
     return row
 
 
