@@ -2,11 +2,11 @@
 
 Each package's wheels form one row of a padded block ((P, W) wheel ids, ascending, and a mask), so
 the twist matrices G (P, W, 3), their least-norm force maps pinv(G^T) and the limits of step 6 are
-one batched array expression instead of one small-matrix loop per package. The one-package forms
-(controllers/allocation3.py, controllers/traction.py) stay the reference: a test checks the batch
-against them. A padded row is zero in
+one batched array expression instead of one small-matrix loop per package. A padded row is zero in
 G: it adds no rim speed, no force and no singular value, so each package's result is its own
-wheels' (the same arithmetic as one package alone, up to the rounding of batched products).
+wheels' (the same arithmetic as one package alone, up to the rounding of batched products). The
+one-package forms (controllers/allocation3.py, controllers/traction.py) stay the reference: a test
+checks the batch against them.
 """
 
 from __future__ import annotations
@@ -101,8 +101,8 @@ def drive(
     size_xy: np.ndarray,
 ) -> tuple[DrivePlan, np.ndarray]:
     """Steps 5-7 for P packages with their twist matrices g (P, W, 3) and levers (P, W)
-    (:func:`twist_matrices`; count wheels each, at least one), desired twists q_des (P, 3), planned twists q_plan (P, 3), reference accelerations (P, 2).
-    Returns the plan and yaw_ok (P,): packages whose wheels cannot turn them get no yaw (g's third
+    (:func:`twist_matrices`; count wheels each, at least one), desired twists q_des (P, 3),
+    planned twists q_plan (P, 3), reference accelerations (P, 2). Returns the plan and yaw_ok (P,): packages whose wheels cannot turn them get no yaw (g's third
     column zeroed in place)."""
     yaw_ok = (count >= 3) & (np.linalg.matrix_rank(g, RANK_TOL) == 3)
     g[~yaw_ok, :, 2] = 0.0

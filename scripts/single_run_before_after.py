@@ -43,7 +43,11 @@ if controller:
     s = with_controller(s, controller)
 run_scenario(s.with_overrides(duration_s=0.1) if duration else s, engine)  # warm: imports, caches
 stages = {}
-t0 = time.process_time(); r = run_scenario(s, engine, stage_times_s=stages); cpu = time.process_time() - t0
+try:
+    t0 = time.process_time(); r = run_scenario(s, engine, stage_times_s=stages); cpu = time.process_time() - t0
+except TypeError:  # a tree from before stage timing (round 1): the whole run only
+    stages = {}
+    t0 = time.process_time(); r = run_scenario(s, engine); cpu = time.process_time() - t0
 median = {k: 1e3 * sorted(v)[len(v) // 2] for k, v in stages.items()}
 print(json.dumps({"rtf_cpu": float(r.t_s[-1]) / cpu, "stages_ms": median, "omnitwin_file": os.path.abspath(omnitwin.__file__)}))
 """
