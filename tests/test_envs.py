@@ -379,11 +379,11 @@ def test_twin_same_seed_and_actions_and_parallel_api():
 @pytest.mark.slow
 def test_bench_envs_writes_its_rows(tmp_path):
     out = tmp_path / "envs.json"
-    assert main(["bench", "--envs", "--env-steps", "1", "--json", str(out)]) == 0
+    assert main(["bench", "--envs", "--env-steps", "1", "--env-warmup", "2", "--json", str(out)]) == 0
     rows = json.loads(out.read_text())["envs"]["rows"]
     expected = [("ideal", 1, 1, 1), ("ideal", 64, 1, 1), ("ideal", 1024, 1, 1), ("mujoco", 2, 1, 1), ("mujoco", 2, 2, 1), ("mujoco", 2, 1, 2)]
     assert [(r["engine"], r["num_envs"], r["threads"], r["processes"]) for r in rows] == expected
-    assert all(r["steps_per_s"] > 0 for r in rows)
+    assert all(r["steps_per_s"] > 0 and r["warmup_steps"] == 2 for r in rows)
     one_thread = rows[3]  # the twin's mj_step share is measured (inside the wall time), and bounds 2 threads
     assert 0.0 < one_thread["mj_step_fraction"] < 1.0
     assert one_thread["two_thread_bound"] == pytest.approx(1.0 / (1.0 - one_thread["mj_step_fraction"] / 2.0))

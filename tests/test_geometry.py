@@ -130,3 +130,43 @@ def test_nearest_owner_ignores_non_finite_distances():
     centres = np.array([[np.nan, 0.0], [np.inf, 0.0], [2.0, 0.0]])
     np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 3), _owner_loop(sets, wheel_xy, centres, 3))
     np.testing.assert_array_equal(nearest_owner(sets, wheel_xy, centres, 3), [-1, -1, 2])
+
+
+def test_a_repeated_footprint_query_answers_as_a_fresh_one():
+    # FootprintIndex keeps its last query and owner pass and works out again only the footprints
+    # (members) whose numbers changed. Against a fresh index each time: the same sets, width and
+    # owners, bit for bit, through moves of a few rows, a yaw sign flip (-0.0), a NaN pose, a
+    # footprint that leaves the floor (the widest row gone) and moves of most rows.
+    from omnitwin.model.footprints import FootprintIndex  # noqa: PLC0415
+
+    floor = Floor(4.0, 3.0)
+    rng = np.random.default_rng(3)
+    members, n = 40, 2
+    pose = np.column_stack([rng.uniform(0.5, 3.5, members * n), rng.uniform(0.5, 2.5, members * n), rng.uniform(-1, 1, members * n)])
+    pose[1::2, :2] = pose[0::2, :2] + rng.uniform(-0.3, 0.3, (members, 2))  # each member's two boxes overlap: they contest wheels
+    size = np.tile([[0.8, 0.4], [0.6, 0.4]], (members, 1))
+    kept = FootprintIndex(floor, 0.5)
+    widths, contested = [], 0
+    for step in range(12):
+        if step == 3:
+            pose[5, 2] = -0.0
+        elif step == 4:
+            pose[7] = np.nan
+        elif step == 5:
+            counts = (FootprintIndex(floor, 0.5).wheels_under(pose, size) < floor.n_wheels).sum(axis=1)
+            pose[counts == counts.max(), :2] = (50.0, 50.0)  # the widest rows leave: the sets get narrower
+        elif step == 9:
+            pose[:, :2] += rng.normal(0, 0.05, (members * n, 2))  # most rows: a full query
+        else:  # the first box of three members: its partner's owned wheels change with it
+            pose[2 * rng.integers(0, members, 3), :2] += rng.normal(0, 0.1, (3, 2))
+        fresh = FootprintIndex(floor, 0.5)
+        expected = fresh.wheels_under(pose, size)
+        got = kept.wheels_under(pose, size)
+        assert got.shape == expected.shape
+        np.testing.assert_array_equal(got, expected)
+        owns = fresh.owning(expected, pose[:, :2], n)
+        np.testing.assert_array_equal(kept.owning(got, pose[:, :2], n), owns)
+        assert not got.flags.writeable
+        widths.append(got.shape[1])
+        contested += int(((expected < floor.n_wheels) & ~owns).sum())
+    assert min(widths[5:9]) < max(widths[:5]) and contested > 0  # the cases happened

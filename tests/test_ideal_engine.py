@@ -130,3 +130,57 @@ def test_ideal_engine_is_deterministic():
         runs.append((plant.package_poses(), plant.wheel_currents_a()))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     np.testing.assert_array_equal(runs[0][1], runs[1][1])
+
+
+def _crossing_plants(count: int) -> list[IdealPlant]:
+    floor = Floor(4.0, 3.0)
+    boxes = [[BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (0.8 + 0.3 * b, 1.0 + 0.2 * b, 0.2 * b)), BoxBody("P2", 0.6, 0.4, 0.2, 2.0, (3.0, 2.0, 0.0))] for b in range(3)]
+    return [IdealPlant(floor, [PHYSICAL] * 3, boxes, step_s=0.01) for _ in range(count)]
+
+
+def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest():
+    # The free wheels stepped each step are found from a kept set of wheels that may be awake
+    # and from the voltages' support, never from a pass over the floor. Reference: the same
+    # plant made to step every free wheel (a wheel at rest under 0 V stays exactly 0, so this
+    # changes no number if the kept set misses none). Three members cross the floor under
+    # owned-wheel voltages, leave spinning wheels behind, and member 1 sits out some steps
+    # (its rows given as -1, as the run loop does for a stopped member) and some steps give
+    # every wheel a voltage with no support.
+    sparse, reference = _crossing_plants(2)
+    floor, w = sparse.floor, sparse.floor.n_wheels
+    rng = np.random.default_rng(11)
+    for step in range(120):
+        sets = floor.wheels_under(sparse.pose, sparse.size_xy)
+        volts = np.zeros((3, w))
+        for p, wheels in enumerate(sets):
+            volts[p // 2, wheels] = floor.wheel_drive_xy[wheels] @ np.array([3.0, 1.5]) * (1.0 if step < 80 else 0.0)
+        support = np.nonzero(volts)
+        members = np.array([0, -1 if 30 <= step < 60 else 1, 2])
+        if step % 25 == 7:  # a dense step: stray voltages anywhere, no support
+            volts[2, rng.integers(0, w, 40)] = rng.uniform(-2.0, 2.0, 40)
+            support = None
+        reference._maybe_awake = np.arange(3 * w)  # every wheel a candidate
+        for plant in (sparse, reference):
+            plant.step(volts, 0.01, members, support)
+    awake = np.logical_or(sparse.omega, sparse.current)
+    assert awake.sum() > 50  # wheels left spinning behind the packages: the case being tested
+    for a, b in ((sparse.omega, reference.omega), (sparse.current, reference.current), (sparse.pose, reference.pose)):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(sparse.awake, awake)
+
+
+def test_rows_of_some_members_step_as_the_whole_floor_with_zeros_for_the_others():
+    rows, whole = _crossing_plants(2)
+    floor, w = rows.floor, rows.floor.n_wheels
+    for _ in range(60):
+        sets = floor.wheels_under(rows.pose, rows.size_xy)
+        volts = np.zeros((3, w))
+        for p, wheels in enumerate(sets):
+            volts[p // 2, wheels] = floor.wheel_drive_xy[wheels] @ np.array([2.0, -1.0])
+        given = volts[[2, 0]]  # members 2 and 0, in that order; member 1 gets 0 V
+        whole_volts = volts.copy()
+        whole_volts[1] = 0.0
+        rows.step(given, 0.01, np.array([2, 0]), np.nonzero(given))
+        whole.step(whole_volts, 0.01)
+    for a, b in ((rows.omega, whole.omega), (rows.current, whole.current), (rows.pose, whole.pose)):
+        np.testing.assert_array_equal(a, b)

@@ -224,9 +224,9 @@ def test_nan_in_the_state_stops_the_run_with_time_and_cause(tmp_path, monkeypatc
     original_step = IdealPlant.step
     steps = {"n": 0}
 
-    def counting_step(self, voltages, duration_s):
+    def counting_step(self, *args):
         steps["n"] += 1
-        original_step(self, voltages, duration_s)
+        original_step(self, *args)
 
     def poisoned(self):
         poses = original(self)

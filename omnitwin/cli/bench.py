@@ -38,7 +38,13 @@ def add_bench_parser(sub) -> None:
     p.add_argument("--short", type=positive_float("--short"), default=3.0, help="simulated seconds of the batch, concurrency and scaling rows")
     p.add_argument("--scaling", action="store_true", help="also the twin's cost against packages (1..24) and floor area")
     p.add_argument("--envs", action="store_true", help="only the environments' throughput (Track-v0's VectorEnv; needs the [envs] extra)")
-    p.add_argument("--env-steps", type=int_in_range("--env-steps", 1, 100000), default=50, help="vector steps per --envs row (default 50)")
+    p.add_argument("--env-steps", type=int_in_range("--env-steps", 1, 100000), default=300, help="timed vector steps per --envs row (default 300)")
+    p.add_argument(
+        "--env-warmup",
+        type=int_in_range("--env-warmup", 0, 100000),
+        default=None,
+        help="untimed vector steps first (default 1000: autoresets at their steady rate)",
+    )
     p.add_argument(
         "--side-by-side",
         action="append",
@@ -51,9 +57,9 @@ def add_bench_parser(sub) -> None:
 
 
 def cmd_bench_envs(args: argparse.Namespace) -> int:
-    from omnitwin.envs.bench import bench_envs, format_rows  # noqa: PLC0415  (gymnasium: the optional [envs] extra)
+    from omnitwin.envs.bench import WARMUP_STEPS, bench_envs, format_rows  # noqa: PLC0415  (gymnasium: the optional [envs] extra)
 
-    report = bench_envs(args.env_steps)
+    report = bench_envs(args.env_steps, warmup=WARMUP_STEPS if args.env_warmup is None else args.env_warmup)
     print(format_rows(report))
     if args.json:
         write_json_atomic(args.json, report)

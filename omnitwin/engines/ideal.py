@@ -55,6 +55,48 @@ from omnitwin.model.params import ConveyorParams
 GRAVITY_M_S2 = 9.81
 
 
+class HeldVoltages:
+    """The voltages held over a step, as B x n_wheels values without a (B, n_wheels) array: rows
+    (R, n_wheels), the member of each row (members (R,), -1: ignored; None: row b is member b),
+    and optionally a support (row, wheel) outside which every voltage is 0 V. A member of no row
+    has 0 V. Its lookups cost what the wheels looked up cost, not the floor. Wheels are flat
+    indices, member x n_wheels + wheel."""
+
+    def __init__(self, rows: np.ndarray, n_members: int, members: np.ndarray | None = None, support: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+        if rows.ndim != 2 or (members is None and len(rows) != n_members) or (members is not None and len(members) != len(rows)):
+            raise ValueError(f"voltages of shape {rows.shape} for {n_members} members" + ("" if members is None else f" and {len(members)} rows"))
+        self.rows, self.support, self.width = np.ascontiguousarray(rows), support, rows.shape[1]
+        self.members = None if members is None else np.asarray(members, dtype=np.int64)
+        self.row_of = None
+        if self.members is not None:
+            self.row_of = np.full(n_members, -1, dtype=np.int64)
+            given = self.members >= 0
+            self.row_of[self.members[given]] = np.flatnonzero(given)
+
+    def at(self, flat: np.ndarray) -> np.ndarray:
+        """The voltages of the given flat wheel indices."""
+        values = self.rows.reshape(-1)
+        if self.row_of is None:
+            return values[flat]
+        row = self.row_of[flat // self.width]
+        return np.where(row >= 0, values[np.maximum(row, 0) * self.width + flat % self.width], 0.0)
+
+    def nonzero(self) -> np.ndarray:
+        """The flat indices of every voltage that is not 0 V (NaN included), each once."""
+        w = self.width
+        if self.support is not None:
+            row, wheel = self.support
+            keep = self.rows[row, wheel] != 0.0
+            row, wheel = row[keep], wheel[keep]
+        else:
+            row, wheel = np.divmod(np.flatnonzero(self.rows), w)
+        if self.members is not None:
+            member = self.members[row]
+            given = member >= 0
+            row, wheel = member[given], wheel[given]
+        return row * w + wheel
+
+
 class IdealModel:
     """One parameter set's discretised eq. 1-4 at step_s: the free wheels' 2 x 2 ZOH and, cached per
     (rolling, live, mass), the ZOH of a package with the wheels rolling on it."""
@@ -134,12 +176,15 @@ class IdealPlant:
         self.omega = np.zeros((b, w))
         self.current = np.zeros((b, w))
         self.awake = np.zeros((b, w), dtype=bool)  # omega or current not exactly 0 (_wake)
+        self._maybe_awake = np.zeros(0, dtype=np.int64)  # flat (member, wheel) indices, a superset of awake's (_free_wheels)
+        self._mark = np.zeros((b, w), dtype=bool)  # scratch, all False between uses
+        self._where = np.zeros((b, w), dtype=np.int64)  # scratch of _distinct (its values are only read where just written)
         self.dead = np.stack([f.dead for f in faults])
         self.seized = np.stack([f.seized for f in faults])
         self.live = ~(self.dead | self.seized)
         self.any_faults = any(f.any for f in faults)
-        half = max((0.5 * float(np.hypot(*box.size_xy)) for box in flat), default=0.5)
-        self.footprints = FootprintIndex(floor, half)
+        # the floor's own index (the controllers' queries use it too: one pose, one answer)
+        self.footprints = floor.footprint_index(self.size_xy) if len(flat) else FootprintIndex(floor, 0.5)
         self.member_of = np.repeat(np.arange(b), n)
         self.wheels_under_count = np.zeros((b, n), dtype=np.int64)
         self._systems: dict[tuple, int] = {}
@@ -167,49 +212,86 @@ class IdealPlant:
         """Index into the stacked ZOH matrices of each package's (rolling, live, mass, params)."""
         model = self.model_of[self.member_of]
         keys = np.column_stack([rolling, live, self.mass_kg.view(np.int64), model])
-        unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+        unique, first, inverse = self._unique_keys(keys)
         index = np.empty(len(unique), dtype=np.int64)
         for u, row in enumerate(unique):
             key = tuple(int(v) for v in row)
             found = self._systems.get(key)
             if found is None:
-                p = int(np.flatnonzero(inverse.reshape(-1) == u)[0])
+                p = int(first[u])
                 phi, gamma = self._models[key[7]].package_system(tuple(key[0:3]), tuple(key[3:6]), float(self.mass_kg[p]))
                 found = self._systems[key] = len(self._phi)
                 self._phi = np.concatenate([self._phi, phi[None]])
                 self._gamma = np.concatenate([self._gamma, gamma[None]])
             index[u] = found
-        return index[inverse.reshape(-1)]
+        return index[inverse]
 
-    def _free_wheels(self, under: tuple[np.ndarray, np.ndarray], voltages: np.ndarray) -> None:
-        """The free, live wheels (not under: the (member, wheel) pairs under a package) through the
-        2 x 2 ZOH, written out elementwise (so a wheel's numbers do not depend on which others are
-        stepped with it). A wheel at rest (speed and current exactly 0: not ``awake``) under 0 V
-        stays at rest, so only the others are stepped: a floor's wheels are almost all at rest."""
-        stirred = np.logical_or(self.awake, voltages)  # nonzero voltages (NaN too), as != 0.0
-        stirred &= self.live
-        stirred[under] = False
-        member, wheel = np.divmod(np.flatnonzero(stirred), stirred.shape[1])  # np.nonzero's pairs, in its order, 4x faster on (B, n_wheels)
+    @staticmethod
+    def _unique_keys(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The distinct rows of keys (P, 8): each package's six wheel counts, its mass's bits and
+        its model; with the first row of each and every row's place among them (the order of the
+        distinct rows does not matter to the caller). The counts and a dense id of (mass, model)
+        are packed into one integer per row where they fit: a 1-D unique costs a tenth of
+        np.unique(axis=0)."""
+        _, mass_id = np.unique(keys[:, 6], return_inverse=True)
+        models = int(keys[:, 7].max(initial=0)) + 1
+        base, ids = int(keys[:, :6].max(initial=0)) + 1, (int(mass_id.max(initial=0)) + 1) * models
+        if base**6 * ids >= 2**62:
+            _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+            return keys[first], first, inverse.reshape(-1)
+        packed = mass_id.reshape(-1) * models + keys[:, 7]
+        for c in range(6):
+            packed = packed + keys[:, c] * (ids * base**c)
+        _, first, inverse = np.unique(packed, return_index=True, return_inverse=True)
+        return keys[first], first, inverse.reshape(-1)
+
+    def _free_wheels(self, under: np.ndarray, voltages: HeldVoltages) -> None:
+        """The free, live wheels (not under: the flat indices of the wheels under a package) through
+        the 2 x 2 ZOH, written out elementwise (so a wheel's numbers do not depend on which others
+        are stepped with it, nor on their order). A wheel at rest (speed and current exactly 0:
+        not ``awake``) under 0 V stays at rest, so only the others are stepped: a floor's wheels
+        are almost all at rest, and they are found without a pass over the (B, n_wheels) floor:
+        the candidates are the wheels that may be awake (``_maybe_awake``, a superset of the awake
+        ones, kept up to date each step) and those with a voltage (HeldVoltages.nonzero)."""
+        candidates = self._distinct(np.concatenate([self._maybe_awake, voltages.nonzero()]))
+        volts_all = voltages.at(candidates)
+        mark = self._mark.reshape(-1)
+        mark[under] = True
+        stirred = (self.awake.reshape(-1)[candidates] | (volts_all != 0.0)) & self.live.reshape(-1)[candidates] & ~mark[candidates]  # NaN != 0
+        mark[under] = False
+        wheels, volts_all = candidates[stirred], volts_all[stirred]
+        omega_all, current_all = self.omega.reshape(-1), self.current.reshape(-1)
         for k, model in enumerate(self._models):
-            pick = slice(None) if len(self._models) == 1 else self.model_of[member] == k
-            m, w = member[pick], wheel[pick]
-            omega, current, volts = self.omega[m, w], self.current[m, w], voltages[m, w]
+            pick = slice(None) if len(self._models) == 1 else self.model_of[wheels // self.floor.n_wheels] == k
+            f, volts = wheels[pick], volts_all[pick]
+            omega, current = omega_all[f], current_all[f]
             phi, gamma = model.free_phi, model.free_gamma
-            self.omega[m, w] = phi[0, 0] * omega + phi[0, 1] * current + gamma[0, 0] * volts
-            self.current[m, w] = phi[1, 0] * omega + phi[1, 1] * current + gamma[1, 0] * volts
-        self._wake(member, wheel)
+            omega_all[f] = phi[0, 0] * omega + phi[0, 1] * current + gamma[0, 0] * volts
+            current_all[f] = phi[1, 0] * omega + phi[1, 1] * current + gamma[1, 0] * volts
+        self._wake(wheels)
+        self._maybe_awake = wheels  # the wheels under a package join them at the step's end (_advance)
         if self.any_faults:
             coast = np.array([m.coast_decay for m in self._models])[self.model_of]
             dead_free = self.dead.copy()
-            dead_free[under] = False
+            dead_free.reshape(-1)[under] = False
             self.omega[dead_free] *= np.broadcast_to(coast[:, None], dead_free.shape)[dead_free]
             self.omega[self.seized] = 0.0
             self.awake = np.logical_or(self.omega, self.current)
+            self._maybe_awake = np.flatnonzero(self.awake)
 
-    def _wake(self, member: np.ndarray, wheel: np.ndarray) -> None:
+    def _distinct(self, flat: np.ndarray) -> np.ndarray:
+        """flat without repeats (the last of each kept), in linear time: a sort of the ~1e5
+        candidates of 1,024 members costs more than their whole update."""
+        if len(flat) < 2:
+            return flat
+        where = self._where.reshape(-1)
+        where[flat] = np.arange(len(flat))
+        return flat[where[flat] == np.arange(len(flat))]
+
+    def _wake(self, flat: np.ndarray) -> None:
         """awake, (B, n_wheels) true where a wheel's speed or current is not exactly 0 (NaN too),
-        brought up to date at the given wheels after their state changed."""
-        self.awake[member, wheel] = np.logical_or(self.omega[member, wheel], self.current[member, wheel])
+        brought up to date at the given flat wheel indices after their state changed."""
+        self.awake.reshape(-1)[flat] = np.logical_or(self.omega.reshape(-1)[flat], self.current.reshape(-1)[flat])
 
     def _seized_force(self, owned: np.ndarray, sets: np.ndarray, seized: np.ndarray) -> np.ndarray:
         force = np.zeros((len(sets), 2))
@@ -234,33 +316,35 @@ class IdealPlant:
             rows = np.flatnonzero(counts == k)
             wheels = packed[rows, :k]
             speeds = np.matmul(drive[wheels], self.velocity[rows][:, :, None])[..., 0] / self._radius[rows][:, None]
-            self.omega[self.member_of[rows][:, None], wheels] = speeds
-            self._wake(np.broadcast_to(self.member_of[rows][:, None], wheels.shape), wheels)
+            flat = self.member_of[rows][:, None] * w + wheels
+            self.omega.reshape(-1)[flat] = speeds
+            self._wake(flat)
 
     # -- one physics step -------------------------------------------------------------------------
-    def _advance(self, voltages: np.ndarray) -> None:
+    def _advance(self, voltages: HeldVoltages) -> None:
         b, n, w = self.members, self.n, self.floor.n_wheels
         if n == 0:  # a floor without packages: every wheel is free
-            self._free_wheels((np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)), voltages)
+            self._free_wheels(np.zeros(0, dtype=np.int64), voltages)
             self.time_s += self.step_s
             return
         sets = self.footprints.wheels_under(self.pose, self.size_xy)
         owned = self.footprints.owning(sets, self.pose[:, :2], n)
-        member = self.member_of[:, None]
         safe = np.minimum(sets, w - 1)
+        flat = self.member_of[:, None] * w + safe  # (P, K) flat wheel indices (member x n_wheels + wheel)
         self.wheels_under_count = owned.sum(axis=1).reshape(b, n)
-        self._free_wheels((np.broadcast_to(member, sets.shape)[owned], sets[owned]), voltages)
-        seized = owned & self.seized[member, safe]
+        under = flat[owned]
+        self._free_wheels(under, voltages)
+        seized = owned & self.seized.reshape(-1)[flat]
         rolling = owned & ~seized
-        live = owned & self.live[member, safe]
+        live = owned & self.live.reshape(-1)[flat]
         types = self.floor.wheel_type[safe]
         key = np.arange(b * n)[:, None] * 3 + types
         n_live = np.bincount(key[live], minlength=3 * b * n).reshape(-1, 3)
         n_roll = np.bincount(key[rolling], minlength=3 * b * n).reshape(-1, 3)
         system = self._system_index(n_roll, n_live)
         n_j = np.maximum(n_live, 1)
-        wheel_member, wheel = np.broadcast_to(member, sets.shape)[live], sets[live]
-        current, volts = self.current[wheel_member, wheel], voltages[wheel_member, wheel]
+        wheel = flat[live]
+        current, volts = self.current.reshape(-1)[wheel], voltages.at(wheel)
         s = np.bincount(key[live], weights=current, minlength=3 * b * n).reshape(-1, 3)
         u = np.bincount(key[live], weights=volts, minlength=3 * b * n).reshape(-1, 3)
         owner_of = np.broadcast_to(np.arange(b * n)[:, None], sets.shape)[live]
@@ -274,16 +358,22 @@ class IdealPlant:
         target = (volts - (u / n_j)[owner_of, t_live]) / self._resistance[owner_of]
         decay = self._decay[owner_of]
         deviation = decay * deviation + (1.0 - decay) * target
-        self.current[wheel_member, wheel] = (x[:, 4:7] / n_j)[owner_of, t_live] + deviation
-        self._wake(wheel_member, wheel)
+        self.current.reshape(-1)[wheel] = (x[:, 4:7] / n_j)[owner_of, t_live] + deviation
+        self._wake(wheel)
         self._rolling_speeds(sets, rolling)
+        self._maybe_awake = np.concatenate([self._maybe_awake, under[self.awake.reshape(-1)[under]]])  # disjoint: the free ones exclude those under
         self.time_s += self.step_s
 
     # -- the plant, with a member axis --------------------------------------------------------------
-    def step(self, wheel_voltages_v: np.ndarray, duration_s: float) -> None:
-        """Hold (B, n_wheels) voltages [V] for duration_s [s]."""
+    def step(
+        self, wheel_voltages_v: np.ndarray, duration_s: float, members: np.ndarray | None = None, support: tuple[np.ndarray, np.ndarray] | None = None
+    ) -> None:
+        """Hold voltages [V] for duration_s [s]: (B, n_wheels), or with members (R,) the member of
+        each of R rows (-1: a row that is ignored; a member of no row gets 0 V); support: (row,
+        wheel) pairs outside which every voltage is 0 V, if known (HeldVoltages)."""
+        voltages = HeldVoltages(np.asarray(wheel_voltages_v, dtype=float), self.members, members, support)
         for _ in range(whole_steps(duration_s, self.step_s)):
-            self._advance(wheel_voltages_v)
+            self._advance(voltages)
 
     def place_package(self, member: int, i: int, xyyaw: tuple[float, float, float]) -> None:
         self.pose[member * self.n + i] = xyyaw

@@ -22,7 +22,9 @@ from omnitwin.envs.vector import TrackVectorEnv
 # (engine, num_envs, threads, processes): the ideal VectorEnv at 1, 64 and 1,024 envs, the twin at 1
 # and 2 threads, and the twin's 2 envs in 2 worker processes (Gymnasium's AsyncVectorEnv)
 DEFAULT_ROWS = (("ideal", 1, 1, 1), ("ideal", 64, 1, 1), ("ideal", 1024, 1, 1), ("mujoco", 2, 1, 1), ("mujoco", 2, 2, 1), ("mujoco", 2, 1, 2))
-WARMUP_STEPS = 3
+# untimed steps first: a generated task lasts 10.2 s on average (1,020 steps at 10 ms), so the
+# timed steps see autoresets at their steady rate, as a learning loop does
+WARMUP_STEPS = 1000
 
 
 def cpu_model() -> str:
@@ -36,10 +38,12 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def _timed_steps(env, num_envs: int, vector_steps: int, rng: np.random.Generator, at_start: Callable[[], object] = lambda: None) -> float:
-    """Wall time [s] of vector_steps steps of random actions in [-1, 1]^3, after WARMUP_STEPS
-    untimed ones (at_start runs between them): every row's loop, native or not."""
-    for _ in range(WARMUP_STEPS):
+def _timed_steps(
+    env, num_envs: int, vector_steps: int, rng: np.random.Generator, at_start: Callable[[], object] = lambda: None, warmup: int = WARMUP_STEPS
+) -> float:
+    """Wall time [s] of vector_steps steps of random actions in [-1, 1]^3, after warmup untimed
+    ones (at_start runs between them): every row's loop, native or not."""
+    for _ in range(warmup):
         env.step(rng.uniform(-1, 1, (num_envs, 3)).astype(np.float32))
     at_start()
     start = time.perf_counter()
@@ -48,14 +52,14 @@ def _timed_steps(env, num_envs: int, vector_steps: int, rng: np.random.Generator
     return time.perf_counter() - start
 
 
-def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0, processes: int = 1) -> dict:
+def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: int = 0, processes: int = 1, warmup: int = WARMUP_STEPS) -> dict:
     """One row: {engine, num_envs, threads, processes, steps_per_s} and the wall time it took. A
     native twin row also has mj_step_fraction, the share of the wall time its members spent
     inside mj_step (summed over members), and, at 1 thread, two_thread_bound: Amdahl's bound on 2
     threads' speed-up, 1 / ((1 - f) + f / 2), as only mj_step releases the GIL. processes > 1:
     the module docstring (one process per env; num_envs must equal processes)."""
     if processes > 1:
-        return _measure_async(engine, num_envs, processes, vector_steps, seed)
+        return _measure_async(engine, num_envs, processes, vector_steps, seed, warmup)
     env = TrackVectorEnv(num_envs=num_envs, engine=engine, threads=threads)
     rng = np.random.default_rng(seed)
     closed: list[float] = []  # mj_step time of the plants that autoresets replaced [s]
@@ -69,13 +73,13 @@ def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: i
             return sum(closed) + sum(getattr(run.plant, "mj_step_wall_s", 0.0) for run in sim.runs)
 
         before: list[float] = []
-        wall = _timed_steps(env, num_envs, vector_steps, rng, lambda: before.append(in_mj_step()))
+        wall = _timed_steps(env, num_envs, vector_steps, rng, lambda: before.append(in_mj_step()), warmup)
         stepped = in_mj_step() - before[0]
     finally:
         env.close()
     rate = num_envs * vector_steps / wall
     row: dict[str, object] = {"engine": engine, "num_envs": num_envs, "threads": threads, "processes": 1}
-    row.update(steps_per_s=rate, vector_steps=vector_steps, wall_s=wall)
+    row.update(steps_per_s=rate, vector_steps=vector_steps, warmup_steps=warmup, wall_s=wall)
     if engine == "mujoco":
         fraction = stepped / wall
         row["mj_step_fraction"] = fraction
@@ -84,7 +88,7 @@ def measure(engine: str, num_envs: int, threads: int, vector_steps: int, seed: i
     return row
 
 
-def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int, seed: int) -> dict:
+def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int, seed: int, warmup: int) -> dict:
     """A row of Gymnasium's AsyncVectorEnv: one worker process per single Track-v0 env, the same
     random actions and warm-up as a native row."""
     import gymnasium as gym  # noqa: PLC0415  (the [envs] extra, as TrackVectorEnv's)
@@ -95,18 +99,19 @@ def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int
     rng = np.random.default_rng(seed)
     try:
         env.reset(seed=seed)
-        wall = _timed_steps(env, num_envs, vector_steps, rng)
+        wall = _timed_steps(env, num_envs, vector_steps, rng, warmup=warmup)
     except BaseException:  # an interrupt mid-step: a graceful close would wait on the workers' pipes for ever
         env.close(terminate=True)
         raise
     env.close()
     rate = num_envs * vector_steps / wall
-    return {"engine": engine, "num_envs": num_envs, "threads": 1, "processes": processes, "steps_per_s": rate, "vector_steps": vector_steps, "wall_s": wall}
+    row = {"engine": engine, "num_envs": num_envs, "threads": 1, "processes": processes, "steps_per_s": rate}
+    return {**row, "vector_steps": vector_steps, "warmup_steps": warmup, "wall_s": wall}
 
 
-def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int, int], ...] = DEFAULT_ROWS) -> dict:
+def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int, int], ...] = DEFAULT_ROWS, warmup: int = WARMUP_STEPS) -> dict:
     """The rows, with when and where they were measured (the load average: a shared machine shows)."""
-    out = [measure(engine, n, threads, vector_steps, processes=processes) for engine, n, threads, processes in rows]
+    out = [measure(engine, n, threads, vector_steps, processes=processes, warmup=warmup) for engine, n, threads, processes in rows]
     return {
         "envs": {
             "rows": out,
@@ -120,7 +125,8 @@ def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int, int], ..
 
 def format_rows(report: dict) -> str:
     envs = report["envs"]
-    lines = [f"env throughput ({envs['date_utc']}, {envs['cpu']}, load average {envs['load_average_after'][0]:.1f})"]
+    warmup = envs["rows"][0].get("warmup_steps", 3) if envs["rows"] else 0  # reports before 2026-12-25 warmed up 3 steps
+    lines = [f"env throughput ({envs['date_utc']}, {envs['cpu']}, load average {envs['load_average_after'][0]:.1f}; timed after {warmup} untimed steps)"]
     for r in envs["rows"]:
         line = f"  {r['engine']:<7} num_envs {r['num_envs']:>5}  threads {r['threads']}  processes {r['processes']}  {r['steps_per_s']:>10.0f} env steps/s"
         if "mj_step_fraction" in r:

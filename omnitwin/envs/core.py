@@ -133,6 +133,7 @@ class Tracker:
         self.members = len(self.scenarios)
         self.v_cap, self.speed_limit, self.traction, self.duration = (np.zeros(self.members) for _ in range(4))
         self.curves = Curves([self._trajectories(s)[j] for s in self.scenarios for j in range(len(self.agents))])
+        self._heading: tuple[int, np.ndarray] | None = None  # (step, heading()): heading's cache
         for b, s in enumerate(self.scenarios):
             self._member_constants(b, s)
 
@@ -171,12 +172,16 @@ class Tracker:
         return np.repeat(self.t, len(self.agents))
 
     def heading(self) -> np.ndarray:
-        """(B, A) each agent's reference-frame heading at its member's time."""
-        return self.curves.heading(self._agent_times()).reshape(self.members, -1)
+        """(B, A) each agent's reference-frame heading at its member's time (once per step: the
+        observation and the next command share it; a restart asks again)."""
+        if self._heading is None or self._heading[0] != self.sim.k:
+            self._heading = (self.sim.k, self.curves.heading(self._agent_times()).reshape(self.members, -1))
+        return self._heading[1]
 
     # -- episodes ------------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
         obs = self.sim.reset()
+        self._heading = None
         self.t = member_times(obs)
         poses = obs.poses
         self.yaw_target = poses[:, self.agents, 2].copy()
@@ -199,6 +204,7 @@ class Tracker:
         self.scenarios[b] = scenario
         self._member_constants(b, scenario)
         self.curves.set(self._rows(b).start, trajectories)
+        self._heading = None
         run = self.sim.runs[b]
         pose = run.measured
         self.t[b] = 0.0
@@ -237,7 +243,7 @@ class Tracker:
     def observe(self) -> np.ndarray:
         """(B, A, len(OBS_NAMES)) float64 from the measured poses (module docstring)."""
         t = self._agent_times()
-        heading = self.curves.heading(t)
+        heading = self.heading().reshape(-1)
         measured = self.poses[:, self.agents].reshape(-1, 3)
         rates = self.rates[:, self.agents].reshape(-1, 3)
         ref, ref_v = (r[:, self.agents].reshape(-1, 2) for r in self.sim.references())  # the Simulation's B(t), B'(t)

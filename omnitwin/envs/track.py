@@ -207,8 +207,9 @@ def track_step(tr: Tracker, actions: np.ndarray, stepped: np.ndarray | None = No
     obs, effort, ended = tr.step(a)
     off, delivered = tr.off_floor()[:, 0], tr.delivered()[:, 0]
     rewards = tr.reward(effort)[:, 0]
-    for b in np.flatnonzero(stepped if stepped is not None else np.ones(tr.members, dtype=bool)):
-        tr.log(int(b), a[b], rewards[b : b + 1])
+    if any(recording is not None for recording in tr.recordings):
+        for b in np.flatnonzero(stepped if stepped is not None else np.ones(tr.members, dtype=bool)):
+            tr.log(int(b), a[b], rewards[b : b + 1])
     terminated = off | delivered
     truncated = ended & ~terminated
     error = np.hypot(obs[:, 0, 0], obs[:, 0, 1])

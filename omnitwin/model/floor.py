@@ -8,6 +8,7 @@ j = k % 3 of module k // 3, so motor indices are stable for a given floor size.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -32,38 +33,8 @@ class Floor:
                 raise ValueError(f"Floor.{name} must be a finite number > 0, got {v!r}")
         if not (math.isfinite(self.margin_m) and self.margin_m >= 0):
             raise ValueError(f"Floor.margin_m must be a finite number >= 0, got {self.margin_m!r}")
-        pitch = self.module.width_m
-        row_dy = pitch * math.sqrt(3.0) / 2.0
-        centres = []
-        # lattice anchored at the nominal origin, so a margin adds rings without moving modules
-        row_lo = -math.floor(self.margin_m / row_dy + 1e-9)
-        row_hi = math.floor((self.height_m + self.margin_m) / row_dy + 1e-9)
-        for row in range(row_lo, row_hi + 1):
-            x0 = 0.5 * pitch if row % 2 else 0.0
-            k_lo = math.ceil((-self.margin_m - x0) / pitch - 1e-9)
-            k_hi = math.floor((self.width_m + self.margin_m - x0) / pitch + 1e-9)
-            xs = x0 + pitch * np.arange(k_lo, k_hi + 1)
-            centres.append(np.stack([xs, np.full(len(xs), row * row_dy)], axis=1))
-        module_centres = np.concatenate(centres).astype(np.float64)
-        offsets = self.module.wheel_offsets_xy
-        wheel_xy = (module_centres[:, None, :] + offsets[None, :, :]).reshape(-1, 2)
-        object.__setattr__(self, "module_centres_xy", module_centres)
-        object.__setattr__(self, "wheel_xy", wheel_xy)
-        object.__setattr__(self, "wheel_type", np.tile(np.arange(3), len(module_centres)))
-        object.__setattr__(self, "wheel_drive_xy", np.tile(self.module.drive_directions_xy, (len(module_centres), 1)))
-        object.__setattr__(self, "wheel_axle_xy", np.tile(self.module.axle_directions_xy, (len(module_centres), 1)))
-        # Uniform grid of wheel indices so a footprint query only tests nearby wheels.
-        cell = 0.5
-        object.__setattr__(self, "_cell_m", cell)
-        gx = np.floor(wheel_xy[:, 0] / cell).astype(np.int64)
-        gy = np.floor(wheel_xy[:, 1] / cell).astype(np.int64)
-        object.__setattr__(self, "_grid_origin", (gx.min(), gy.min()))
-        object.__setattr__(self, "_grid_shape", (gx.max() - gx.min() + 1, gy.max() - gy.min() + 1))
-        flat = (gx - gx.min()) * (gy.max() - gy.min() + 1) + (gy - gy.min())
-        order = np.argsort(flat, kind="stable")
-        starts = np.searchsorted(flat[order], np.arange(self._grid_shape[0] * self._grid_shape[1] + 1))
-        object.__setattr__(self, "_grid_order", order)
-        object.__setattr__(self, "_grid_starts", starts)
+        for name, value in _tiling(self.width_m, self.height_m, self.module, self.margin_m).items():
+            object.__setattr__(self, name, value)
         object.__setattr__(self, "_footprint_index", {})
 
     module_centres_xy: np.ndarray = field(init=False, repr=False, compare=False)
@@ -157,3 +128,46 @@ class Floor:
         """(n_wheels,) package index owning each wheel (-1: none): the rule of
         :func:`omnitwin.model.geometry.nearest_owner` over this floor's wheels."""
         return nearest_owner(wheel_sets, self.wheel_xy, centres_xy, self.n_wheels)
+
+
+@functools.lru_cache(maxsize=32)
+def _tiling(width_m: float, height_m: float, module: ModuleGeometry, margin_m: float) -> dict:
+    """A floor's modules, wheels and wheel grid, computed once per size (read-only arrays, shared
+    by every Floor of that size: an environment builds one per episode)."""
+    out: dict = {}
+    pitch = module.width_m
+    row_dy = pitch * math.sqrt(3.0) / 2.0
+    centres = []
+    # lattice anchored at the nominal origin, so a margin adds rings without moving modules
+    row_lo = -math.floor(margin_m / row_dy + 1e-9)
+    row_hi = math.floor((height_m + margin_m) / row_dy + 1e-9)
+    for row in range(row_lo, row_hi + 1):
+        x0 = 0.5 * pitch if row % 2 else 0.0
+        k_lo = math.ceil((-margin_m - x0) / pitch - 1e-9)
+        k_hi = math.floor((width_m + margin_m - x0) / pitch + 1e-9)
+        xs = x0 + pitch * np.arange(k_lo, k_hi + 1)
+        centres.append(np.stack([xs, np.full(len(xs), row * row_dy)], axis=1))
+    module_centres = np.concatenate(centres).astype(np.float64)
+    offsets = module.wheel_offsets_xy
+    wheel_xy = (module_centres[:, None, :] + offsets[None, :, :]).reshape(-1, 2)
+    out["module_centres_xy"] = module_centres
+    out["wheel_xy"] = wheel_xy
+    out["wheel_type"] = np.tile(np.arange(3), len(module_centres))
+    out["wheel_drive_xy"] = np.tile(module.drive_directions_xy, (len(module_centres), 1))
+    out["wheel_axle_xy"] = np.tile(module.axle_directions_xy, (len(module_centres), 1))
+    # Uniform grid of wheel indices so a footprint query only tests nearby wheels.
+    cell = 0.5
+    out["_cell_m"] = cell
+    gx = np.floor(wheel_xy[:, 0] / cell).astype(np.int64)
+    gy = np.floor(wheel_xy[:, 1] / cell).astype(np.int64)
+    out["_grid_origin"] = (gx.min(), gy.min())
+    out["_grid_shape"] = (gx.max() - gx.min() + 1, gy.max() - gy.min() + 1)
+    flat = (gx - gx.min()) * (gy.max() - gy.min() + 1) + (gy - gy.min())
+    order = np.argsort(flat, kind="stable")
+    starts = np.searchsorted(flat[order], np.arange(out["_grid_shape"][0] * out["_grid_shape"][1] + 1))
+    out["_grid_order"] = order
+    out["_grid_starts"] = starts
+    for value in out.values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return out

@@ -143,18 +143,24 @@ class Allocation:
     support: tuple[np.ndarray, np.ndarray] | None = None  # (member, wheel) outside which every voltage is 0 V; None: anywhere
 
 
-def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray) -> Allocation:
+def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Floor, sizes_xy: np.ndarray, rows: np.ndarray | None = None) -> Allocation:
     """The :class:`Allocation` of an action of B members; measured_xyyaw (B, n, 3). One footprint
-    query and one owner pass for all B x n measured footprints."""
+    query and one owner pass for all B x n measured footprints. rows: only these members' (R,)
+    allocation (the action is checked whole; the Allocation's rows are theirs, in rows' order)."""
     n, w = measured_xyyaw.shape[1], floor.n_wheels
+    count = members if rows is None else len(rows)
     flat = np.asarray(measured_xyyaw, dtype=float).reshape(-1, 3)
-    if n:
-        sizes = np.tile(np.asarray(sizes_xy, dtype=float).reshape(n, 2), (members, 1))
+    if n:  # every member's footprints (the floor's index may answer the plant's same question), then the rows'
+        sizes = np.tile(np.asarray(sizes_xy, dtype=float).reshape(n, 2), (len(measured_xyyaw), 1))
         index = floor.footprint_index(sizes)
         sets = index.wheels_under(flat, sizes)
         owns = index.owning(sets, flat[:, :2], n)
+        if rows is not None:
+            sets, owns = (a.reshape(len(measured_xyyaw), n, -1)[rows].reshape(count * n, -1) for a in (sets, owns))
     else:
         sets = owns = np.zeros((0, 0), dtype=np.int64)
+    if rows is not None:
+        measured_xyyaw = measured_xyyaw[rows]
     pairs = pairs_of(owns, sets, max(n, 1))
     if isinstance(action, PackageCommands):
         u = real_array(action.u, "PackageCommands.u")
@@ -162,8 +168,9 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
         if cols not in (2, 3):
             raise ActionError(f"PackageCommands.u has shape {u.shape}; its last axis must be 2 (u_c) or 3 (u_c and yaw)")
         u = member_rows(u, members, (n, cols), "PackageCommands.u")
+        u = u if rows is None else u[rows]
         with np.errstate(invalid="ignore", over="ignore"):  # a non-finite command: the run stops on its voltages (divergence), without warnings
-            volts = wheel_voltages(u[..., :2], pairs, (members, w), floor.wheel_drive_xy)
+            volts = wheel_voltages(u[..., :2], pairs, (count, w), floor.wheel_drive_xy)
             if cols == 3:  # the yaw term: V_j += u_yaw (r_j x d_j), r_j from the owner's measured centre
                 member, wheel, package = pairs
                 r = floor.wheel_xy[wheel] - measured_xyyaw[member, package, :2]
@@ -171,10 +178,11 @@ def allocate(action: Action, members: int, measured_xyyaw: np.ndarray, floor: Fl
                 volts[member, wheel] += u[member, package, 2] * (r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0])
         commands = u[..., :2].copy()
     elif isinstance(action, WheelVoltages):
-        volts = member_rows(action.v, members, (w,), "WheelVoltages.v").copy()
-        commands = np.zeros((members, n, 2))
+        volts = member_rows(action.v, members, (w,), "WheelVoltages.v")
+        volts = volts.copy() if rows is None else volts[rows]
+        commands = np.zeros((count, n, 2))
     else:
         raise ActionError(f"a controller returned {type(action).__name__}; expected PackageCommands or WheelVoltages")
     k = sets.shape[1]
     support = pairs[:2] if isinstance(action, PackageCommands) else None
-    return Allocation(volts, sets.reshape(members, n, k), commands, owned_rows(owns, sets, w).reshape(members, n, k), support)
+    return Allocation(volts, sets.reshape(count, n, k), commands, owned_rows(owns, sets, w).reshape(count, n, k), support)

@@ -71,11 +71,32 @@ class MemberRun:
         self.k0 = 0  # the Simulation's step at which this run began (Simulation.reset_member)
         self.aborted: str | None = None
         self.done = False
-        self.true = self.measured = np.zeros((n, 3))
-        self.velocity = np.zeros((n, 2))
+        self._state = [np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2))]  # true, measured, velocity (until shared)
+        self._shared: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], int] | None = None
         self.applied_v = np.zeros(scenario.floor.n_wheels)
         self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
         self.trajectories = [p.trajectory for p in scenario.packages]
+
+    def share(self, sensed: tuple[np.ndarray, np.ndarray, np.ndarray], row: int) -> None:
+        """Keep this run's sensed state (true, measured, velocity) in row `row` of the Simulation's
+        (B, ...) arrays from now on, so that one write senses every member."""
+        for value, array in zip(self._state, sensed, strict=True):
+            array[row] = value
+        self._shared = (sensed, row)
+
+    def _get(self, i: int) -> np.ndarray:
+        return self._state[i] if self._shared is None else self._shared[0][i][self._shared[1]]
+
+    def _set(self, i: int, value: np.ndarray) -> None:
+        if self._shared is None:
+            self._state[i] = value
+        else:
+            self._shared[0][i][self._shared[1]] = value
+
+    # the sensed state: this step's true poses (n, 3), measured poses (n, 3) and true velocities (n, 2)
+    true = property(lambda self: self._get(0), lambda self, value: self._set(0, value))
+    measured = property(lambda self: self._get(1), lambda self, value: self._set(1, value))
+    velocity = property(lambda self: self._get(2), lambda self, value: self._set(2, value))
 
     def begin(self) -> None:
         for r in self.recorders:

@@ -86,6 +86,7 @@ class Simulation:
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
+        self._k0 = np.zeros(0, dtype=np.int64)
         self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
         self._curves: Curves | None = None  # every member's Bezier trajectories, one row per (member, package) that has one
         self._other_refs: list[tuple[int, int]] = []  # (member, package) of any other reference
@@ -120,8 +121,8 @@ class Simulation:
         return (self.k - self.runs[b].k0) * self.info.control_period_s
 
     def _times(self) -> np.ndarray:
-        """(B,) each member's own time at this step [s]."""
-        return np.array([self._member_t(b) for b in range(len(self.runs))])
+        """(B,) each member's own time at this step [s] (as _member_t's, elementwise)."""
+        return (self.k - self._k0) * self.info.control_period_s
 
     def __enter__(self) -> Self:
         return self
@@ -164,7 +165,10 @@ class Simulation:
         self.results = [None] * self.members
         n = len(self.info.package_names)
         self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
+        for b, run in enumerate(runs):
+            run.share((self._true, self._measured, self._velocity), b)
         self.k = 0
+        self._k0 = np.zeros(self.members, dtype=np.int64)  # each run's k0 (MemberRun.k0)
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
             self._pool = ThreadPoolExecutor(max_workers=self.threads)
         self._curves_from_runs()
@@ -180,8 +184,9 @@ class Simulation:
         if not runs:
             return
         runs[0].clock.start()
-        feeds = [self._feed_controller(b) for b in members]
-        sense(runs, np.array(members, dtype=np.int64), self.k, self._shared, feeds, (self._true, self._measured, self._velocity))
+        feeds = [self._feed_controller(b) for b in members] if any(run.feed is not None for run in runs) else [None] * len(runs)
+        rows = np.array(members, dtype=np.int64)
+        sense(runs, rows, self.k - self._k0[rows], self._shared, feeds, (self._true, self._measured, self._velocity))
         runs[0].clock.lap("sensing", len(runs))
 
     def _feed_controller(self, b: int):
@@ -212,10 +217,10 @@ class Simulation:
         measured = self._measured
         stop = self.stop_requested is not None and self.stop_requested()
         if self.outputs is None:
-            allocation = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m)
             rows = None if len(running) == self.members else np.array(running, dtype=np.int64)
+            allocation = allocate(action, self.members, measured, self.info.floor, self.info.package_sizes_m, rows)
             reference = self.references()[0]
-            controls = allocated(allocation, rows, reference if rows is None else reference[rows], measured if rows is None else measured[rows])
+            controls = allocated(allocation, reference if rows is None else reference[rows], measured if rows is None else measured[rows])
         else:  # the scenario's own controllers: each running member's output
             outputs = [out for b in running if (out := self.outputs[b]) is not None]
             if len(outputs) != len(running):
@@ -224,7 +229,7 @@ class Simulation:
         applied = self._act(running, controls, stop)
         advancing = [self.runs[b] for b in running if not self.runs[b].done]
         if self._shared is not None:
-            self._advance_ideal(running, applied)
+            self._advance_ideal(running, applied, controls.support if applied is controls.wheel_voltages_v else None)
         elif self._pool is not None and len(advancing) > 1:
             list(self._pool.map(lambda run: run.advance(self.k - run.k0), advancing))
         else:
@@ -267,30 +272,26 @@ class Simulation:
     def _act(self, members: list[int], controls: StepControls, stop_requested: bool) -> np.ndarray:
         """The act stage of the given members (omnitwin/sim/stages.py): their applied voltages."""
         runs = [self.runs[b] for b in members]
-        k = np.array([self.k - run.k0 for run in runs], dtype=np.int64)
         rows = np.array(members, dtype=np.int64)
+        k = self.k - self._k0[rows]
         sensed = (self._true[rows], self._measured[rows], self._velocity[rows])
         return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested)
 
-    def _advance_ideal(self, running: list[int], applied: np.ndarray) -> None:
+    def _advance_ideal(self, running: list[int], applied: np.ndarray, support: tuple[np.ndarray, np.ndarray] | None) -> None:
         """One call steps every member of the shared IdealPlant (running: the members acted on,
-        applied: their voltages). A member that stopped (at its end, on request, or diverged when
-        sensed or acted) is parked once at its start, at rest, and gets 0 V: a non-physical state
-        is not stepped on; its last sensed state stays in its MemberRun."""
+        applied: their voltages, support: the (row, wheel) pairs outside which they are 0 V, if
+        known). A member that stopped (at its end, on request, or diverged when sensed or acted)
+        is parked once at its start, at rest, and gets 0 V: a non-physical state is not stepped
+        on; its last sensed state stays in its MemberRun."""
         plant = self._shared
         assert plant is not None
-        for b, run in enumerate(self.runs):
-            if run.done and not self._parked[b]:
+        for b in np.flatnonzero([run.done for run in self.runs]).tolist():
+            if not self._parked[b]:
                 plant.reset_member(b, plant.starts[b])
                 self._parked[b] = True
-        stepping = [j for j, b in enumerate(running) if not self.runs[b].done]
-        if len(stepping) == self.members:
-            volts = applied  # every member acted and runs on: its rows in member order
-        else:
-            volts = np.zeros((self.members, self.info.floor.n_wheels))
-            volts[np.array(running, dtype=np.int64)[stepping]] = applied[stepping]
+        rows = np.array([b if not self.runs[b].done else -1 for b in running], dtype=np.int64)  # a row that stopped gets 0 V
         if not all(self._parked):
-            plant.step(volts, self.info.control_period_s)
+            plant.step(applied, self.info.control_period_s, None if len(running) == self.members and rows.min() >= 0 else rows, support)
         self.runs[running[0]].clock.lap("physics")
 
     def at_end(self) -> np.ndarray:
@@ -317,7 +318,7 @@ class Simulation:
             n = len(self.info.package_names)
             measured = self._measured[cut]
             hold = allocate(PackageCommands(np.zeros((len(cut), n, 2))), len(cut), measured, self.info.floor, self.info.package_sizes_m)
-            self._act(cut, allocated(hold, None, self.references()[0][cut], measured), True)
+            self._act(cut, allocated(hold, self.references()[0][cut], measured), True)
         for b in members:
             run = self.runs[b]
             if not run.done:
@@ -398,7 +399,8 @@ class Simulation:
         if self.inspect_plant is not None:
             self.inspect_plant(old.plant)
         old.close()
-        run.k0 = self.k
+        run.k0 = self._k0[b] = self.k
+        run.share((self._true, self._measured, self._velocity), b)
         self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
         self.log.fit(run.n_steps + 1, run.wheel_slots)
         self.runs[b], self.scenarios[b], self.params[b] = run, s, params

@@ -18,56 +18,42 @@ from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame,
 from omnitwin.sim.sensing import measure_many
 
 
-def sense(runs: Sequence[MemberRun], members: np.ndarray, k: int, shared: IdealPlant | None, feeds: Sequence, sensed: tuple[np.ndarray, ...]) -> None:
-    """Step k's state of R runs (members: their rows; feeds: each one's feed controller or None):
-    true poses and velocities (one read of the ideal engine's shared plant, unless a feed places
-    packages first), one divergence screen for all of them (a member whose state is not physical
-    stops before any controller sees it, keeping its last measured poses), then their cameras.
-    sensed: the Simulation's (B, n, 3) true and measured poses and (B, n, 2) velocities, whose
-    rows are written."""
+def sense(runs: Sequence[MemberRun], members: np.ndarray, k: np.ndarray, shared: IdealPlant | None, feeds: Sequence, sensed: tuple[np.ndarray, ...]) -> None:
+    """The state of R runs at their own steps k (R,) (members: their rows; feeds: each one's feed
+    controller or None): true poses and velocities (one read of the ideal engine's shared plant,
+    unless a feed places packages first), one divergence screen for all of them (a member whose
+    state is not physical stops before any controller sees it, keeping its last measured poses),
+    then their cameras. sensed: the Simulation's (B, n, 3) true and measured poses and (B, n, 2)
+    velocities, whose rows are written."""
     all_true, all_measured, all_velocity = sensed
     if shared is not None and all(run.feed is None for run in runs):
         true, velocity = shared.package_poses()[members], shared.package_velocities()[members]
-        for j, run in enumerate(runs):
-            run.true, run.velocity = true[j], velocity[j]
+        warnings: list[str | None] = [None] * len(runs)  # the ideal engine has none (IdealMember.warning_message)
     else:
-        for run, feed in zip(runs, feeds, strict=True):
-            run.read_state(k - run.k0, feed)
+        for j, (run, feed) in enumerate(zip(runs, feeds, strict=True)):
+            run.read_state(int(k[j]), feed)
         true, velocity = np.stack([r.true for r in runs]), np.stack([r.velocity for r in runs])
-    all_true[members], all_velocity[members] = true, velocity
-    causes = divergence(true, velocity, [r.scenario for r in runs], [r.plant.warning_message() for r in runs])
+        warnings = [r.plant.warning_message() for r in runs]
+    all_true[members], all_velocity[members] = true, velocity  # the runs' own state (MemberRun.share)
+    causes = divergence(true, velocity, [r.scenario for r in runs], warnings)
     for j, cause in enumerate(causes):
-        if cause is not None:
-            runs[j].stop(f"diverged at t = {(k - runs[j].k0) * runs[j].period:.3f} s: {cause}")
-            all_measured[members[j]] = runs[j].measured
+        if cause is not None:  # its measured poses stay the last ones
+            runs[j].stop(f"diverged at t = {int(k[j]) * runs[j].period:.3f} s: {cause}")
     sane = [j for j, cause in enumerate(causes) if cause is None]
     if sane:
-        times = np.array([(k - runs[j].k0) * runs[j].period for j in sane])
-        measured = measure_many([runs[j].camera for j in sane], times, true[sane])
-        for i, j in enumerate(sane):
-            runs[j].measured = measured[i]
-        all_measured[members[sane]] = measured
+        times = k[sane] * runs[0].period  # members share the control period
+        all_measured[members[sane]] = measure_many([runs[j].camera for j in sane], times, true[sane])
 
 
-def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.ndarray, measured: np.ndarray) -> StepControls:
-    """The log's view of an allocation's given rows (None: all), from a controller of your own:
-    no sliding surface, no FICA. reference (R, n, 2), measured (R, n, 3): those rows'."""
-
-    def pick(a: np.ndarray) -> np.ndarray:
-        return a if rows is None else a[rows]
-
+def allocated(allocation: Allocation, reference: np.ndarray, measured: np.ndarray) -> StepControls:
+    """The log's view of an allocation (of R rows), from a controller of your own: no sliding
+    surface, no FICA. reference (R, n, 2), measured (R, n, 3): those rows'."""
     count, n = measured.shape[0], measured.shape[1]
-    command = pick(allocation.command_xy)
-    sets = pick(allocation.wheel_sets)
+    command = allocation.command_xy
+    sets = allocation.wheel_sets
     w = allocation.wheel_voltages_v.shape[1]
-    support = allocation.support
-    if support is not None and rows is not None:  # the pairs of the given rows, numbered by their place in rows
-        place = np.full(len(allocation.wheel_voltages_v), -1, dtype=np.int64)
-        place[rows] = np.arange(len(rows))
-        keep = place[support[0]] >= 0
-        support = (place[support[0]][keep], support[1][keep])
     return StepControls(
-        pick(allocation.wheel_voltages_v),
+        allocation.wheel_voltages_v,
         reference,
         reference - measured[..., :2],
         np.zeros((count, n, 2)),
@@ -75,10 +61,10 @@ def allocated(allocation: Allocation, rows: np.ndarray | None, reference: np.nda
         command,
         np.ones((count, n)),
         np.zeros((count, n)),
-        pick(allocation.owned_ids),
+        allocation.owned_ids,
         (sets < w).sum(axis=2),
         sets,
-        support,
+        allocation.support,
     )
 
 
