@@ -50,9 +50,24 @@ def main(argv: list[str]) -> int:
     p.add_argument("--rows", choices=("all", "ideal"), default="all")
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--warmup", type=int, default=1000)
-    args = p.parse_args(argv)
-    if not (args.other / "omnitwin").is_dir():
-        print(f"envs_side_by_side.py: {args.other}: no omnitwin/ in it", file=sys.stderr)
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:  # argparse printed its own line
+        return int(exc.code or 0)
+    problem = next(
+        (
+            text
+            for bad, text in (
+                (not (args.other / "omnitwin").is_dir(), f"{args.other}: no omnitwin/ in it"),
+                (args.repeats < 1, "--repeats must be >= 1"),
+                (args.warmup < 0, "--warmup must be >= 0"),
+            )
+            if bad
+        ),
+        None,
+    )
+    if problem is not None:
+        print(f"envs_side_by_side.py: {problem}", file=sys.stderr)
         return 2
     trees = {"this": ROOT, "other": args.other.resolve()}
     rows = []

@@ -170,3 +170,7 @@ def test_a_repeated_footprint_query_answers_as_a_fresh_one():
         widths.append(got.shape[1])
         contested += int(((expected < floor.n_wheels) & ~owns).sum())
     assert min(widths[5:9]) < max(widths[:5]) and contested > 0  # the cases happened
+    mine = kept.wheels_under(pose, size).copy()  # a caller's own array, changed in place and asked again
+    kept.owning(mine, pose[:, :2], n)
+    mine[0] = floor.n_wheels
+    np.testing.assert_array_equal(kept.owning(mine, pose[:, :2], n), FootprintIndex(floor, 0.5).owning(mine, pose[:, :2], n))

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from omnitwin.engines.faults import WheelFaults
 from omnitwin.engines.ideal import IdealPlant
 from omnitwin.engines.plant import BoxBody
 from omnitwin.model.floor import Floor
@@ -132,13 +133,18 @@ def test_ideal_engine_is_deterministic():
     np.testing.assert_array_equal(runs[0][1], runs[1][1])
 
 
-def _crossing_plants(count: int) -> list[IdealPlant]:
+def _crossing_plants(count: int, faulty: bool = False) -> list[IdealPlant]:
     floor = Floor(4.0, 3.0)
     boxes = [[BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (0.8 + 0.3 * b, 1.0 + 0.2 * b, 0.2 * b)), BoxBody("P2", 0.6, 0.4, 0.2, 2.0, (3.0, 2.0, 0.0))] for b in range(3)]
-    return [IdealPlant(floor, [PHYSICAL] * 3, boxes, step_s=0.01) for _ in range(count)]
+    faults = None
+    if faulty:  # every 17th motor dead, every 29th hub seized, on member 1 only
+        dead, seized = np.arange(floor.n_wheels) % 17 == 3, np.arange(floor.n_wheels) % 29 == 5
+        faults = [WheelFaults.none(floor.n_wheels), WheelFaults(dead, seized), WheelFaults.none(floor.n_wheels)]
+    return [IdealPlant(floor, [PHYSICAL, PAPER, PHYSICAL], boxes, step_s=0.01, faults=faults) for _ in range(count)]
 
 
-def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest():
+@pytest.mark.parametrize("faulty", [False, True])
+def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest(faulty):
     # The free wheels stepped each step are found from a kept set of wheels that may be awake
     # and from the voltages' support, never from a pass over the floor. Reference: the same
     # plant made to step every free wheel (a wheel at rest under 0 V stays exactly 0, so this
@@ -146,7 +152,7 @@ def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest():
     # owned-wheel voltages, leave spinning wheels behind, and member 1 sits out some steps
     # (its rows given as -1, as the run loop does for a stopped member) and some steps give
     # every wheel a voltage with no support.
-    sparse, reference = _crossing_plants(2)
+    sparse, reference = _crossing_plants(2, faulty)
     floor, w = sparse.floor, sparse.floor.n_wheels
     rng = np.random.default_rng(11)
     for step in range(120):
@@ -162,6 +168,10 @@ def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest():
         reference._maybe_awake = np.arange(3 * w)  # every wheel a candidate
         for plant in (sparse, reference):
             plant.step(volts, 0.01, members, support)
+            if faulty and step == 90:  # member 1's faults cleared mid-run: the plant leaves its faults' pass
+                plant.restart_member(
+                    1, PAPER, [BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.5, 0.0)), BoxBody("P2", 0.6, 0.4, 0.2, 2.0, (3.0, 2.0, 0.0))], WheelFaults.none(w)
+                )
     awake = np.logical_or(sparse.omega, sparse.current)
     assert awake.sum() > 50  # wheels left spinning behind the packages: the case being tested
     for a, b in ((sparse.omega, reference.omega), (sparse.current, reference.current), (sparse.pose, reference.pose)):

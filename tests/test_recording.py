@@ -321,3 +321,28 @@ def test_bad_arguments_are_errors(tmp_path):
     with pytest.raises(TypeError):
         RerunRecorder(tmp_path / "x.rrd", 50.0, "", None)  # file is keyword-only
     assert not os.listdir(tmp_path)
+
+
+@pytest.mark.parametrize("engine", ["ideal", "mujoco"])
+def test_a_recorder_that_keeps_frames_keeps_each_steps_state(engine):
+    # A recorder may keep a frame (the Rerun recorder holds a decimated one until it is logged):
+    # each frame's poses are that step's, not a view of state the next step overwrites.
+    frames = []
+
+    class Keeper:
+        def begin(self, run):
+            pass
+
+        def log_step(self, frame):
+            frames.append(frame)
+
+        def end(self, result):
+            pass
+
+    scenario = load_scenario(ROOT / "scenarios/paper/fstc_case1.toml").with_overrides(duration_s=0.2)
+    result = run_scenario(scenario, engine, (Keeper(),))
+    assert len(frames) == len(result.true_xyyaw) > 10
+    assert not np.array_equal(result.true_xyyaw[0], result.true_xyyaw[-1])  # the box moved
+    for k, frame in enumerate(frames):
+        np.testing.assert_array_equal(frame.true_xyyaw, result.true_xyyaw[k])
+        np.testing.assert_array_equal(frame.measured_xyyaw, result.measured_xyyaw[k])

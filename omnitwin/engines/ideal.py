@@ -33,7 +33,9 @@ order whatever B is:
   one gemv per package;
 * the rolling wheels' speeds ``D_rolling @ v``: gemv results depend on the row count, so packages
   are grouped by their number of rolling wheels and each group is one stacked call of that size;
-* free wheels: the 2 x 2 ZOH written out elementwise, on the wheels not at rest.
+* free wheels: the 2 x 2 ZOH written out elementwise, on the wheels not at rest, found from a kept
+  set of wheels that may be awake and the voltages' support, without a pass over the (B, n_wheels)
+  floor (with faults, one pass a step: a dead wheel coasts, a seized one is held).
 
 tests/test_batch.py compares every logged array and the metrics of B members with == against the
 same members run one at a time.
@@ -62,9 +64,16 @@ class HeldVoltages:
     has 0 V. Its lookups cost what the wheels looked up cost, not the floor. Wheels are flat
     indices, member x n_wheels + wheel."""
 
-    def __init__(self, rows: np.ndarray, n_members: int, members: np.ndarray | None = None, support: tuple[np.ndarray, np.ndarray] | None = None) -> None:
-        if rows.ndim != 2 or (members is None and len(rows) != n_members) or (members is not None and len(members) != len(rows)):
-            raise ValueError(f"voltages of shape {rows.shape} for {n_members} members" + ("" if members is None else f" and {len(members)} rows"))
+    def __init__(
+        self, rows: np.ndarray, n_members: int, n_wheels: int, members: np.ndarray | None = None, support: tuple[np.ndarray, np.ndarray] | None = None
+    ) -> None:
+        wrong = (
+            rows.ndim != 2 or rows.shape[1] != n_wheels or (members is None and len(rows) != n_members) or (members is not None and len(members) != len(rows))
+        )
+        if wrong:
+            raise ValueError(
+                f"voltages of shape {rows.shape} for {n_members} members of {n_wheels} wheels" + ("" if members is None else f" in {len(members)} rows")
+            )
         self.rows, self.support, self.width = np.ascontiguousarray(rows), support, rows.shape[1]
         self.members = None if members is None else np.asarray(members, dtype=np.int64)
         self.row_of = None
@@ -253,10 +262,15 @@ class IdealPlant:
         are almost all at rest, and they are found without a pass over the (B, n_wheels) floor:
         the candidates are the wheels that may be awake (``_maybe_awake``, a superset of the awake
         ones, kept up to date each step) and those with a voltage (HeldVoltages.nonzero)."""
-        candidates = self._distinct(np.concatenate([self._maybe_awake, voltages.nonzero()]))
-        volts_all = voltages.at(candidates)
         mark = self._mark.reshape(-1)
         mark[under] = True
+        driven = voltages.nonzero()
+        driven = driven[~mark[driven]]  # the free wheels with a voltage (an allocation drives only wheels under a box)
+        if len(driven) or self.any_faults:  # the kept set holds repeats only after the faults' pass
+            candidates = self._distinct(np.concatenate([self._maybe_awake, driven]))
+            volts_all = voltages.at(candidates)
+        else:
+            candidates, volts_all = self._maybe_awake, np.zeros(len(self._maybe_awake))
         stirred = (self.awake.reshape(-1)[candidates] | (volts_all != 0.0)) & self.live.reshape(-1)[candidates] & ~mark[candidates]  # NaN != 0
         mark[under] = False
         wheels, volts_all = candidates[stirred], volts_all[stirred]
@@ -361,7 +375,9 @@ class IdealPlant:
         self.current.reshape(-1)[wheel] = (x[:, 4:7] / n_j)[owner_of, t_live] + deviation
         self._wake(wheel)
         self._rolling_speeds(sets, rolling)
-        self._maybe_awake = np.concatenate([self._maybe_awake, under[self.awake.reshape(-1)[under]]])  # disjoint: the free ones exclude those under
+        self._maybe_awake = np.concatenate(
+            [self._maybe_awake, under[self.awake.reshape(-1)[under]]]
+        )  # repeats (after the faults' pass) go at the next _distinct
         self.time_s += self.step_s
 
     # -- the plant, with a member axis --------------------------------------------------------------
@@ -371,7 +387,7 @@ class IdealPlant:
         """Hold voltages [V] for duration_s [s]: (B, n_wheels), or with members (R,) the member of
         each of R rows (-1: a row that is ignored; a member of no row gets 0 V); support: (row,
         wheel) pairs outside which every voltage is 0 V, if known (HeldVoltages)."""
-        voltages = HeldVoltages(np.asarray(wheel_voltages_v, dtype=float), self.members, members, support)
+        voltages = HeldVoltages(np.asarray(wheel_voltages_v, dtype=float), self.members, self.floor.n_wheels, members, support)
         for _ in range(whole_steps(duration_s, self.step_s)):
             self._advance(voltages)
 
@@ -397,6 +413,7 @@ class IdealPlant:
         self.dead[member], self.seized[member] = faults.dead, faults.seized
         self.live[member] = ~(faults.dead | faults.seized)
         self.any_faults = bool(np.any(self.dead) or np.any(self.seized))
+        self._maybe_awake = self._distinct(self._maybe_awake)  # the faults' pass may have left repeats
         self.wheels_under_count[member] = 0
         self._per_package()
 

@@ -109,7 +109,7 @@ def _measure_async(engine: str, num_envs: int, processes: int, vector_steps: int
     return {**row, "vector_steps": vector_steps, "warmup_steps": warmup, "wall_s": wall}
 
 
-def bench_envs(vector_steps: int = 50, rows: tuple[tuple[str, int, int, int], ...] = DEFAULT_ROWS, warmup: int = WARMUP_STEPS) -> dict:
+def bench_envs(vector_steps: int = 300, rows: tuple[tuple[str, int, int, int], ...] = DEFAULT_ROWS, warmup: int = WARMUP_STEPS) -> dict:
     """The rows, with when and where they were measured (the load average: a shared machine shows)."""
     out = [measure(engine, n, threads, vector_steps, processes=processes, warmup=warmup) for engine, n, threads, processes in rows]
     return {

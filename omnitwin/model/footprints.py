@@ -119,7 +119,7 @@ class FootprintIndex:
         else:
             owns = owning_entries(sets, self.wheel_xy, centres, n, self.n_wheels)
         owns.flags.writeable = False
-        self._last_owning = (sets, centres.copy(), n, owns)
+        self._last_owning = (sets.copy(), centres.copy(), n, owns)  # a copy: a caller may change its array and ask again
         return owns
 
     def owners(self, sets: np.ndarray, centres_xy: np.ndarray, packages_per_member: int) -> np.ndarray:

@@ -67,22 +67,22 @@ class MemberRun:
         self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         self.memory_mb: list[float] = []
         self.steps_per_minute = round(60.0 / self.period)
-        self.recorded = 0
         self.k0 = 0  # the Simulation's step at which this run began (Simulation.reset_member)
         self.aborted: str | None = None
-        self.done = False
-        self._state = [np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2))]  # true, measured, velocity (until shared)
-        self._shared: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], int] | None = None
-        self.applied_v = np.zeros(scenario.floor.n_wheels)
+        # true, measured, velocity, done, recorded (until shared)
+        self._state: list = [np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2)), False, 0]
+        self._shared: tuple[tuple[np.ndarray, ...], int] | None = None
+        self.applied_v = np.zeros(scenario.floor.n_wheels)  # its own plant's voltages (a twin run; the ideal engine's shared plant gets them all at once)
         self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
         self.trajectories = [p.trajectory for p in scenario.packages]
 
-    def share(self, sensed: tuple[np.ndarray, np.ndarray, np.ndarray], row: int) -> None:
-        """Keep this run's sensed state (true, measured, velocity) in row `row` of the Simulation's
-        (B, ...) arrays from now on, so that one write senses every member."""
-        for value, array in zip(self._state, sensed, strict=True):
+    def share(self, arrays: tuple[np.ndarray, ...], row: int) -> None:
+        """Keep this run's sensed state (true, measured, velocity), whether it is done and how many
+        steps it recorded in row `row` of the Simulation's (B, ...) arrays from now on, so that one
+        write senses, counts or screens every member."""
+        for value, array in zip(self._state, arrays, strict=True):
             array[row] = value
-        self._shared = (sensed, row)
+        self._shared = (arrays, row)
 
     def _get(self, i: int) -> np.ndarray:
         return self._state[i] if self._shared is None else self._shared[0][i][self._shared[1]]
@@ -97,6 +97,8 @@ class MemberRun:
     true = property(lambda self: self._get(0), lambda self, value: self._set(0, value))
     measured = property(lambda self: self._get(1), lambda self, value: self._set(1, value))
     velocity = property(lambda self: self._get(2), lambda self, value: self._set(2, value))
+    done = property(lambda self: bool(self._get(3)), lambda self, value: self._set(3, value))  # stopped: it ignores actions
+    recorded = property(lambda self: int(self._get(4)), lambda self, value: self._set(4, value))  # steps in the log
 
     def begin(self) -> None:
         for r in self.recorders:
@@ -141,6 +143,8 @@ class MemberRun:
         return result
 
     def close(self) -> None:
+        if self._shared is not None:  # its row may be the next run's: keep this run's last state
+            self._state, self._shared = [self.true.copy(), self.measured.copy(), self.velocity.copy(), self.done, self.recorded], None
         self.plant.close()
         self.camera.close()
         for r in self.recorders:  # a crash still leaves a valid partial recording

@@ -87,6 +87,7 @@ class Simulation:
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
         self._k0 = np.zeros(0, dtype=np.int64)
+        self._done, self._recorded, self._n_steps = np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
         self._curves: Curves | None = None  # every member's Bezier trajectories, one row per (member, package) that has one
         self._other_refs: list[tuple[int, int]] = []  # (member, package) of any other reference
@@ -115,6 +116,11 @@ class Simulation:
     @property
     def members(self) -> int:
         return len(self.scenarios)
+
+    @property
+    def _member_arrays(self) -> tuple[np.ndarray, ...]:
+        """The runs' shared state (MemberRun.share): true, measured, velocity, done, recorded."""
+        return (self._true, self._measured, self._velocity, self._done, self._recorded)
 
     def _member_t(self, b: int) -> float:
         """Member b's own time at this step [s]."""
@@ -165,8 +171,10 @@ class Simulation:
         self.results = [None] * self.members
         n = len(self.info.package_names)
         self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
+        self._done, self._recorded = np.zeros(self.members, dtype=bool), np.zeros(self.members, dtype=np.int64)
+        self._n_steps = np.array([run.n_steps for run in runs], dtype=np.int64)
         for b, run in enumerate(runs):
-            run.share((self._true, self._measured, self._velocity), b)
+            run.share(self._member_arrays, b)
         self.k = 0
         self._k0 = np.zeros(self.members, dtype=np.int64)  # each run's k0 (MemberRun.k0)
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
@@ -202,7 +210,7 @@ class Simulation:
         measured = self._measured.copy()
         xy, v = self._evaluate_references(measured, times)
         self._references = (self.k, xy, v)
-        done = np.array([run.done for run in self.runs], dtype=bool)
+        done = self._done.copy()
         for a in (measured, xy, v, done, times):  # a controller reads them: writing to one (the logged reference) would change its own score
             a.flags.writeable = False
         return Observation(t, measured, xy, v, self.info.package_names, done, self.info.floor, times)
@@ -211,7 +219,7 @@ class Simulation:
         """Apply action to every running member, integrate one control period, sense the next step."""
         if not self.runs:
             raise RuntimeError("call reset() before step()")
-        running = [b for b, run in enumerate(self.runs) if not run.done]
+        running = np.flatnonzero(~self._done).tolist()
         if not running:
             return self.observation()
         measured = self._measured
@@ -227,16 +235,17 @@ class Simulation:
                 raise RuntimeError("the scenario's controllers gave a running member no output")
             controls = StepControls.stack(outputs)
         applied = self._act(running, controls, stop)
-        advancing = [self.runs[b] for b in running if not self.runs[b].done]
+        on = np.array(running, dtype=np.int64)
+        on = on[~self._done[on]].tolist()  # the members still running after acting
         if self._shared is not None:
             self._advance_ideal(running, applied, controls.support if applied is controls.wheel_voltages_v else None)
-        elif self._pool is not None and len(advancing) > 1:
-            list(self._pool.map(lambda run: run.advance(self.k - run.k0), advancing))
+        elif self._pool is not None and len(on) > 1:
+            list(self._pool.map(lambda run: run.advance(self.k - run.k0), [self.runs[b] for b in on]))
         else:
-            for run in advancing:
-                run.advance(self.k - run.k0)
+            for b in on:
+                self.runs[b].advance(self.k - self.runs[b].k0)
         self.k += 1
-        self._sense([b for b in running if not self.runs[b].done])
+        self._sense(on)
         return self.observation()
 
     def _curves_from_runs(self) -> None:
@@ -275,7 +284,7 @@ class Simulation:
         rows = np.array(members, dtype=np.int64)
         k = self.k - self._k0[rows]
         sensed = (self._true[rows], self._measured[rows], self._velocity[rows])
-        return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested)
+        return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested, self._recorded)
 
     def _advance_ideal(self, running: list[int], applied: np.ndarray, support: tuple[np.ndarray, np.ndarray] | None) -> None:
         """One call steps every member of the shared IdealPlant (running: the members acted on,
@@ -285,11 +294,12 @@ class Simulation:
         on; its last sensed state stays in its MemberRun."""
         plant = self._shared
         assert plant is not None
-        for b in np.flatnonzero([run.done for run in self.runs]).tolist():
+        for b in np.flatnonzero(self._done).tolist():
             if not self._parked[b]:
                 plant.reset_member(b, plant.starts[b])
                 self._parked[b] = True
-        rows = np.array([b if not self.runs[b].done else -1 for b in running], dtype=np.int64)  # a row that stopped gets 0 V
+        rows = np.array(running, dtype=np.int64)
+        rows[self._done[rows]] = -1  # a row that stopped gets 0 V
         if not all(self._parked):
             plant.step(applied, self.info.control_period_s, None if len(running) == self.members and rows.min() >= 0 else rows, support)
         self.runs[running[0]].clock.lap("physics")
@@ -297,10 +307,10 @@ class Simulation:
     def at_end(self) -> np.ndarray:
         """(B,) true where a member's run is over: stopped, or at its duration (this step's state is
         its last; a further step would only log it). An environment's episode ends here."""
-        return np.array([run.done or self.k - run.k0 >= run.n_steps for run in self.runs], dtype=bool)
+        return self._done | (self.k - self._k0 >= self._n_steps)
 
     def finished(self) -> bool:
-        return bool(self.runs) and all(run.done for run in self.runs)
+        return bool(self.runs) and bool(self._done.all())
 
     def run_results(self) -> list[RunResult]:
         """Each member's RunResult (arrays and metrics); members still running are cut at this step.
@@ -400,7 +410,8 @@ class Simulation:
             self.inspect_plant(old.plant)
         old.close()
         run.k0 = self._k0[b] = self.k
-        run.share((self._true, self._measured, self._velocity), b)
+        run.share(self._member_arrays, b)
+        self._n_steps[b] = run.n_steps
         self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
         self.log.fit(run.n_steps + 1, run.wheel_slots)
         self.runs[b], self.scenarios[b], self.params[b] = run, s, params

@@ -96,12 +96,14 @@ def act(
     sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
     shared: IdealPlant | None,
     stop_requested: bool,
+    recorded: np.ndarray,
 ) -> np.ndarray:
     """Drive, log and record one control step of R runs (members: their rows of drive and log;
     k: each one's own step; sensed: their true and measured poses (R, n, 3) and velocities (R, n,
-    2) at this step; shared: the ideal engine's one plant, if theirs); then stop each at its end,
-    on request or on a bad voltage. The (R, n_wheels) applied voltages (each run's applied_v is
-    its row)."""
+    2) at this step; shared: the ideal engine's one plant, if theirs; recorded: the Simulation's
+    (B,) step counts); then stop each at its end, on request or on a bad voltage. The (R,
+    n_wheels) applied voltages (on the twin each run's applied_v is its row, which its plant
+    advances on)."""
     applied = drive.apply(controls.wheel_voltages_v, members)
     clock = runs[0].clock
     clock.lap("controllers", len(runs))
@@ -109,13 +111,17 @@ def act(
     diagnostics, each, variable = member_diagnostics(shared, runs, members)
     log.record(members, k, runs[0].period, true, measured, controls, applied, velocity, diagnostics, variable)
     clock.lap("logging", len(runs))
-    for j, run in enumerate(runs):
-        step = int(k[j])
-        run.recorded, run.applied_v = step + 1, applied[j]
+    recorded[members] = k + 1  # each run's count (MemberRun.share)
+    # per run: the twin's voltages for its own plant's advance, the recorders, a soak's memory
+    for j in range(len(runs)) if shared is None else [j for j, run in enumerate(runs) if run.recorders or run.feed is not None]:
+        run, step = runs[j], int(k[j])
+        run.applied_v = applied[j]
         if run.recorders:
             currents, speeds = run.plant.wheel_currents_a(), run.plant.wheel_speeds_rad_s()
             own = each[j] if each is not None else {name: value[j] for name, value in diagnostics.items()}
-            frame = StepFrame(step, step * run.period, run.true, run.measured, controls.member(j), applied[j], currents, speeds, own, run.camera.frame_taken)
+            frame = StepFrame(
+                step, step * run.period, true[j], measured[j], controls.member(j), applied[j], currents, speeds, own, run.camera.frame_taken
+            )  # this step's copies
             for r in run.recorders:
                 r.log_step(frame)
         run.sample_memory(step)
