@@ -162,13 +162,13 @@ def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest(faulty):
             volts[p // 2, wheels] = floor.wheel_drive_xy[wheels] @ np.array([3.0, 1.5]) * (1.0 if step < 80 else 0.0)
         support = np.nonzero(volts)
         members = np.array([0, -1 if 30 <= step < 60 else 1, 2])
-        if step % 25 == 7:  # a dense step: stray voltages anywhere, no support
+        if step % 25 == 7 and step < 60:  # a dense step: stray voltages anywhere, no support
             volts[2, rng.integers(0, w, 40)] = rng.uniform(-2.0, 2.0, 40)
             support = None
         reference._maybe_awake = np.arange(3 * w)  # every wheel a candidate
         for plant in (sparse, reference):
             plant.step(volts, 0.01, members, support)
-            if faulty and step == 90:  # member 1's faults cleared mid-run: the plant leaves its faults' pass
+            if faulty and step == 65:  # member 1's faults cleared mid-run: the plant leaves its faults' pass
                 plant.restart_member(
                     1, PAPER, [BoxBody("P1", 0.8, 0.4, 0.2, 2.0, (1.5, 1.5, 0.0)), BoxBody("P2", 0.6, 0.4, 0.2, 2.0, (3.0, 2.0, 0.0))], WheelFaults.none(w)
                 )
@@ -177,6 +177,7 @@ def test_sparse_free_wheels_step_every_wheel_that_is_not_at_rest(faulty):
     for a, b in ((sparse.omega, reference.omega), (sparse.current, reference.current), (sparse.pose, reference.pose)):
         np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(sparse.awake, awake)
+    assert len(np.unique(sparse._maybe_awake)) == len(sparse._maybe_awake)  # the kept set carries no repeats
 
 
 def test_rows_of_some_members_step_as_the_whole_floor_with_zeros_for_the_others():

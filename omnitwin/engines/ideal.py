@@ -266,7 +266,7 @@ class IdealPlant:
         mark[under] = True
         driven = voltages.nonzero()
         driven = driven[~mark[driven]]  # the free wheels with a voltage (an allocation drives only wheels under a box)
-        if len(driven) or self.any_faults:  # the kept set holds repeats only after the faults' pass
+        if len(driven) or self.any_faults:  # after a faults' pass the kept set may hold repeats (harmless: the update is idempotent)
             candidates = self._distinct(np.concatenate([self._maybe_awake, driven]))
             volts_all = voltages.at(candidates)
         else:
@@ -413,7 +413,6 @@ class IdealPlant:
         self.dead[member], self.seized[member] = faults.dead, faults.seized
         self.live[member] = ~(faults.dead | faults.seized)
         self.any_faults = bool(np.any(self.dead) or np.any(self.seized))
-        self._maybe_awake = self._distinct(self._maybe_awake)  # the faults' pass may have left repeats
         self.wheels_under_count[member] = 0
         self._per_package()
 
