@@ -62,24 +62,23 @@ class MemberRun:
         self.camera = make_camera(scenario, camera_rng(scenario.seed, scenario.member), plant)
         self.limits, self.rim_speed_per_volt, self.faults = combine_limits(scenario.limits, params.drive), params.rim_speed_per_volt_m_per_s, faults
         n = len(scenario.packages)
-        self.n_steps = round(scenario.duration_s / self.period)
+        # true, measured, velocity, done, recorded, k0 (the Simulation's step at which this run
+        # began: Simulation.reset_member), n_steps: its own until shared (share)
+        self._state: list = [np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2)), False, 0, 0, round(scenario.duration_s / self.period)]
+        self._shared: tuple[tuple[np.ndarray, ...], int] | None = None
         self.wheel_slots = wheel_slots_per_package(scenario)
         self.feed = FeedState(scenario.feed, first_slot=n - scenario.feed.pool) if scenario.feed is not None else None
         self.memory_mb: list[float] = []
         self.steps_per_minute = round(60.0 / self.period)
-        self.k0 = 0  # the Simulation's step at which this run began (Simulation.reset_member)
         self.aborted: str | None = None
-        # true, measured, velocity, done, recorded (until shared)
-        self._state: list = [np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2)), False, 0]
-        self._shared: tuple[tuple[np.ndarray, ...], int] | None = None
         self.applied_v = np.zeros(scenario.floor.n_wheels)  # its own plant's voltages (a twin run; the ideal engine's shared plant gets them all at once)
         self.sizes_xy = np.array([[p.body.length_m, p.body.width_m] for p in scenario.packages], dtype=float).reshape(n, 2)
         self.trajectories = [p.trajectory for p in scenario.packages]
 
     def share(self, arrays: tuple[np.ndarray, ...], row: int) -> None:
-        """Keep this run's sensed state (true, measured, velocity), whether it is done and how many
-        steps it recorded in row `row` of the Simulation's (B, ...) arrays from now on, so that one
-        write senses, counts or screens every member."""
+        """Keep this run's sensed state (true, measured, velocity), whether it is done, how many
+        steps it recorded, its first step and its length in row `row` of the Simulation's (B, ...)
+        arrays from now on, so that one write senses, counts or screens every member."""
         for value, array in zip(self._state, arrays, strict=True):
             array[row] = value
         self._shared = (arrays, row)
@@ -99,6 +98,8 @@ class MemberRun:
     velocity = property(lambda self: self._get(2), lambda self, value: self._set(2, value))
     done = property(lambda self: bool(self._get(3)), lambda self, value: self._set(3, value))  # stopped: it ignores actions
     recorded = property(lambda self: int(self._get(4)), lambda self, value: self._set(4, value))  # steps in the log
+    k0 = property(lambda self: int(self._get(5)), lambda self, value: self._set(5, value))
+    n_steps = property(lambda self: int(self._get(6)))
 
     def begin(self) -> None:
         for r in self.recorders:
@@ -144,7 +145,7 @@ class MemberRun:
 
     def close(self) -> None:
         if self._shared is not None:  # its row may be the next run's: keep this run's last state
-            self._state, self._shared = [self.true.copy(), self.measured.copy(), self.velocity.copy(), self.done, self.recorded], None
+            self._state, self._shared = [self.true.copy(), self.measured.copy(), self.velocity.copy(), self.done, self.recorded, self.k0, self.n_steps], None
         self.plant.close()
         self.camera.close()
         for r in self.recorders:  # a crash still leaves a valid partial recording

@@ -86,8 +86,7 @@ class Simulation:
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
         self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
-        self._k0 = np.zeros(0, dtype=np.int64)
-        self._done, self._recorded, self._n_steps = np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        self._done, self._recorded, self._k0, self._n_steps = np.zeros(0, dtype=bool), *(np.zeros(0, dtype=np.int64) for _ in range(3))
         self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
         self._curves: Curves | None = None  # every member's Bezier trajectories, one row per (member, package) that has one
         self._other_refs: list[tuple[int, int]] = []  # (member, package) of any other reference
@@ -119,8 +118,8 @@ class Simulation:
 
     @property
     def _member_arrays(self) -> tuple[np.ndarray, ...]:
-        """The runs' shared state (MemberRun.share): true, measured, velocity, done, recorded."""
-        return (self._true, self._measured, self._velocity, self._done, self._recorded)
+        """The runs' shared state (MemberRun.share): true, measured, velocity, done, recorded, k0, n_steps."""
+        return (self._true, self._measured, self._velocity, self._done, self._recorded, self._k0, self._n_steps)
 
     def _member_t(self, b: int) -> float:
         """Member b's own time at this step [s]."""
@@ -171,12 +170,10 @@ class Simulation:
         self.results = [None] * self.members
         n = len(self.info.package_names)
         self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
-        self._done, self._recorded = np.zeros(self.members, dtype=bool), np.zeros(self.members, dtype=np.int64)
-        self._n_steps = np.array([run.n_steps for run in runs], dtype=np.int64)
+        self._done, self._recorded, self._k0, self._n_steps = np.zeros(self.members, dtype=bool), *(np.zeros(self.members, dtype=np.int64) for _ in range(3))
         for b, run in enumerate(runs):
             run.share(self._member_arrays, b)
         self.k = 0
-        self._k0 = np.zeros(self.members, dtype=np.int64)  # each run's k0 (MemberRun.k0)
         if self.threads > 1 and self.members > 1:  # one pool for the whole run, not one per step
             self._pool = ThreadPoolExecutor(max_workers=self.threads)
         self._curves_from_runs()
@@ -409,9 +406,8 @@ class Simulation:
         if self.inspect_plant is not None:
             self.inspect_plant(old.plant)
         old.close()
-        run.k0 = self._k0[b] = self.k
         run.share(self._member_arrays, b)
-        self._n_steps[b] = run.n_steps
+        run.k0 = self.k
         self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
         self.log.fit(run.n_steps + 1, run.wheel_slots)
         self.runs[b], self.scenarios[b], self.params[b] = run, s, params
