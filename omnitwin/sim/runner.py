@@ -121,12 +121,8 @@ class Simulation:
         """The runs' shared state (MemberRun.share): true, measured, velocity, done, recorded, k0, n_steps."""
         return (self._true, self._measured, self._velocity, self._done, self._recorded, self._k0, self._n_steps)
 
-    def _member_t(self, b: int) -> float:
-        """Member b's own time at this step [s]."""
-        return (self.k - self.runs[b].k0) * self.info.control_period_s
-
     def _times(self) -> np.ndarray:
-        """(B,) each member's own time at this step [s] (as _member_t's, elementwise)."""
+        """(B,) each member's own time at this step [s]."""
         return (self.k - self._k0) * self.info.control_period_s
 
     def __enter__(self) -> Self:
