@@ -85,7 +85,7 @@ class Simulation:
         self.outputs: Sequence[ControlOutput | None] | None = None  # their outputs, logged instead of an allocation's
         self._pool: ThreadPoolExecutor | None = None  # the twin's members step in it (mj_step releases the GIL)
         self._shared: IdealPlant | None = None  # the ideal engine's one plant for every member
-        self._parked: list[bool] = []  # the shared IdealPlant's stopped members, parked once
+        self._parked = np.zeros(0, dtype=bool)  # the shared IdealPlant's stopped members, parked once
         self._done, self._recorded, self._k0, self._n_steps = np.zeros(0, dtype=bool), *(np.zeros(0, dtype=np.int64) for _ in range(3))
         self._references: tuple[int, np.ndarray, np.ndarray] = (-1, np.zeros(0), np.zeros(0))  # (step, (B, n, 2) B(t), B'(t)) of the last observation
         self._curves: Curves | None = None  # every member's Bezier trajectories, one row per (member, package) that has one
@@ -115,11 +115,6 @@ class Simulation:
     @property
     def members(self) -> int:
         return len(self.scenarios)
-
-    @property
-    def _member_arrays(self) -> tuple[np.ndarray, ...]:
-        """The runs' shared state (MemberRun.share): true, measured, velocity, done, recorded, k0, n_steps."""
-        return (self._true, self._measured, self._velocity, self._done, self._recorded, self._k0, self._n_steps)
 
     def _times(self) -> np.ndarray:
         """(B,) each member's own time at this step [s]."""
@@ -162,11 +157,12 @@ class Simulation:
         for b, run in enumerate(runs):
             self.drive.set_member(b, run.limits, run.rim_speed_per_volt, run.faults)
         self.log = RunLog(self.members, max(run.n_steps + 1 for run in runs), len(self.info.package_names), max(run.wheel_slots for run in runs))
-        self._parked = [False] * self.members
+        self._parked = np.zeros(self.members, dtype=bool)
         self.results = [None] * self.members
         n = len(self.info.package_names)
         self._true, self._measured, self._velocity = np.zeros((self.members, n, 3)), np.zeros((self.members, n, 3)), np.zeros((self.members, n, 2))
         self._done, self._recorded, self._k0, self._n_steps = np.zeros(self.members, dtype=bool), *(np.zeros(self.members, dtype=np.int64) for _ in range(3))
+        self._member_arrays = (self._true, self._measured, self._velocity, self._done, self._recorded, self._k0, self._n_steps)  # MemberRun.share
         for b, run in enumerate(runs):
             run.share(self._member_arrays, b)
         self.k = 0
@@ -287,13 +283,12 @@ class Simulation:
         on; its last sensed state stays in its MemberRun."""
         plant = self._shared
         assert plant is not None
-        for b in np.flatnonzero(self._done).tolist():
-            if not self._parked[b]:
-                plant.reset_member(b, plant.starts[b])
-                self._parked[b] = True
+        for b in np.flatnonzero(self._done & ~self._parked).tolist():
+            plant.reset_member(b, plant.starts[b])
+        self._parked |= self._done
         rows = np.array(running, dtype=np.int64)
         rows[self._done[rows]] = -1  # a row that stopped gets 0 V
-        if not all(self._parked):
+        if not self._parked.all():
             plant.step(applied, self.info.control_period_s, None if len(running) == self.members and rows.min() >= 0 else rows, support)
         self.runs[running[0]].clock.lap("physics")
 
