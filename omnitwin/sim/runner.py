@@ -181,7 +181,7 @@ class Simulation:
         if not runs:
             return
         runs[0].clock.start()
-        feeds = [self._feed_controller(b) for b in members] if any(run.feed is not None for run in runs) else [None] * len(runs)
+        feeds = [self._feed_controller(b) for b in members] if any(run.feed is not None for run in runs) else None
         rows = np.array(members, dtype=np.int64)
         sense(runs, rows, self.k - self._k0[rows], self._shared, feeds, (self._true, self._measured, self._velocity))
         runs[0].clock.lap("sensing", len(runs))
@@ -273,7 +273,7 @@ class Simulation:
         rows = np.array(members, dtype=np.int64)
         k = self.k - self._k0[rows]
         sensed = (self._true[rows], self._measured[rows], self._velocity[rows])
-        return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested, self._recorded)
+        return act(runs, rows, k, controls, self.drive, self.log, sensed, self._shared, stop_requested, (self._recorded, self._n_steps))
 
     def _advance_ideal(self, running: list[int], applied: np.ndarray, support: tuple[np.ndarray, np.ndarray] | None) -> None:
         """One call steps every member of the shared IdealPlant (running: the members acted on,

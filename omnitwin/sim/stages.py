@@ -18,19 +18,21 @@ from omnitwin.sim.run_log import MAX_VOLTAGE_V, RunLog, StepControls, StepFrame,
 from omnitwin.sim.sensing import measure_many
 
 
-def sense(runs: Sequence[MemberRun], members: np.ndarray, k: np.ndarray, shared: IdealPlant | None, feeds: Sequence, sensed: tuple[np.ndarray, ...]) -> None:
+def sense(
+    runs: Sequence[MemberRun], members: np.ndarray, k: np.ndarray, shared: IdealPlant | None, feeds: Sequence | None, sensed: tuple[np.ndarray, ...]
+) -> None:
     """The state of R runs at their own steps k (R,) (members: their rows; feeds: each one's feed
-    controller or None): true poses and velocities (one read of the ideal engine's shared plant,
+    controller or None, or None when no run has a feed): true poses and velocities (one read of the ideal engine's shared plant,
     unless a feed places packages first), one divergence screen for all of them (a member whose
     state is not physical stops before any controller sees it, keeping its last measured poses),
     then their cameras. sensed: the Simulation's (B, n, 3) true and measured poses and (B, n, 2)
     velocities, whose rows are written."""
     all_true, all_measured, all_velocity = sensed
-    if shared is not None and all(run.feed is None for run in runs):
+    if shared is not None and feeds is None:
         true, velocity = shared.package_poses()[members], shared.package_velocities()[members]
         warnings: list[str | None] = [None] * len(runs)  # the ideal engine has none (IdealMember.warning_message)
     else:
-        for j, (run, feed) in enumerate(zip(runs, feeds, strict=True)):
+        for j, (run, feed) in enumerate(zip(runs, feeds or [None] * len(runs), strict=True)):
             run.read_state(int(k[j]), feed)
         true, velocity = np.stack([r.true for r in runs]), np.stack([r.velocity for r in runs])
         warnings = [r.plant.warning_message() for r in runs]
@@ -96,12 +98,12 @@ def act(
     sensed: tuple[np.ndarray, np.ndarray, np.ndarray],
     shared: IdealPlant | None,
     stop_requested: bool,
-    recorded: np.ndarray,
+    counts: tuple[np.ndarray, np.ndarray],
 ) -> np.ndarray:
     """Drive, log and record one control step of R runs (members: their rows of drive and log;
     k: each one's own step; sensed: their true and measured poses (R, n, 3) and velocities (R, n,
-    2) at this step; shared: the ideal engine's one plant, if theirs; recorded: the Simulation's
-    (B,) step counts); then stop each at its end, on request or on a bad voltage. The (R,
+    2) at this step; shared: the ideal engine's one plant, if theirs; counts: the Simulation's
+    (B,) recorded steps and run lengths, MemberRun.share); then stop each at its end, on request or on a bad voltage. The (R,
     n_wheels) applied voltages (on the twin each run's applied_v is its row, which its plant
     advances on)."""
     applied = drive.apply(controls.wheel_voltages_v, members)
@@ -111,7 +113,8 @@ def act(
     diagnostics, each, variable = member_diagnostics(shared, runs, members)
     log.record(members, k, runs[0].period, true, measured, controls, applied, velocity, diagnostics, variable)
     clock.lap("logging", len(runs))
-    recorded[members] = k + 1  # each run's count (MemberRun.share)
+    recorded, n_steps = counts
+    recorded[members] = k + 1  # each run's count
     # per run: the twin's voltages for its own plant's advance, the recorders, a soak's memory
     for j in range(len(runs)) if shared is None else [j for j, run in enumerate(runs) if run.recorders or run.feed is not None]:
         run, step = runs[j], int(k[j])
@@ -128,7 +131,7 @@ def act(
     clock.lap("recording", len(runs))
     # the state and the plants' warnings passed at sensing and have not changed since: the voltages
     # remain; only a member the screen flags, or at its end, or asked to stop, is looked at alone
-    fine, ended = _voltages_fine(applied, controls), k == np.array([run.n_steps for run in runs])
+    fine, ended = _voltages_fine(applied, controls), k == n_steps[members]
     for j in np.flatnonzero(~fine | ended | stop_requested).tolist():
         run, step = runs[j], int(k[j])
         cause = None if fine[j] else voltage_divergence(applied[j])
